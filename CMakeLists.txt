@@ -59,7 +59,8 @@ add_library(damperlab STATIC
   core/dm_solver.c
   core/dm_plugin.c
   core/dm_expr.c
-  core/dm_eqtype.c)
+  core/dm_eqtype.c
+  core/dm_file.c)
 target_include_directories(damperlab PUBLIC core
                            PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(damperlab PUBLIC
@@ -74,11 +75,20 @@ add_library(damperlab_components STATIC ${DM_COMPONENT_SOURCES})
 target_include_directories(damperlab_components PUBLIC components)
 target_link_libraries(damperlab_components PUBLIC damperlab)
 
+# Learning from measured data (fit, diagnose): on GSL's least squares.
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+find_package(Threads REQUIRED)
+file(GLOB DM_ANALYSIS_SOURCES CONFIGURE_DEPENDS analysis/*.c)
+add_library(damperlab_analysis STATIC ${DM_ANALYSIS_SOURCES})
+target_include_directories(damperlab_analysis PUBLIC analysis)
+target_link_libraries(damperlab_analysis PUBLIC damperlab_components
+                      PkgConfig::GSL Threads::Threads)
+
 add_executable(damper cli/main.c cli/cli_common.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
-               cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c)
-find_package(Threads REQUIRED)
-target_link_libraries(damper PRIVATE damperlab_components Threads::Threads)
+               cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
+               cli/cli_fit.c)
+target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).
 set_target_properties(damper PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       ${CMAKE_BINARY_DIR} ENABLE_EXPORTS ON)

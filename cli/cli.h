@@ -15,6 +15,8 @@ int cli_list(int argc, char **argv);
 int cli_regress(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
 int cli_stack(int argc, char **argv);
+int cli_fit(int argc, char **argv);
+int cli_diagnose(int argc, char **argv);
 /* damper stack writing to the given streams (for tests). */
 int cli_stack_to(int argc, char **argv, FILE *out, FILE *errf);
 
@@ -35,5 +37,24 @@ int cli_is_help(const char *arg);
 /* Writes s as XML text or attribute content (<, >, &, ", newline
  * escaped): the JUnit report, the SVG plots. */
 void cli_xml_escape(FILE *f, const char *s);
+/* JSON: a string with quotes and escapes; a number, or null when it is
+ * not finite (JSON has no NaN). */
+void cli_json_str(FILE *f, const char *s);
+void cli_json_num(FILE *f, double v);
+
+/* Command-line options shared by fit and diagnose. */
+typedef struct cli_fit_args {
+  const char *model, *dir;
+  const char **data, **sets;
+  size_t n_data, n_sets;
+  int threads, max_iter, holdout, quiet;
+} cli_fit_args;
+/* Returns 0, a DM_E* code (message printed), or -1 after --help. */
+int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a);
+void cli_fit_args_free(cli_fit_args *a);
+int cli_mkdir(const char *dir, dm_error *err);
+struct dm_fit_result;
+void cli_fit_print(FILE *o, const struct dm_fit_result *r);
+void cli_fit_json(FILE *f, const struct dm_fit_result *r, const char *ind);
 
 #endif

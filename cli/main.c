@@ -21,6 +21,8 @@ static const char main_usage[] =
     "  stack --discs LIST --clamp R --port-radius R [--preload H] [--dp P]\n"
     "                       shim stack calculator: deflections, opening\n"
     "                       pressure and stiffness from the geometry\n"
+    "  fit MODEL.yaml --data A.csv [--data B.csv ...]\n"
+    "                       fit the model's free parameters to measured data\n"
     "\n"
     "'damper COMMAND --help' tells more about each.\n"
     "\n"
@@ -50,6 +52,8 @@ int main(int argc, char **argv) {
     return cli_list(argc - 1, argv + 1);
   if (strcmp(cmd, "stack") == 0)
     return cli_stack(argc - 1, argv + 1);
+  if (strcmp(cmd, "fit") == 0)
+    return cli_fit(argc - 1, argv + 1);
   fprintf(stderr, "damper: unknown command '%s'\n\n%s", cmd, main_usage);
   return 1;
 }

@@ -743,8 +743,10 @@ static int model_types(model_ctx *cx, const dm_ynode *types, dm_error *err) {
 static int model_build(model_ctx *cx, const dm_ynode *root, dm_error *err) {
   /* `definitions` holds YAML anchors for merge keys; the model ignores it. */
   static const char *const keys[] = {
-      "name",       "description", "extends", "definitions", "plugins", "types",
-      "components", "connections", "inputs",  "outputs",     "solver",  NULL};
+      "name", "description", "extends", "definitions", "plugins", "types",
+      "components", "connections", "inputs", "outputs", "solver",
+      /* read by the analysis commands (fit, diagnose), not by the model */
+      "experiment", "fit", NULL};
   int rc;
   if ((rc = dm_yaml_expect(root, DM_Y_MAP, "the model file", err)) ||
       (rc = dm_yaml_check_keys(root, keys, "the model", err)))
@@ -889,6 +891,7 @@ int dm_model_load(const char *path, dm_registry *reg, const char *const *sets,
   if (rc || (rc = model_parse_sets(&cx, sets, n_sets, err)) ||
       (rc = model_build(&cx, root, err)))
     goto fail;
+  m->root = root;
   model_free_sets(&cx);
   *out = m;
   return DM_OK;

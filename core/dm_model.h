@@ -62,6 +62,9 @@ typedef struct dm_model {
   dm_model_node *nodes;
   dm_model_output *outputs;
   dm_solver_opts opts;
+  /* The model file's mapping after `extends` (sections the model itself
+   * does not read, such as `experiment` and `fit`, are found here). */
+  const dm_ynode *root;
   dm_strmap comp_index, node_index; /* names -> indices */
   /* Types declared by equations under `types:`; registered in `reg` while
    * the model lives. */

@@ -3,7 +3,7 @@
 # with the argument "test", also those the test suite uses (headless
 # Chromium, to load the HTML reports as a person would).
 set -eu
-pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev"
+pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev"
 if [ "${1:-}" = "test" ]; then
   pkgs="$pkgs chromium"
 fi

@@ -1,0 +1,115 @@
+#include "dm_data.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dm_csv.h"
+
+static int data_column(const dm_csv *csv, const char *name, const char *unit,
+                       const char *role, double **out, dm_error *err) {
+  size_t col;
+  int rc = dm_csv_find(csv, name, &col, err);
+  if (rc)
+    return dm_error_prefix(err, "%s: ", role);
+  if (!(*out = malloc(csv->n_rows * sizeof **out)))
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  return dm_csv_column_si(csv, col, unit, *out, err);
+}
+
+int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
+                 dm_error *err) {
+  memset(d, 0, sizeof *d);
+  dm_csv csv;
+  int rc = dm_csv_read(path, &csv, err);
+  if (rc)
+    return rc;
+  char abs[PATH_MAX];
+  if (!realpath(path, abs))
+    snprintf(abs, sizeof abs, "%s", path);
+  d->path = strdup(abs);
+  d->n = csv.n_rows;
+  d->n_drive = e->n_drive;
+  d->n_meas = e->n_compare;
+  d->drive = calloc(e->n_drive ? e->n_drive : 1, sizeof *d->drive);
+  d->meas = calloc(e->n_compare ? e->n_compare : 1, sizeof *d->meas);
+  if (!d->path || !d->drive || !d->meas) {
+    rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+    goto fail;
+  }
+  if (csv.n_rows < DM_DATA_MIN_SAMPLES) {
+    rc = dm_error_set(err, DM_EINPUT,
+                      "%s: %zu data rows, a fit needs at least %d", path,
+                      csv.n_rows, DM_DATA_MIN_SAMPLES);
+    goto fail;
+  }
+  size_t tc;
+  if ((rc = dm_csv_find(&csv, e->time_col, &tc, err)) ||
+      (rc = dm_csv_check_increasing(&csv, tc, err)) ||
+      (rc = data_column(&csv, e->time_col, "s", "time", &d->t, err)))
+    goto fail;
+  for (size_t i = 0; i < e->n_drive; i++) {
+    char role[300];
+    snprintf(role, sizeof role, "drive %s", e->drive[i].param);
+    if ((rc = data_column(&csv, e->drive[i].column, e->drive[i].unit, role,
+                          &d->drive[i], err)))
+      goto fail;
+  }
+  for (size_t i = 0; i < e->n_compare; i++) {
+    char role[300];
+    snprintf(role, sizeof role, "compare %s", e->compare[i].output);
+    if ((rc = data_column(&csv, e->compare[i].column, e->compare[i].unit, role,
+                          &d->meas[i], err)))
+      goto fail;
+  }
+  dm_csv_free(&csv);
+  return DM_OK;
+fail:
+  dm_csv_free(&csv);
+  dm_data_free(d);
+  return rc;
+}
+
+void dm_data_free(dm_data *d) {
+  for (size_t i = 0; d->drive && i < d->n_drive; i++)
+    free(d->drive[i]);
+  for (size_t i = 0; d->meas && i < d->n_meas; i++)
+    free(d->meas[i]);
+  free(d->t);
+  free(d->path);
+  free(d->drive);
+  free(d->meas);
+  memset(d, 0, sizeof *d);
+}
+
+void dm_data_derivative(const dm_data *d, const double *v, double *out) {
+  size_t n = d->n;
+  const double *t = d->t;
+  for (size_t i = 0; i < n; i++) {
+    size_t a = i ? i - 1 : 0, b = i + 1 < n ? i + 1 : n - 1;
+    out[i] = (v[b] - v[a]) / (t[b] - t[a]);
+  }
+}
+
+static int data_cmp(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+double dm_data_noise(const double *v, size_t n) {
+  if (n < 3)
+    return 0.0;
+  double *d2 = malloc((n - 2) * sizeof *d2);
+  if (!d2)
+    return NAN;
+  for (size_t i = 1; i + 1 < n; i++)
+    d2[i - 1] = fabs(v[i + 1] - 2.0 * v[i] + v[i - 1]);
+  qsort(d2, n - 2, sizeof *d2, data_cmp);
+  size_t m = n - 2;
+  double med = m % 2 ? d2[m / 2] : 0.5 * (d2[m / 2 - 1] + d2[m / 2]);
+  free(d2);
+  /* MAD of a zero-mean normal is 0.6745 sigma */
+  return med / 0.6744897501960817 / sqrt(6.0);
+}

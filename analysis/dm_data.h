@@ -1,0 +1,38 @@
+/* Measured data for an experiment: one CSV file with a time column, the
+ * columns that drive the model and the columns it is compared with, all
+ * converted to SI from the units in the header. */
+#ifndef DM_DATA_H
+#define DM_DATA_H
+
+#include "dm_experiment.h"
+
+/* Fewer samples than this cannot carry a fit. */
+#define DM_DATA_MIN_SAMPLES 10
+
+typedef struct dm_data {
+  char *path; /* absolute, for the csv inputs that drive the model */
+  size_t n, n_drive, n_meas;
+  double *t;
+  double **drive; /* per experiment drive: n values */
+  double **meas;  /* per compared output: n values */
+} dm_data;
+
+/* Errors name the file, and the row and column where there is one:
+ * missing or unknown columns, non-numeric cells, NaN/inf, time not
+ * increasing, too few samples, units not understood or of the wrong
+ * dimension. */
+int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
+                 dm_error *err);
+void dm_data_free(dm_data *d);
+
+/* The time derivative of column v (central differences; one-sided at the
+ * ends), into out (n values): the velocity of a measured stroke. */
+void dm_data_derivative(const dm_data *d, const double *v, double *out);
+
+/* A robust estimate of the white measurement noise in v: the median
+ * absolute second difference, scaled to a standard deviation (for white
+ * noise of variance s^2 the second difference has variance 6 s^2). A
+ * smooth signal contributes only its curvature at the sample spacing. */
+double dm_data_noise(const double *v, size_t n);
+
+#endif

@@ -1,0 +1,72 @@
+/* The `experiment` and `fit` sections of a model: which data column drives
+ * which input, which output is compared with which column, and which
+ * parameters a fit may change (with an initial value and bounds).
+ *
+ *   experiment:
+ *     time: time                 # the data's time column (default "time")
+ *     drive: {pump.Q: Q}         # signal parameter <- column
+ *     compare: {valve.dp: dp}    # output path <- column; or
+ *                                # {column: dp, offset: false}
+ *   fit:
+ *     valve.Cd: {initial: 0.7, min: 0.3, max: 1}
+ *     p_release: {targets: [a.p_vap, b.p_vap], initial: 50 kPa,
+ *                 min: 2 kPa, max: 3 bar}      # one value, several params
+ *
+ * Each compared signal also gets a sensor offset fitted with it, unless
+ * `offset: false`. */
+#ifndef DM_EXPERIMENT_H
+#define DM_EXPERIMENT_H
+
+#include "dm_model.h"
+#include "dm_netlist.h"
+
+#define DM_EXP_MAX_TARGETS 16
+
+typedef enum dm_exp_kind {
+  DM_EXP_OTHER = 0,
+  DM_EXP_BENCH = 1, /* driven by a flow [m^3/s] */
+  DM_EXP_DYNO = 2   /* driven by a displacement [m] */
+} dm_exp_kind;
+
+typedef struct dm_exp_drive {
+  char *param;  /* "comp.param", a SIGNAL parameter */
+  char *column; /* data column */
+  const char *unit;
+  const dm_ynode *where;
+} dm_exp_drive;
+
+typedef struct dm_exp_compare {
+  char *output; /* output path */
+  char *column;
+  int offset; /* fit a sensor offset */
+  const char *unit;
+  const dm_ynode *where;
+} dm_exp_compare;
+
+typedef struct dm_fit_param {
+  char *name; /* the key under `fit:` */
+  size_t n_targets;
+  char *targets[DM_EXP_MAX_TARGETS]; /* "comp.param" */
+  double initial, min, max;          /* SI */
+  const char *unit;
+  const dm_ynode *where;
+} dm_fit_param;
+
+typedef struct dm_experiment {
+  char *time_col;
+  dm_exp_kind kind;
+  size_t n_drive, n_compare, n_free;
+  dm_exp_drive *drive;
+  dm_exp_compare *compare;
+  dm_fit_param *free;
+} dm_experiment;
+
+/* Reads both sections of a loaded model and checks every name against it
+ * (components, signal parameters, real parameters and their ranges, and
+ * output paths against net). A model without `experiment` is an error
+ * naming the file; `fit` may be absent (nothing free). */
+int dm_experiment_parse(const dm_model *m, const dm_netlist *net,
+                        dm_experiment *e, dm_error *err);
+void dm_experiment_free(dm_experiment *e);
+
+#endif

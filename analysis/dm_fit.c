@@ -1,0 +1,579 @@
+#include "dm_fit.h"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dm_simexp.h"
+
+/* Residual of a sample the simulation did not reach: large against any
+ * scaled misfit, so that a step into a failing region is rejected. */
+#define FIT_PENALTY 1e3
+/* Forward-difference step in the normalized coordinate z in [0, 1]: large
+ * against the solver's tolerance noise, small against the bounds. */
+#define FIT_DZ 1e-3
+/* Initial values are kept this far inside the bounds (the change of
+ * variable has no finite preimage of a bound). */
+#define FIT_Z_EDGE 1e-3
+
+typedef struct fit_ctx {
+  const dm_fit_problem *pb;
+  size_t nc, n_free, n_off, p, n_res;
+  long *off_of; /* per compared signal: its offset's index among x, or -1 */
+  double *scale;
+  int *logscale;
+  /* predictions: per batch slot, per file * nc + c, d->n values */
+  size_t n_slots;
+  double ***pred;
+  size_t **valid; /* per slot, per file */
+  double **zs;    /* per slot: the free parameters' z */
+  int *rcs;       /* per slot * file */
+  dm_error *errs; /* per slot * file */
+  long sims;
+  /* the last f evaluation, reused by df at the same point */
+  double *last_x, *last_r;
+  int have_last;
+  /* batch work queue */
+  pthread_mutex_t lock;
+  size_t first, next, n_tasks;
+} fit_ctx;
+
+static double fit_sigmoid(double u) { return 1.0 / (1.0 + exp(-u)); }
+
+static double fit_theta(const fit_ctx *cx, size_t k, double z) {
+  const dm_fit_param *f = &cx->pb->e->free[k];
+  if (cx->logscale[k])
+    return exp(log(f->min) + z * (log(f->max) - log(f->min)));
+  return f->min + z * (f->max - f->min);
+}
+
+static double fit_dtheta_dz(const fit_ctx *cx, size_t k, double z) {
+  const dm_fit_param *f = &cx->pb->e->free[k];
+  if (cx->logscale[k])
+    return fit_theta(cx, k, z) * (log(f->max) - log(f->min));
+  return f->max - f->min;
+}
+
+static double fit_z_of(const fit_ctx *cx, size_t k, double theta) {
+  const dm_fit_param *f = &cx->pb->e->free[k];
+  double z = cx->logscale[k]
+                 ? (log(theta) - log(f->min)) / (log(f->max) - log(f->min))
+                 : (theta - f->min) / (f->max - f->min);
+  return fmin(fmax(z, FIT_Z_EDGE), 1.0 - FIT_Z_EDGE);
+}
+
+/* One simulation: slot s, file f. */
+static void fit_task(fit_ctx *cx, size_t s, size_t f) {
+  const dm_fit_problem *pb = cx->pb;
+  const dm_experiment *e = pb->e;
+  size_t n_t = 0;
+  for (size_t k = 0; k < cx->n_free; k++)
+    n_t += e->free[k].n_targets;
+  size_t n_sets = pb->n_sets + n_t;
+  const char **sets = calloc(n_sets ? n_sets : 1, sizeof *sets);
+  char *buf = calloc(n_t ? n_t : 1, 320);
+  dm_error *err = &cx->errs[s * pb->n_data + f];
+  int rc = DM_ENOMEM;
+  if (sets && buf) {
+    size_t j = 0;
+    for (size_t i = 0; i < pb->n_sets; i++)
+      sets[j++] = pb->sets[i];
+    size_t b = 0;
+    for (size_t k = 0; k < cx->n_free; k++) {
+      double th = fit_theta(cx, k, cx->zs[s][k]);
+      for (size_t t = 0; t < e->free[k].n_targets; t++, b++) {
+        snprintf(buf + 320 * b, 320, "%s=%.17g", e->free[k].targets[t], th);
+        sets[j++] = buf + 320 * b;
+      }
+    }
+    dm_simexp_out out = {.pred = cx->pred[s] + f * cx->nc};
+    rc = dm_simexp_run(pb->model, e, &pb->data[f], sets, n_sets, &out, err);
+    cx->valid[s][f] = out.n_valid;
+  } else {
+    dm_error_set(err, DM_ENOMEM, "out of memory");
+    cx->valid[s][f] = 0;
+  }
+  cx->rcs[s * pb->n_data + f] = rc;
+  free(sets);
+  free(buf);
+}
+
+static void *fit_worker(void *arg) {
+  fit_ctx *cx = arg;
+  for (;;) {
+    pthread_mutex_lock(&cx->lock);
+    size_t t = cx->next < cx->n_tasks ? cx->next++ : cx->n_tasks;
+    pthread_mutex_unlock(&cx->lock);
+    if (t >= cx->n_tasks)
+      return NULL;
+    fit_task(cx, cx->first + t / cx->pb->n_data, t % cx->pb->n_data);
+  }
+}
+
+/* Simulates slots first..first+n-1 on every file, on pb->threads
+ * threads. */
+static void fit_batch(fit_ctx *cx, size_t first, size_t n) {
+  cx->first = first;
+  cx->next = 0;
+  cx->n_tasks = n * cx->pb->n_data;
+  cx->sims += (long)cx->n_tasks;
+  int nt = cx->pb->threads > 1 ? cx->pb->threads : 1;
+  if ((size_t)nt > cx->n_tasks)
+    nt = (int)cx->n_tasks;
+  pthread_t th[64];
+  int started = 0;
+  for (int i = 1; i < nt && i < 64; i++)
+    if (pthread_create(&th[started], NULL, fit_worker, cx) == 0)
+      started++;
+  fit_worker(cx);
+  for (int i = 0; i < started; i++)
+    pthread_join(th[i], NULL);
+}
+
+/* Residuals of slot s with offsets q (x after the free parameters):
+ * all samples when `all`, else only the training ones. Returns the
+ * count; sums the squared SI misfit of train/holdout if asked. */
+static size_t fit_residuals(const fit_ctx *cx, size_t s, const double *q,
+                            int all, double *r, double *ss_train,
+                            double *ss_hold) {
+  const dm_fit_problem *pb = cx->pb;
+  size_t k = 0;
+  double st = 0, sh = 0;
+  for (size_t f = 0; f < pb->n_data; f++) {
+    const dm_data *d = &pb->data[f];
+    for (size_t c = 0; c < cx->nc; c++) {
+      const double *pr = cx->pred[s][f * cx->nc + c];
+      double sc = cx->scale[c];
+      double off = cx->off_of[c] >= 0 ? q[cx->off_of[c]] : 0.0;
+      for (size_t i = 0; i < d->n; i++) {
+        int tr = !pb->train || pb->train[f][i];
+        double v = i < cx->valid[s][f] ? (pr[i] - d->meas[c][i]) / sc + off
+                                       : FIT_PENALTY;
+        if (tr)
+          st += v * v;
+        else
+          sh += v * v;
+        if (all || tr) {
+          if (r)
+            r[k] = v;
+          k++;
+        }
+      }
+    }
+  }
+  if (ss_train)
+    *ss_train = st;
+  if (ss_hold)
+    *ss_hold = sh;
+  return k;
+}
+
+static void fit_set_slot(fit_ctx *cx, size_t s, const gsl_vector *x) {
+  for (size_t k = 0; k < cx->n_free; k++)
+    cx->zs[s][k] = fit_sigmoid(gsl_vector_get(x, k));
+}
+
+static int fit_f(const gsl_vector *x, void *user, gsl_vector *fv) {
+  fit_ctx *cx = user;
+  fit_set_slot(cx, 0, x);
+  fit_batch(cx, 0, 1);
+  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, NULL, NULL);
+  memcpy(cx->last_x, x->data, cx->p * sizeof *x->data);
+  memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
+  cx->have_last = 1;
+  return GSL_SUCCESS;
+}
+
+/* Jacobian in z by forward differences for the free parameters (slot
+ * k + 1 holds parameter k moved), exact for the offsets; J is n_res x p. */
+static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
+                      double *dz) {
+  if (!cx->have_last || memcmp(cx->last_x, x->data, cx->p * sizeof(double))) {
+    gsl_vector_view fv = gsl_vector_view_array(cx->last_r, cx->n_res);
+    fit_f(x, cx, &fv.vector);
+  }
+  for (size_t k = 0; k < cx->n_free; k++) {
+    fit_set_slot(cx, k + 1, x);
+    double z = cx->zs[k + 1][k];
+    dz[k] = z + FIT_DZ <= 1.0 ? FIT_DZ : -FIT_DZ;
+    cx->zs[k + 1][k] = z + dz[k];
+  }
+  if (cx->n_free)
+    fit_batch(cx, 1, cx->n_free);
+  double *r1 = malloc(cx->n_res * sizeof *r1);
+  for (size_t k = 0; k < cx->n_free; k++) {
+    if (r1)
+      fit_residuals(cx, k + 1, x->data + cx->n_free, 0, r1, NULL, NULL);
+    for (size_t i = 0; i < cx->n_res; i++)
+      gsl_matrix_set(J, i, k, r1 ? (r1[i] - cx->last_r[i]) / dz[k] : 0.0);
+  }
+  free(r1);
+  /* offsets: residual rows of compared signal c have derivative 1 */
+  size_t row = 0;
+  for (size_t f = 0; f < cx->pb->n_data; f++) {
+    const dm_data *d = &cx->pb->data[f];
+    for (size_t c = 0; c < cx->nc; c++)
+      for (size_t i = 0; i < d->n; i++) {
+        if (cx->pb->train && !cx->pb->train[f][i])
+          continue;
+        for (size_t o = 0; o < cx->n_off; o++)
+          gsl_matrix_set(J, row, cx->n_free + o,
+                         cx->off_of[c] == (long)o ? 1.0 : 0.0);
+        row++;
+      }
+  }
+}
+
+static int fit_df(const gsl_vector *x, void *user, gsl_matrix *J) {
+  fit_ctx *cx = user;
+  double dz[64];
+  fit_jac_z(cx, x, J, dz);
+  /* chain rule: dz/du = z (1 - z) */
+  for (size_t k = 0; k < cx->n_free; k++) {
+    double z = fit_sigmoid(gsl_vector_get(x, k));
+    gsl_vector_view col = gsl_matrix_column(J, k);
+    gsl_vector_scale(&col.vector, z * (1.0 - z));
+  }
+  return GSL_SUCCESS;
+}
+
+static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
+  const dm_experiment *e = pb->e;
+  cx->pb = pb;
+  if (pthread_mutex_init(&cx->lock, NULL))
+    return dm_error_set(err, DM_EINTERNAL, "cannot create a mutex");
+  cx->nc = e->n_compare;
+  cx->n_free = e->n_free;
+  for (size_t c = 0; c < cx->nc; c++)
+    cx->n_off += e->compare[c].offset != 0;
+  cx->p = cx->n_free + cx->n_off;
+  if (cx->n_free > 60 || cx->n_off > 60)
+    return dm_error_set(err, DM_EINPUT,
+                        "%s: %zu free parameters and %zu offsets; at most 60 "
+                        "of each can be fitted",
+                        pb->model, cx->n_free, cx->n_off);
+  cx->n_slots = cx->n_free + 1;
+  cx->off_of = calloc(cx->nc, sizeof *cx->off_of);
+  cx->scale = calloc(cx->nc, sizeof *cx->scale);
+  cx->logscale = calloc(cx->n_free + 1, sizeof *cx->logscale);
+  cx->pred = calloc(cx->n_slots, sizeof *cx->pred);
+  cx->valid = calloc(cx->n_slots, sizeof *cx->valid);
+  cx->zs = calloc(cx->n_slots, sizeof *cx->zs);
+  cx->rcs = calloc(cx->n_slots * pb->n_data, sizeof *cx->rcs);
+  cx->errs = calloc(cx->n_slots * pb->n_data, sizeof *cx->errs);
+  cx->last_x = calloc(cx->p + 1, sizeof *cx->last_x);
+  if (!cx->off_of || !cx->scale || !cx->logscale || !cx->pred || !cx->valid ||
+      !cx->zs || !cx->rcs || !cx->errs || !cx->last_x)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  long o = 0;
+  for (size_t c = 0; c < cx->nc; c++)
+    cx->off_of[c] = e->compare[c].offset ? o++ : -1;
+  for (size_t k = 0; k < cx->n_free; k++)
+    cx->logscale[k] =
+        e->free[k].min > 0 && e->free[k].max >= 100 * e->free[k].min;
+  size_t n_res = 0;
+  for (size_t f = 0; f < pb->n_data; f++)
+    for (size_t i = 0; i < pb->data[f].n; i++)
+      n_res += !pb->train || pb->train[f][i];
+  cx->n_res = n_res * cx->nc;
+  if (!(cx->last_r = calloc(cx->n_res + 1, sizeof *cx->last_r)))
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  for (size_t s = 0; s < cx->n_slots; s++) {
+    cx->pred[s] = calloc(pb->n_data * cx->nc, sizeof **cx->pred);
+    cx->valid[s] = calloc(pb->n_data, sizeof **cx->valid);
+    cx->zs[s] = calloc(cx->n_free + 1, sizeof **cx->zs);
+    if (!cx->pred[s] || !cx->valid[s] || !cx->zs[s])
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    for (size_t j = 0; j < pb->n_data * cx->nc; j++)
+      if (!(cx->pred[s][j] = calloc(pb->data[j / cx->nc].n, sizeof(double))))
+        return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  /* each compared signal is weighed by its measured standard deviation */
+  for (size_t c = 0; c < cx->nc; c++) {
+    double s1 = 0, s2 = 0, n = 0;
+    for (size_t f = 0; f < pb->n_data; f++)
+      for (size_t i = 0; i < pb->data[f].n; i++) {
+        s1 += pb->data[f].meas[c][i];
+        s2 += pb->data[f].meas[c][i] * pb->data[f].meas[c][i];
+        n++;
+      }
+    double var = s2 / n - (s1 / n) * (s1 / n);
+    cx->scale[c] = var > 0 ? sqrt(var) : 1.0;
+  }
+  return DM_OK;
+}
+
+static void fit_free_ctx(fit_ctx *cx) {
+  for (size_t s = 0; cx->pred && s < cx->n_slots; s++) {
+    for (size_t j = 0; cx->pred[s] && j < cx->pb->n_data * cx->nc; j++)
+      free(cx->pred[s][j]);
+    free(cx->pred[s]);
+    if (cx->valid)
+      free(cx->valid[s]);
+    if (cx->zs)
+      free(cx->zs[s]);
+  }
+  free(cx->pred);
+  free(cx->valid);
+  free(cx->zs);
+  free(cx->rcs);
+  free(cx->errs);
+  free(cx->last_x);
+  free(cx->last_r);
+  free(cx->off_of);
+  free(cx->scale);
+  free(cx->logscale);
+  pthread_mutex_destroy(&cx->lock);
+}
+
+/* RMS of the train and holdout misfit of slot 0 at offsets q, in SI when
+ * one signal is compared. */
+static void fit_rms(const fit_ctx *cx, const double *q, double *train,
+                    double *hold, double *ss) {
+  double st, sh;
+  fit_residuals(cx, 0, q, 1, NULL, &st, &sh);
+  size_t nt = 0, nh = 0;
+  for (size_t f = 0; f < cx->pb->n_data; f++)
+    for (size_t i = 0; i < cx->pb->data[f].n; i++) {
+      int tr = !cx->pb->train || cx->pb->train[f][i];
+      nt += tr;
+      nh += !tr;
+    }
+  double u = cx->nc == 1 ? cx->scale[0] : 1.0;
+  *train = nt ? u * sqrt(st / (double)(nt * cx->nc)) : NAN;
+  *hold = nh ? u * sqrt(sh / (double)(nh * cx->nc)) : NAN;
+  if (ss)
+    *ss = st;
+}
+
+/* The offsets that minimize the misfit at fixed parameters (slot 0). */
+static void fit_best_offsets(const fit_ctx *cx, double *q) {
+  const dm_fit_problem *pb = cx->pb;
+  for (size_t c = 0; c < cx->nc; c++) {
+    if (cx->off_of[c] < 0)
+      continue;
+    double s = 0;
+    size_t n = 0;
+    for (size_t f = 0; f < pb->n_data; f++)
+      for (size_t i = 0; i < cx->valid[0][f]; i++)
+        if (!pb->train || pb->train[f][i]) {
+          s += (pb->data[f].meas[c][i] - cx->pred[0][f * cx->nc + c][i]) /
+               cx->scale[c];
+          n++;
+        }
+    q[cx->off_of[c]] = n ? s / (double)n : 0.0;
+  }
+}
+
+static int fit_result_alloc(dm_fit_result *res, size_t p, size_t n_pred) {
+  memset(res, 0, sizeof *res);
+  res->n_par = p;
+  res->names = calloc(p + 1, sizeof *res->names);
+  res->units = calloc(p + 1, sizeof *res->units);
+  res->initial = calloc(p + 1, sizeof *res->initial);
+  res->value = calloc(p + 1, sizeof *res->value);
+  res->stderr_ = calloc(p + 1, sizeof *res->stderr_);
+  res->corr = calloc(p * p + 1, sizeof *res->corr);
+  res->at_bound = calloc(p + 1, sizeof *res->at_bound);
+  res->pred = calloc(n_pred + 1, sizeof *res->pred);
+  return res->names && res->units && res->initial && res->value &&
+         res->stderr_ && res->corr && res->at_bound && res->pred;
+}
+
+void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
+  for (size_t i = 0; res->names && i < res->n_par; i++)
+    free(res->names[i]);
+  for (size_t i = 0; res->pred && i < n_pred; i++)
+    free(res->pred[i]);
+  free(res->names);
+  free(res->units);
+  free(res->initial);
+  free(res->value);
+  free(res->stderr_);
+  free(res->corr);
+  free(res->at_bound);
+  free(res->pred);
+  memset(res, 0, sizeof *res);
+}
+
+/* Standard errors and correlations from s^2 (J^T J)^-1 in the parameters
+ * themselves (J in z converted by dtheta/dz; offsets in SI). */
+static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
+                           dm_fit_result *res) {
+  size_t p = cx->p;
+  gsl_matrix *J = gsl_matrix_alloc(cx->n_res, p);
+  gsl_matrix *C = gsl_matrix_alloc(p, p);
+  if (!J || !C)
+    goto done;
+  double dz[64];
+  fit_jac_z(cx, x, J, dz);
+  for (size_t k = 0; k < p; k++) {
+    double d = k < cx->n_free
+                   ? fit_dtheta_dz(cx, k, fit_sigmoid(gsl_vector_get(x, k)))
+                   : 0;
+    if (k >= cx->n_free) {
+      size_t c = 0;
+      while (c < cx->nc && cx->off_of[c] != (long)(k - cx->n_free))
+        c++;
+      d = cx->scale[c];
+    }
+    gsl_vector_view col = gsl_matrix_column(J, k);
+    gsl_vector_scale(&col.vector, 1.0 / d);
+  }
+  gsl_multifit_nlinear_covar(J, 1e-12, C);
+  double dof = (double)cx->n_res - (double)p;
+  double s2 = dof > 0 ? ss / dof : NAN;
+  /* residuals are scaled: s2 is in scaled units, as J's rows are */
+  for (size_t a = 0; a < p; a++) {
+    double caa = gsl_matrix_get(C, a, a);
+    res->stderr_[a] = sqrt(s2 * caa);
+    for (size_t b = 0; b < p; b++) {
+      double cbb = gsl_matrix_get(C, b, b);
+      res->corr[a * p + b] =
+          caa > 0 && cbb > 0 ? gsl_matrix_get(C, a, b) / sqrt(caa * cbb) : 0;
+    }
+  }
+done:
+  gsl_matrix_free(J);
+  gsl_matrix_free(C);
+}
+
+static int fit_first_error(const fit_ctx *cx, size_t slot, dm_error *err) {
+  for (size_t f = 0; f < cx->pb->n_data; f++) {
+    int rc = cx->rcs[slot * cx->pb->n_data + f];
+    if (rc) {
+      *err = cx->errs[slot * cx->pb->n_data + f];
+      return dm_error_prefix(err, "%s on %s: ", cx->pb->model,
+                             cx->pb->data[f].path);
+    }
+  }
+  return DM_OK;
+}
+
+int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
+  fit_ctx cx = {0};
+  int rc = fit_alloc(&cx, pb, err);
+  size_t n_pred = pb->n_data * pb->e->n_compare;
+  if (!rc && !fit_result_alloc(res, cx.p, n_pred))
+    rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+  if (rc) {
+    if (cx.pb)
+      fit_free_ctx(&cx);
+    return rc;
+  }
+  gsl_set_error_handler_off();
+  gsl_vector *x = gsl_vector_alloc(cx.p ? cx.p : 1);
+  double q[64] = {0};
+  for (size_t k = 0; k < cx.n_free; k++) {
+    double z = fit_z_of(&cx, k, pb->e->free[k].initial);
+    cx.zs[0][k] = z;
+    gsl_vector_set(x, k, log(z / (1.0 - z)));
+  }
+  /* the initial point: must run */
+  fit_batch(&cx, 0, 1);
+  if ((rc = fit_first_error(&cx, 0, err)))
+    goto done;
+  fit_best_offsets(&cx, q);
+  {
+    double q0[64] = {0};
+    fit_rms(&cx, q0, &res->rms_train0, &res->rms_holdout0, NULL);
+  }
+  for (size_t o = 0; o < cx.n_off; o++)
+    gsl_vector_set(x, cx.n_free + o, q[o]);
+  res->converged = 1;
+  if (cx.p) {
+    gsl_multifit_nlinear_fdf fdf = {
+        .f = fit_f, .df = fit_df, .n = cx.n_res, .p = cx.p, .params = &cx};
+    gsl_multifit_nlinear_parameters par =
+        gsl_multifit_nlinear_default_parameters();
+    par.trs = gsl_multifit_nlinear_trs_lm;
+    par.scale = gsl_multifit_nlinear_scale_more;
+    gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(
+        gsl_multifit_nlinear_trust, &par, cx.n_res, cx.p);
+    if (!w || cx.n_res <= cx.p) {
+      rc = w ? dm_error_set(err, DM_EINPUT,
+                            "%s: %zu training samples for %zu parameters",
+                            pb->model, cx.n_res, cx.p)
+             : dm_error_set(err, DM_ENOMEM, "out of memory");
+      gsl_multifit_nlinear_free(w);
+      goto done;
+    }
+    int info = 0;
+    gsl_multifit_nlinear_init(x, &fdf, w);
+    int st = gsl_multifit_nlinear_driver(
+        (size_t)(pb->max_iter > 0 ? pb->max_iter : 50), 1e-6, 1e-8, 1e-10, NULL,
+        NULL, &info, w);
+    res->converged = st == GSL_SUCCESS;
+    res->iterations = (int)gsl_multifit_nlinear_niter(w);
+    gsl_vector_memcpy(x, gsl_multifit_nlinear_position(w));
+    gsl_multifit_nlinear_free(w);
+  }
+  /* the final point, all samples */
+  fit_set_slot(&cx, 0, x);
+  fit_batch(&cx, 0, 1);
+  if ((rc = fit_first_error(&cx, 0, err)))
+    goto done;
+  double ss;
+  fit_rms(&cx, x->data + cx.n_free, &res->rms_train, &res->rms_holdout, &ss);
+  {
+    size_t n = cx.n_res;
+    res->n_train = n;
+    res->bic = (double)n * log(ss / (double)n) + (double)cx.p * log((double)n);
+  }
+  for (size_t f = 0; f < pb->n_data; f++)
+    for (size_t i = 0; i < pb->data[f].n; i++)
+      res->n_holdout += pb->train && !pb->train[f][i];
+  res->n_holdout *= cx.nc;
+  for (size_t k = 0; k < cx.p; k++) {
+    char nm[300];
+    if (k < cx.n_free) {
+      const dm_fit_param *fp = &pb->e->free[k];
+      double z = fit_sigmoid(gsl_vector_get(x, k));
+      snprintf(nm, sizeof nm, "%s", fp->name);
+      res->units[k] = fp->unit;
+      res->initial[k] = fp->initial;
+      res->value[k] = fit_theta(&cx, k, z);
+      res->at_bound[k] =
+          fabs(res->value[k] - fp->min) < 1e-3 * (fp->max - fp->min) ||
+          fabs(res->value[k] - fp->max) < 1e-3 * (fp->max - fp->min);
+    } else {
+      size_t c = 0;
+      while (c < cx.nc && cx.off_of[c] != (long)(k - cx.n_free))
+        c++;
+      snprintf(nm, sizeof nm, "offset(%s)", pb->e->compare[c].output);
+      res->units[k] = pb->e->compare[c].unit;
+      res->value[k] = gsl_vector_get(x, k) * cx.scale[c];
+    }
+    if (!(res->names[k] = strdup(nm))) {
+      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+      goto done;
+    }
+  }
+  fit_covariance(&cx, x, ss, res);
+  /* pred: the fitted model as the data would see it (with offsets) */
+  for (size_t j = 0; j < n_pred; j++) {
+    size_t f = j / cx.nc, c = j % cx.nc, n = pb->data[f].n;
+    if (!(res->pred[j] = malloc(n * sizeof(double)))) {
+      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+      goto done;
+    }
+    double off =
+        cx.off_of[c] >= 0
+            ? gsl_vector_get(x, cx.n_free + (size_t)cx.off_of[c]) * cx.scale[c]
+            : 0.0;
+    for (size_t i = 0; i < n; i++)
+      res->pred[j][i] = i < cx.valid[0][f] ? cx.pred[0][j][i] + off : NAN;
+  }
+  res->simulations = cx.sims;
+done:
+  gsl_vector_free(x);
+  fit_free_ctx(&cx);
+  if (rc)
+    dm_fit_result_free(res, n_pred);
+  return rc;
+}

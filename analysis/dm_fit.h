@@ -1,0 +1,63 @@
+/* Least-squares estimation of a model's free parameters on measured data
+ * (GSL's trust-region Levenberg-Marquardt, gsl_multifit_nlinear). Every
+ * evaluation simulates the model on every data file, driven by the
+ * measured excitation; the Jacobian comes from forward differences, one
+ * simulation per parameter and file, run in parallel. Each compared
+ * signal also gets a sensor offset unless the experiment says otherwise.
+ *
+ * Bounds are kept by a smooth change of variable (logistic in the
+ * parameter, or in its logarithm when the bounds are positive and span
+ * two decades or more); standard errors come from the covariance
+ * s^2 (J^T J)^-1 in the parameters themselves, with s^2 the residual
+ * variance of the fit. */
+#ifndef DM_FIT_H
+#define DM_FIT_H
+
+#include "dm_data.h"
+
+typedef struct dm_fit_problem {
+  const char *model;
+  const dm_experiment *e;
+  const dm_data *data;
+  size_t n_data;
+  /* per file, per sample: 1 = used by the fit, 0 = held out (NULL: all
+   * samples are used) */
+  unsigned char *const *train;
+  const char *const *sets; /* extra overrides for every run */
+  size_t n_sets;
+  int threads;  /* simulations in parallel (>= 1) */
+  int max_iter; /* 0: the default (50) */
+} dm_fit_problem;
+
+typedef struct dm_fit_result {
+  size_t n_par; /* free parameters, then offsets */
+  char **names;
+  const char **units;
+  double *initial, *value, *stderr_, *corr; /* corr: n_par x n_par */
+  int *at_bound;                            /* value within 0.1 % of a bound */
+  size_t n_train, n_holdout;
+  /* RMS of (model - data) in the compared signal's unit (with several
+   * compared signals: each divided by its measured standard deviation) */
+  double rms_train0, rms_holdout0; /* at the initial values */
+  double rms_train, rms_holdout;   /* at the fitted values */
+  double bic; /* n ln(RSS/n) + k ln n over the training samples */
+  int iterations, converged;
+  long simulations;
+  double **pred; /* per file * n_compare + c: the fitted model's output */
+} dm_fit_result;
+
+/* Fits; on a failing simulation at the initial values the error names the
+ * file and the failure. A simulation failing at a trial point only makes
+ * the step be rejected. */
+int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err);
+void dm_fit_result_free(dm_fit_result *res, size_t n_pred);
+
+/* Writes the fitted model as YAML: a file that `extends` the model and
+ * sets every fitted parameter's targets to its value (SI); the sensor
+ * offsets are not part of the model and go in a comment. `note` is a
+ * comment line at the top (may be NULL). Atomic. */
+int dm_fit_write_yaml(const char *path, const char *model,
+                      const dm_experiment *e, const dm_fit_result *res,
+                      const char *note, dm_error *err);
+
+#endif

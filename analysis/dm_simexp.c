@@ -1,0 +1,173 @@
+#include "dm_simexp.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dm_builtin.h"
+#include "dm_probe.h"
+#include "dm_solver.h"
+
+int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
+                   dm_registry **reg, dm_model **m, dm_netlist **net,
+                   dm_error *err) {
+  *reg = NULL;
+  *m = NULL;
+  *net = NULL;
+  int rc = dm_registry_new(reg, err);
+  if (!rc)
+    rc = dm_builtin_register(*reg, err);
+  if (!rc)
+    rc = dm_model_load(model, *reg, sets, n_sets, m, err);
+  if (!rc)
+    rc = dm_netlist_build(*m, net, err);
+  return rc;
+}
+
+void dm_simexp_unload(dm_registry *reg, dm_model *m, dm_netlist *net) {
+  dm_netlist_free(net);
+  dm_model_free(m);
+  dm_registry_free(reg);
+}
+
+/* A YAML double-quoted scalar of s. */
+static void simexp_quote(char *buf, size_t len, const char *s) {
+  size_t k = 0;
+  if (k + 1 < len)
+    buf[k++] = '"';
+  for (; *s && k + 3 < len; s++) {
+    if (*s == '"' || *s == '\\')
+      buf[k++] = '\\';
+    buf[k++] = *s;
+  }
+  if (k + 1 < len)
+    buf[k++] = '"';
+  buf[k] = '\0';
+}
+
+typedef struct simexp_rec {
+  dm_netlist *net;
+  const dm_probe *pr;
+  size_t n_pr, n, cap;
+  double *t, *v; /* n samples x n_pr */
+} simexp_rec;
+
+static int simexp_sample(void *user, double t, const double *y,
+                         const double *yp, dm_error *err) {
+  simexp_rec *r = user;
+  if (r->n == r->cap) {
+    size_t cap = r->cap ? 2 * r->cap : 1024;
+    double *nt = realloc(r->t, cap * sizeof *nt);
+    if (nt)
+      r->t = nt;
+    double *nv = realloc(r->v, cap * r->n_pr * sizeof *nv);
+    if (!nt || !nv)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    r->v = nv;
+    r->cap = cap;
+  }
+  r->t[r->n] = t;
+  if (dm_probe_eval(r->net, r->pr, r->n_pr, t, y, yp, r->v + r->n * r->n_pr))
+    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
+  r->n++;
+  return DM_OK;
+}
+
+/* Linear interpolation of the recorded samples at the data's times; only
+ * the data times the run reached are filled. */
+static size_t simexp_resample(const simexp_rec *r, const dm_data *d,
+                              double **pred) {
+  size_t k = 0, filled = 0;
+  if (!r->n)
+    return 0;
+  double t_last = r->t[r->n - 1];
+  for (size_t i = 0; i < d->n; i++) {
+    double t = d->t[i];
+    /* the last output time may differ from the data's by rounding */
+    if (t > t_last + 1e-9 * (fabs(t_last) + (t_last - r->t[0])))
+      break;
+    while (k + 2 < r->n && r->t[k + 1] <= t)
+      k++;
+    for (size_t c = 0; c < r->n_pr; c++) {
+      double v0 = r->v[k * r->n_pr + c];
+      if (r->n == 1) {
+        pred[c][i] = v0;
+        continue;
+      }
+      double v1 = r->v[(k + 1) * r->n_pr + c];
+      double w = (t - r->t[k]) / (r->t[k + 1] - r->t[k]);
+      w = w < 0 ? 0 : (w > 1 ? 1 : w);
+      pred[c][i] = v0 + w * (v1 - v0);
+    }
+    filled = i + 1;
+  }
+  return filled;
+}
+
+int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
+                  const char *const *sets, size_t n_sets, dm_simexp_out *out,
+                  dm_error *err) {
+  out->n_valid = 0;
+  out->steps = 0;
+  size_t n_all = n_sets + e->n_drive + 3;
+  const char **all = calloc(n_all, sizeof *all);
+  char *bufs = calloc(e->n_drive + 3, 8192);
+  dm_probe *pr = calloc(e->n_compare, sizeof *pr);
+  if (!all || !bufs || !pr) {
+    free(all);
+    free(bufs);
+    free(pr);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  size_t k = 0;
+  for (size_t i = 0; i < n_sets; i++)
+    all[k++] = sets[i];
+  char qf[4200], qc[600], qt[600];
+  simexp_quote(qf, sizeof qf, d->path);
+  simexp_quote(qt, sizeof qt, e->time_col);
+  for (size_t i = 0; i < e->n_drive; i++) {
+    char *b = bufs + 8192 * i;
+    simexp_quote(qc, sizeof qc, e->drive[i].column);
+    snprintf(b, 8192, "%s={type: csv, file: %s, column: %s, time: %s}",
+             e->drive[i].param, qf, qc, qt);
+    all[k++] = b;
+  }
+  char *b = bufs + 8192 * e->n_drive;
+  double t0 = d->t[0], t1 = d->t[d->n - 1];
+  snprintf(b, 8192, "solver.t_start=%.17g", t0);
+  snprintf(b + 8192, 8192, "solver.t_end=%.17g", t1);
+  snprintf(b + 2 * 8192, 8192, "solver.dt_out=%.17g",
+           (t1 - t0) / (double)(d->n - 1));
+  all[k++] = b;
+  all[k++] = b + 8192;
+  all[k++] = b + 2 * 8192;
+
+  dm_registry *reg;
+  dm_model *m;
+  dm_netlist *net;
+  simexp_rec r = {.pr = pr, .n_pr = e->n_compare};
+  int rc = dm_simexp_load(model, all, k, &reg, &m, &net, err);
+  for (size_t c = 0; !rc && c < e->n_compare; c++)
+    rc = dm_probe_resolve(net, e->compare[c].output, e->compare[c].where,
+                          &pr[c], err);
+  if (!rc) {
+    r.net = net;
+    dm_solver_stats st = {0};
+    rc = dm_solver_run(net, &m->opts, simexp_sample, &r, &st, err);
+    out->steps = st.steps;
+    out->n_valid = simexp_resample(&r, d, out->pred);
+    if (!rc && out->n_valid < d->n)
+      rc = dm_error_set(err, DM_EINTERNAL,
+                        "the run ended at t = %g s before the data's last "
+                        "time %g s",
+                        r.n ? r.t[r.n - 1] : t0, t1);
+  }
+  dm_simexp_unload(reg, m, net);
+  free(r.t);
+  free(r.v);
+  free(all);
+  free(bufs);
+  free(pr);
+  return rc;
+}

@@ -1,0 +1,259 @@
+/* damper fit: least-squares estimation of the parameters a model marks as
+ * free, on measured data (analysis/dm_fit.c). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "dm_file.h"
+#include "dm_fit.h"
+#include "dm_study.h"
+
+static const char fit_usage[] =
+    "usage: damper fit MODEL.yaml --data A.csv [--data B.csv ...] [-o DIR]\n"
+    "                  [--set comp.param=VALUE ...] [--holdout auto|none]\n"
+    "                  [-j N] [--max-iter N] [-q]\n"
+    "\n"
+    "Fits the parameters under the model's `fit:` section (initial value\n"
+    "and bounds each) and a sensor offset per compared signal, to the data\n"
+    "files, by least squares (GSL, trust-region Levenberg-Marquardt). The\n"
+    "model is driven by the measured excitation as its `experiment:` says.\n"
+    "Prints the values with standard errors, their correlations and the\n"
+    "RMS error before and after; writes DIR/fit.json and DIR/fitted.yaml\n"
+    "(the model with the fitted values; DIR defaults to 'fit').\n"
+    "--holdout auto keeps some data out of the fit and reports the error\n"
+    "on it (see docs/diagnose.md); -j: simulations in parallel (default:\n"
+    "all cores).\n";
+
+int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
+  memset(a, 0, sizeof *a);
+  a->dir = NULL;
+  a->threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  if (a->threads < 1)
+    a->threads = 1;
+  a->data = calloc((size_t)argc, sizeof *a->data);
+  a->sets = calloc((size_t)argc, sizeof *a->sets);
+  if (!a->data || !a->sets) {
+    fputs("damper: out of memory\n", stderr);
+    return DM_ENOMEM;
+  }
+  for (int i = 1; i < argc; i++) {
+    const char *s = argv[i];
+    int more = i + 1 < argc;
+    if (cli_is_help(s)) {
+      fputs(usage, stdout);
+      return -1;
+    } else if (strcmp(s, "--data") == 0 && more)
+      a->data[a->n_data++] = argv[++i];
+    else if (strcmp(s, "--set") == 0 && more)
+      a->sets[a->n_sets++] = argv[++i];
+    else if (strcmp(s, "-o") == 0 && more)
+      a->dir = argv[++i];
+    else if (strcmp(s, "-j") == 0 && more) {
+      char *end;
+      long j = strtol(argv[++i], &end, 10);
+      if (*end || j < 1 || j > 64) {
+        fprintf(stderr, "damper: -j '%s': expected 1 to 64\n", argv[i]);
+        return DM_EUSAGE;
+      }
+      a->threads = (int)j;
+    } else if (strcmp(s, "--max-iter") == 0 && more) {
+      char *end;
+      long j = strtol(argv[++i], &end, 10);
+      if (*end || j < 1 || j > 10000) {
+        fprintf(stderr, "damper: --max-iter '%s': expected 1 to 10000\n",
+                argv[i]);
+        return DM_EUSAGE;
+      }
+      a->max_iter = (int)j;
+    } else if (strcmp(s, "--holdout") == 0 && more) {
+      const char *h = argv[++i];
+      if (strcmp(h, "auto") && strcmp(h, "none")) {
+        fprintf(stderr, "damper: --holdout '%s': expected auto or none\n", h);
+        return DM_EUSAGE;
+      }
+      a->holdout = strcmp(h, "auto") == 0;
+    } else if (strcmp(s, "-q") == 0)
+      a->quiet = 1;
+    else if (s[0] == '-' || a->model) {
+      fprintf(stderr, "damper: unexpected argument '%s'\n\n%s", s, usage);
+      return DM_EUSAGE;
+    } else
+      a->model = s;
+  }
+  if (!a->model) {
+    fputs(usage, stderr);
+    return DM_EUSAGE;
+  }
+  if (!a->n_data) {
+    fprintf(stderr, "damper: no data: give --data FILE.csv\n");
+    return DM_EUSAGE;
+  }
+  return DM_OK;
+}
+
+void cli_fit_args_free(cli_fit_args *a) {
+  free(a->data);
+  free(a->sets);
+}
+
+int cli_mkdir(const char *dir, dm_error *err) {
+  if (mkdir(dir, 0755) != 0) {
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+      return dm_error_set(err, DM_EIO, "%s: cannot create the directory", dir);
+  }
+  return DM_OK;
+}
+
+void cli_fit_print(FILE *o, const dm_fit_result *r) {
+  fprintf(o, "  %-28s %14s %12s %12s  %s\n", "parameter", "value", "stderr",
+          "initial", "unit");
+  for (size_t k = 0; k < r->n_par; k++)
+    fprintf(o, "  %-28s %14.6g %12.3g %12.6g  %s%s\n", r->names[k], r->value[k],
+            r->stderr_[k], r->initial[k], r->units[k],
+            r->at_bound[k] ? "  (at a bound)" : "");
+}
+
+void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
+  fprintf(f, "%s\"params\": {", ind);
+  for (size_t k = 0; k < r->n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    cli_json_num(f, r->value[k]);
+  }
+  fprintf(f, "},\n%s\"stderr\": {", ind);
+  for (size_t k = 0; k < r->n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    cli_json_num(f, r->stderr_[k]);
+  }
+  fprintf(f, "},\n%s\"units\": {", ind);
+  for (size_t k = 0; k < r->n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    cli_json_str(f, r->units[k]);
+  }
+  fprintf(f, "},\n%s\"at_bound\": [", ind);
+  int first = 1;
+  for (size_t k = 0; k < r->n_par; k++)
+    if (r->at_bound[k]) {
+      fprintf(f, "%s", first ? "" : ", ");
+      cli_json_str(f, r->names[k]);
+      first = 0;
+    }
+  fprintf(f, "],\n%s\"correlation\": [", ind);
+  for (size_t a = 0; a < r->n_par; a++) {
+    fprintf(f, "%s[", a ? ", " : "");
+    for (size_t b = 0; b < r->n_par; b++) {
+      fprintf(f, "%s", b ? ", " : "");
+      cli_json_num(f, r->corr[a * r->n_par + b]);
+    }
+    fputc(']', f);
+  }
+  fprintf(f, "],\n%s\"train_rms_initial\": ", ind);
+  cli_json_num(f, r->rms_train0);
+  fprintf(f, ",\n%s\"train_rms\": ", ind);
+  cli_json_num(f, r->rms_train);
+  fprintf(f, ",\n%s\"holdout_rms_initial\": ", ind);
+  cli_json_num(f, r->rms_holdout0);
+  fprintf(f, ",\n%s\"holdout_rms\": ", ind);
+  cli_json_num(f, r->rms_holdout);
+  fprintf(f, ",\n%s\"bic\": ", ind);
+  cli_json_num(f, r->bic);
+  fprintf(f,
+          ",\n%s\"n_train\": %zu,\n%s\"n_holdout\": %zu,\n%s\"iterations\": "
+          "%d,\n%s\"converged\": %s,\n%s\"simulations\": %ld",
+          ind, r->n_train, ind, r->n_holdout, ind, r->iterations, ind,
+          r->converged ? "true" : "false", ind, r->simulations);
+}
+
+static int fit_write_json(const char *path, const dm_study *s,
+                          const dm_fit_result *r, dm_error *err) {
+  dm_file *h;
+  FILE *f;
+  int rc = dm_file_open(&h, &f, path, err);
+  if (rc)
+    return rc;
+  fputs("{\n  \"model\": ", f);
+  cli_json_str(f, s->model);
+  fputs(",\n  \"data\": [", f);
+  for (size_t i = 0; i < s->n_data; i++) {
+    fprintf(f, "%s", i ? ", " : "");
+    cli_json_str(f, s->data[i].path);
+  }
+  fputs("],\n  \"noise_rms\": ", f);
+  cli_json_num(f, s->noise[0]);
+  fputs(",\n", f);
+  cli_fit_json(f, r, "  ");
+  fputs("\n}\n", f);
+  return dm_file_commit(h, err);
+}
+
+int cli_fit(int argc, char **argv) {
+  cli_fit_args a;
+  int rc = cli_fit_opts(argc, argv, fit_usage, &a);
+  if (rc) {
+    cli_fit_args_free(&a);
+    return rc < 0 ? 0 : rc;
+  }
+  const char *dir = a.dir ? a.dir : "fit";
+  dm_error err = {0};
+  dm_study s;
+  dm_fit_result r;
+  rc = dm_study_load(a.model, a.data, a.n_data, a.sets, a.n_sets, &s, &err);
+  if (rc) {
+    cli_fit_args_free(&a);
+    return cli_fail(&err);
+  }
+  if (a.holdout)
+    dm_study_holdout_auto(&s);
+  dm_fit_problem pb = {.model = s.model,
+                       .e = &s.e,
+                       .data = s.data,
+                       .n_data = s.n_data,
+                       .train = s.train,
+                       .sets = a.sets,
+                       .n_sets = a.n_sets,
+                       .threads = a.threads,
+                       .max_iter = a.max_iter};
+  if (!(rc = cli_mkdir(dir, &err)))
+    rc = dm_fit_run(&pb, &r, &err);
+  if (rc) {
+    dm_study_free(&s);
+    cli_fit_args_free(&a);
+    return cli_fail(&err);
+  }
+  char path[4096];
+  const char *u = s.e.n_compare == 1 ? s.e.compare[0].unit : "(scaled)";
+  if (!a.quiet) {
+    printf("fit: %s on %zu file%s, %zu samples (%zu held out)\n", a.model,
+           s.n_data, s.n_data == 1 ? "" : "s", r.n_train + r.n_holdout,
+           r.n_holdout);
+    cli_fit_print(stdout, &r);
+    printf("  RMS error: %.4g -> %.4g %s on the fitted data", r.rms_train0,
+           r.rms_train, u);
+    if (r.n_holdout)
+      printf(", %.4g -> %.4g on held-out data", r.rms_holdout0, r.rms_holdout);
+    printf("\n  noise (estimated from the data): %.4g %s\n", s.noise[0], u);
+    printf("  %d iterations, %ld simulations%s\n", r.iterations, r.simulations,
+           r.converged ? "" : ", NOT converged (see the iteration limit)");
+  }
+  snprintf(path, sizeof path, "%s/fit.json", dir);
+  rc = fit_write_json(path, &s, &r, &err);
+  if (!rc) {
+    snprintf(path, sizeof path, "%s/fitted.yaml", dir);
+    rc = dm_fit_write_yaml(path, s.model, &s.e, &r, "the fitted model", &err);
+  }
+  if (!rc && !a.quiet)
+    printf("wrote %s/fit.json and %s/fitted.yaml\n", dir, dir);
+  dm_fit_result_free(&r, s.n_data * s.e.n_compare);
+  dm_study_free(&s);
+  cli_fit_args_free(&a);
+  return rc ? cli_fail(&err) : 0;
+}
