@@ -113,3 +113,15 @@ double dm_data_noise(const double *v, size_t n) {
   /* MAD of a zero-mean normal is 0.6745 sigma */
   return med / 0.6744897501960817 / sqrt(6.0);
 }
+
+double dm_data_std(const dm_data *d, size_t n, size_t c) {
+  double s1 = 0, s2 = 0, cnt = 0;
+  for (size_t f = 0; f < n; f++)
+    for (size_t i = 0; i < d[f].n; i++) {
+      s1 += d[f].meas[c][i];
+      s2 += d[f].meas[c][i] * d[f].meas[c][i];
+      cnt++;
+    }
+  double var = cnt > 0 ? s2 / cnt - (s1 / cnt) * (s1 / cnt) : 0.0;
+  return var > 0 ? sqrt(var) : 1.0;
+}

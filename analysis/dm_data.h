@@ -25,6 +25,10 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
                  dm_error *err);
 void dm_data_free(dm_data *d);
 
+/* The standard deviation of compared signal c over n files (1 when the
+ * signal is constant): the scale a misfit is measured in. */
+double dm_data_std(const dm_data *d, size_t n, size_t c);
+
 /* The time derivative of column v (central differences; one-sided at the
  * ends), into out (n values): the velocity of a measured stroke. */
 void dm_data_derivative(const dm_data *d, const double *v, double *out);

@@ -20,6 +20,11 @@
 /* Initial values are kept this far inside the bounds (the change of
  * variable has no finite preimage of a bound). */
 #define FIT_Z_EDGE 1e-3
+/* A scanned parameter starts from the best of these (and its initial
+ * value), in z: a coarse look across the whole range before the local
+ * search, against starting in the wrong valley. */
+#define FIT_SCAN_N 5
+static const double fit_scan_z[FIT_SCAN_N] = {0.02, 0.25, 0.5, 0.75, 0.98};
 
 typedef struct fit_ctx {
   const dm_fit_problem *pb;
@@ -257,7 +262,8 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
                         "%s: %zu free parameters and %zu offsets; at most 60 "
                         "of each can be fitted",
                         pb->model, cx->n_free, cx->n_off);
-  cx->n_slots = cx->n_free + 1;
+  cx->n_slots =
+      cx->n_free + 1 > FIT_SCAN_N + 1 ? cx->n_free + 1 : FIT_SCAN_N + 1;
   cx->off_of = calloc(cx->nc, sizeof *cx->off_of);
   cx->scale = calloc(cx->nc, sizeof *cx->scale);
   cx->logscale = calloc(cx->n_free + 1, sizeof *cx->logscale);
@@ -294,17 +300,8 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
         return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
   /* each compared signal is weighed by its measured standard deviation */
-  for (size_t c = 0; c < cx->nc; c++) {
-    double s1 = 0, s2 = 0, n = 0;
-    for (size_t f = 0; f < pb->n_data; f++)
-      for (size_t i = 0; i < pb->data[f].n; i++) {
-        s1 += pb->data[f].meas[c][i];
-        s2 += pb->data[f].meas[c][i] * pb->data[f].meas[c][i];
-        n++;
-      }
-    double var = s2 / n - (s1 / n) * (s1 / n);
-    cx->scale[c] = var > 0 ? sqrt(var) : 1.0;
-  }
+  for (size_t c = 0; c < cx->nc; c++)
+    cx->scale[c] = dm_data_std(pb->data, pb->n_data, c);
   return DM_OK;
 }
 
@@ -352,7 +349,7 @@ static void fit_rms(const fit_ctx *cx, const double *q, double *train,
 }
 
 /* The offsets that minimize the misfit at fixed parameters (slot 0). */
-static void fit_best_offsets(const fit_ctx *cx, double *q) {
+static void fit_best_offsets(const fit_ctx *cx, size_t slot, double *q) {
   const dm_fit_problem *pb = cx->pb;
   for (size_t c = 0; c < cx->nc; c++) {
     if (cx->off_of[c] < 0)
@@ -360,9 +357,9 @@ static void fit_best_offsets(const fit_ctx *cx, double *q) {
     double s = 0;
     size_t n = 0;
     for (size_t f = 0; f < pb->n_data; f++)
-      for (size_t i = 0; i < cx->valid[0][f]; i++)
+      for (size_t i = 0; i < cx->valid[slot][f]; i++)
         if (!pb->train || pb->train[f][i]) {
-          s += (pb->data[f].meas[c][i] - cx->pred[0][f * cx->nc + c][i]) /
+          s += (pb->data[f].meas[c][i] - cx->pred[slot][f * cx->nc + c][i]) /
                cx->scale[c];
           n++;
         }
@@ -455,6 +452,48 @@ static int fit_first_error(const fit_ctx *cx, size_t slot, dm_error *err) {
   return DM_OK;
 }
 
+/* The training misfit of slot s with its best offsets. */
+static double fit_slot_cost(const fit_ctx *cx, size_t s, double *q) {
+  double ss;
+  fit_best_offsets(cx, s, q);
+  fit_residuals(cx, s, q, 0, NULL, &ss, NULL);
+  return ss;
+}
+
+/* Coarse scan of the parameters pb->scan marks, one at a time; slot 0
+ * ends at the best point found (simulated, with its offsets in q). A
+ * trial that fails to simulate only scores badly. */
+static int fit_scan(fit_ctx *cx, double *q) {
+  double best = fit_slot_cost(cx, 0, q);
+  int moved = 0;
+  for (size_t k = 0; k < cx->n_free; k++) {
+    if (!cx->pb->scan[k])
+      continue;
+    for (size_t g = 0; g < FIT_SCAN_N; g++) {
+      memcpy(cx->zs[g + 1], cx->zs[0], cx->n_free * sizeof **cx->zs);
+      cx->zs[g + 1][k] = fit_scan_z[g];
+    }
+    fit_batch(cx, 1, FIT_SCAN_N);
+    double qq[64];
+    for (size_t g = 0; g < FIT_SCAN_N; g++) {
+      double c = fit_slot_cost(cx, g + 1, qq);
+      if (c < best) {
+        best = c;
+        cx->zs[0][k] = fit_scan_z[g];
+        moved = 1;
+      }
+    }
+  }
+  if (moved) {
+    fit_batch(cx, 0, 1);
+    fit_best_offsets(cx, 0, q);
+  }
+  for (size_t f = 0; f < cx->pb->n_data; f++)
+    if (cx->rcs[f])
+      return 1;
+  return 0;
+}
+
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_ctx cx = {0};
   int rc = fit_alloc(&cx, pb, err);
@@ -478,11 +517,17 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_batch(&cx, 0, 1);
   if ((rc = fit_first_error(&cx, 0, err)))
     goto done;
-  fit_best_offsets(&cx, q);
   {
     double q0[64] = {0};
     fit_rms(&cx, q0, &res->rms_train0, &res->rms_holdout0, NULL);
   }
+  fit_best_offsets(&cx, 0, q);
+  if (pb->scan && fit_scan(&cx, q)) {
+    rc = fit_first_error(&cx, 0, err);
+    goto done;
+  }
+  for (size_t k = 0; k < cx.n_free; k++)
+    gsl_vector_set(x, k, log(cx.zs[0][k] / (1.0 - cx.zs[0][k])));
   for (size_t o = 0; o < cx.n_off; o++)
     gsl_vector_set(x, cx.n_free + o, q[o]);
   res->converged = 1;

@@ -27,6 +27,9 @@ typedef struct dm_fit_problem {
   size_t n_sets;
   int threads;  /* simulations in parallel (>= 1) */
   int max_iter; /* 0: the default (50) */
+  /* per free parameter: 1 = scan its range coarsely before the local
+   * search (NULL: none) */
+  const unsigned char *scan;
 } dm_fit_problem;
 
 typedef struct dm_fit_result {

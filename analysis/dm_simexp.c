@@ -105,21 +105,19 @@ static size_t simexp_resample(const simexp_rec *r, const dm_data *d,
   return filled;
 }
 
-int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
-                  const char *const *sets, size_t n_sets, dm_simexp_out *out,
-                  dm_error *err) {
-  out->n_valid = 0;
-  out->steps = 0;
+/* The overrides of a run on data d: sets, then each drive as a csv input
+ * of d's file, then the time span and output step of d. *all and *bufs
+ * are allocated (free both); returns the count, 0 when out of memory. */
+static size_t simexp_sets(const dm_experiment *e, const dm_data *d,
+                          const char *const *sets, size_t n_sets,
+                          const char ***all_out, char **bufs_out) {
   size_t n_all = n_sets + e->n_drive + 3;
   const char **all = calloc(n_all, sizeof *all);
   char *bufs = calloc(e->n_drive + 3, 8192);
-  dm_probe *pr = calloc(e->n_compare, sizeof *pr);
-  if (!all || !bufs || !pr) {
-    free(all);
-    free(bufs);
-    free(pr);
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
+  *all_out = all;
+  *bufs_out = bufs;
+  if (!all || !bufs)
+    return 0;
   size_t k = 0;
   for (size_t i = 0; i < n_sets; i++)
     all[k++] = sets[i];
@@ -142,7 +140,25 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
   all[k++] = b;
   all[k++] = b + 8192;
   all[k++] = b + 2 * 8192;
+  return k;
+}
 
+int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
+                  const char *const *sets, size_t n_sets, dm_simexp_out *out,
+                  dm_error *err) {
+  out->n_valid = 0;
+  out->steps = 0;
+  const char **all;
+  char *bufs;
+  size_t k = simexp_sets(e, d, sets, n_sets, &all, &bufs);
+  dm_probe *pr = calloc(e->n_compare, sizeof *pr);
+  if (!k || !pr) {
+    free(all);
+    free(bufs);
+    free(pr);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  double t0 = d->t[0], t1 = d->t[d->n - 1];
   dm_registry *reg;
   dm_model *m;
   dm_netlist *net;
@@ -169,5 +185,46 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
   free(all);
   free(bufs);
   free(pr);
+  return rc;
+}
+
+int dm_simexp_initial(const char *model, const dm_experiment *e,
+                      const dm_data *d, const char *const *sets, size_t n_sets,
+                      const char *node, double *value, dm_error *err) {
+  const char **all;
+  char *bufs;
+  size_t k = simexp_sets(e, d, sets, n_sets, &all, &bufs);
+  if (!k) {
+    free(all);
+    free(bufs);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  dm_registry *reg;
+  dm_model *m;
+  dm_netlist *net;
+  int rc = dm_simexp_load(model, all, k, &reg, &m, &net, err);
+  double *y = NULL, *yp = NULL;
+  if (!rc) {
+    y = calloc(net->n, sizeof *y);
+    yp = calloc(net->n, sizeof *yp);
+    if (!y || !yp)
+      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  if (!rc)
+    rc = dm_solver_initial(net, &m->opts, y, yp, err);
+  if (!rc) {
+    rc = dm_error_set(err, DM_EINTERNAL, "no node '%s'", node);
+    for (size_t i = 0; i < net->n_nodes; i++)
+      if (strcmp(net->nodes[i].name, node) == 0) {
+        *value = y[i];
+        dm_error_clear(err);
+        rc = DM_OK;
+      }
+  }
+  free(y);
+  free(yp);
+  dm_simexp_unload(reg, m, net);
+  free(all);
+  free(bufs);
   return rc;
 }

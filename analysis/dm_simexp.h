@@ -21,6 +21,12 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
                   const char *const *sets, size_t n_sets, dm_simexp_out *out,
                   dm_error *err);
 
+/* The value of a node's across variable (e.g. its pressure) at the
+ * consistent initial point of a run on d. */
+int dm_simexp_initial(const char *model, const dm_experiment *e,
+                      const dm_data *d, const char *const *sets, size_t n_sets,
+                      const char *node, double *value, dm_error *err);
+
 /* Loads a model with the built-in types (and the plugins it lists) and
  * builds its netlist. */
 int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,

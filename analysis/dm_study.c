@@ -32,7 +32,8 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
   s->data = calloc(n_data, sizeof *s->data);
   s->train = calloc(n_data, sizeof *s->train);
   s->noise = calloc(s->e.n_compare, sizeof *s->noise);
-  if (!s->model || !s->data || !s->train || !s->noise) {
+  s->scale = calloc(s->e.n_compare, sizeof *s->scale);
+  if (!s->model || !s->data || !s->train || !s->noise || !s->scale) {
     dm_study_free(s);
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
@@ -56,6 +57,7 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
       n += (double)s->data[i].n;
     }
     s->noise[c] = sqrt(v / n);
+    s->scale[c] = dm_data_std(s->data, n_data, c);
   }
   dm_study_holdout_none(s);
   return DM_OK;
@@ -69,6 +71,7 @@ void dm_study_free(dm_study *s) {
   free(s->data);
   free(s->train);
   free(s->noise);
+  free(s->scale);
   free(s->model);
   dm_experiment_free(&s->e);
   memset(s, 0, sizeof *s);

@@ -13,6 +13,7 @@ typedef struct dm_study {
   dm_data *data;
   unsigned char **train; /* per file, per sample */
   double *noise;         /* per compared signal: white-noise estimate */
+  double *scale;         /* per compared signal: measured std deviation */
 } dm_study;
 
 int dm_study_load(const char *model, const char *const *data, size_t n_data,

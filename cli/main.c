@@ -23,6 +23,9 @@ static const char main_usage[] =
     "                       pressure and stiffness from the geometry\n"
     "  fit MODEL.yaml --data A.csv [--data B.csv ...]\n"
     "                       fit the model's free parameters to measured data\n"
+    "  diagnose MODEL.yaml --data A.csv [--data B.csv ...] [-o DIR]\n"
+    "                       name the physical cause of the model's misfit,\n"
+    "                       extend the model and measure the gain\n"
     "\n"
     "'damper COMMAND --help' tells more about each.\n"
     "\n"
@@ -54,6 +57,8 @@ int main(int argc, char **argv) {
     return cli_stack(argc - 1, argv + 1);
   if (strcmp(cmd, "fit") == 0)
     return cli_fit(argc - 1, argv + 1);
+  if (strcmp(cmd, "diagnose") == 0)
+    return cli_diagnose(argc - 1, argv + 1);
   fprintf(stderr, "damper: unknown command '%s'\n\n%s", cmd, main_usage);
   return 1;
 }

@@ -1,0 +1,54 @@
+/* damper diagnose: fit the baseline, refit every candidate extension of
+ * analysis/dm_effects.c, and name the cause by the error on held-out data
+ * and the BIC, only when the gain beats what the noise explains.
+ *
+ * The rule (docs/diagnose.md): with s the noise estimated from the data,
+ * h0 and h the baseline's and a candidate's held-out RMS error, n_h the
+ * held-out samples, the baseline misfits when
+ *   h0^2 > s^2 (1 + max(3 sqrt(2 / n_h), 0.1))
+ * (more than noise of that many samples scatters, and at least 5 % in
+ * RMS above it), and a candidate wins when its BIC is lower by more than
+ * 10, it removes at least half of the baseline's excess over noise,
+ *   h0^2 - h^2 > 0.5 (h0^2 - s^2),
+ * and that gain exceeds the noise scatter, h0^2 - h^2 > 3 s^2 sqrt(2/n_h).
+ * Of the winners the lowest held-out error is the cause; none winning,
+ * the cause is `none`. */
+#ifndef DM_DIAGNOSE_H
+#define DM_DIAGNOSE_H
+
+#include "dm_effects.h"
+
+typedef struct dm_candidate {
+  int applicable, fitted, wins;
+  char reason[2048];       /* why not applicable, or why the fit failed */
+  char path[4096];         /* the candidate model file */
+  char effect_params[256]; /* the effect's own fitted parameters */
+  dm_experiment e;         /* its experiment (free parameters) */
+  dm_fit_result fit;
+  double gain; /* (h0 - h) / h0 */
+} dm_candidate;
+
+typedef struct dm_diagnosis {
+  dm_study s; /* the baseline and the data */
+  dm_fit_result base;
+  dm_candidate cand[DM_EFFECT_COUNT]; /* [0] is `none`: the baseline */
+  size_t cause;                       /* index into dm_effects */
+  double noise_rms;                   /* in the unit of the RMS errors */
+  int baseline_misfits;
+  double seconds;
+} dm_diagnosis;
+
+typedef struct dm_diagnose_opts {
+  const char *dir; /* candidate models go to DIR/candidates/ */
+  const char *const *sets;
+  size_t n_sets;
+  int threads, max_iter;
+} dm_diagnose_opts;
+
+int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
+                    const dm_diagnose_opts *o, dm_diagnosis *dg, dm_error *err);
+void dm_diagnose_free(dm_diagnosis *dg);
+/* Is name in the comma-separated list of an effect's parameters? */
+int dm_diagnose_is_effect_param(const char *list, const char *name);
+
+#endif

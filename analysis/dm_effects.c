@@ -1,0 +1,344 @@
+#include "dm_effects.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dm_file.h"
+#include "dm_simexp.h"
+
+const dm_effect dm_effects[DM_EFFECT_COUNT] = {
+    {"none", "the baseline explains the data within noise"},
+    {"disc_friction", "Coulomb friction between the shim discs (mu_f)"},
+    {"compressibility",
+     "low effective bulk modulus: entrained air in the oil, or a compliant "
+     "volume ahead of the valve"},
+    {"cavitation",
+     "chamber pressure held at the gas-release (cavitation) pressure"},
+    {"thermal", "the oil warms with the dissipated power and its viscosity "
+                "falls"},
+    {"seal_friction", "Coulomb friction of the rod and piston seals"}};
+
+/* Restrictions and their variants with a heat port (viscosity at the
+ * port's temperature, dissipated power into it). */
+static const char *const effects_thermal_swap[][2] = {
+    {"bleed", "bleed_thermal"},
+    {"annular_leakage", "annular_leakage_thermal"},
+    {"orifice", "orifice_thermal"},
+    {"shim_stack", "shim_stack_thermal"}};
+
+typedef struct effects_out {
+  FILE *f;
+  char comps[8192], conns[8192], fit[8192];
+  size_t nc, nn, nf;
+} effects_out;
+
+static void effects_add(char *buf, size_t cap, size_t *len, const char *fmt,
+                        ...) __attribute__((format(printf, 4, 5)));
+static void effects_add(char *buf, size_t cap, size_t *len, const char *fmt,
+                        ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  if (*len < cap) {
+    int n = vsnprintf(buf + *len, cap - *len, fmt, ap);
+    if (n > 0)
+      *len += (size_t)n;
+  }
+  va_end(ap);
+}
+
+static int effects_is(const dm_model *m, size_t ci, const char *type) {
+  return strcmp(m->comps[ci].type->name, type) == 0;
+}
+
+/* The node's port list as written in `connections`, plus extra. */
+static void effects_node(effects_out *o, const dm_model *m, long ni,
+                         const char *extra) {
+  const dm_model_node *nd = &m->nodes[ni];
+  effects_add(o->conns, sizeof o->conns, &o->nn, "  %s: [", nd->name);
+  for (size_t i = 0; i < nd->n_ports; i++) {
+    const dm_model_comp *c = &m->comps[nd->ports[i].comp];
+    effects_add(o->conns, sizeof o->conns, &o->nn, "%s%s.%s", i ? ", " : "",
+                c->name, c->type->ports[nd->ports[i].port].name);
+  }
+  effects_add(o->conns, sizeof o->conns, &o->nn, ", %s]\n", extra);
+}
+
+/* Is "comp.param" fitted in the baseline? */
+static int effects_fitted(const dm_study *s, const char *target) {
+  for (size_t k = 0; k < s->e.n_free; k++)
+    for (size_t t = 0; t < s->e.free[k].n_targets; t++)
+      if (strcmp(s->e.free[k].targets[t], target) == 0)
+        return 1;
+  return 0;
+}
+
+/* One fitted value tied to param of every component of the given types
+ * that the baseline does not fit already. Returns the number of targets. */
+static size_t effects_free_tied(effects_out *o, const dm_model *m,
+                                const dm_study *s, const char *const *types,
+                                size_t n_types, const char *param,
+                                const char *name, double initial, double lo,
+                                double hi) {
+  char tg[4096];
+  size_t len = 0, n = 0;
+  for (size_t ci = 0; ci < m->n_comps; ci++) {
+    int match = 0;
+    for (size_t t = 0; t < n_types; t++)
+      match |= effects_is(m, ci, types[t]);
+    char key[512];
+    snprintf(key, sizeof key, "%s.%s", m->comps[ci].name, param);
+    if (!match || dm_type_find_param(m->comps[ci].type, param) < 0 ||
+        effects_fitted(s, key) || n >= DM_EXP_MAX_TARGETS)
+      continue;
+    effects_add(tg, sizeof tg, &len, "%s%s", n ? ", " : "", key);
+    n++;
+  }
+  if (n)
+    effects_add(o->fit, sizeof o->fit, &o->nf,
+                "  %s: {targets: [%s], initial: %.17g, min: %.17g, "
+                "max: %.17g}\n",
+                name, tg, initial, lo, hi);
+  return n;
+}
+
+/* The baseline's own value of param in the first component of a type. */
+static double effects_value(const dm_model *m, const char *type,
+                            const char *param, double fallback) {
+  for (size_t ci = 0; ci < m->n_comps; ci++)
+    if (effects_is(m, ci, type)) {
+      long pi = dm_type_find_param(m->comps[ci].type, param);
+      if (pi >= 0)
+        return m->comps[ci].p[pi];
+    }
+  return fallback;
+}
+
+/* The node of the first port of the component that the experiment's
+ * first drive acts on (the dyno's rod, the bench's pump outlet). */
+static long effects_driven_node(const dm_model *m, const dm_study *s) {
+  const char *p = s->e.drive[0].param, *dot = strrchr(p, '.');
+  char comp[DM_MODEL_MAX_NAME + 1];
+  snprintf(comp, sizeof comp, "%.*s", (int)(dot - p), p);
+  long ci = dm_model_find_comp(m, comp);
+  return ci < 0 ? -1 : m->comps[ci].port_node[0];
+}
+
+static long effects_fixed_node(const dm_model *m) {
+  for (size_t ci = 0; ci < m->n_comps; ci++)
+    if (effects_is(m, ci, "fixed"))
+      return m->comps[ci].port_node[0];
+  return -1;
+}
+
+static int effects_name_free(const dm_model *m, const char *name) {
+  return dm_model_find_comp(m, name) < 0 && dm_model_find_node(m, name) < 0;
+}
+
+static int effect_disc_friction(effects_out *o, const dm_model *m,
+                                const dm_study *s, char *why, size_t wl,
+                                char *ep, size_t el) {
+  static const char *const types[] = {"shim_stack", "shim_stack_thermal"};
+  if (!effects_free_tied(o, m, s, types, 2, "mu_f", "disc_friction.mu_f", 0.1,
+                         0.0, 1.0)) {
+    snprintf(why, wl, "no shim stack whose disc friction is not fitted");
+    return 0;
+  }
+  snprintf(ep, el, "disc_friction.mu_f");
+  return 1;
+}
+
+static int effect_compressibility(effects_out *o, const dm_model *m,
+                                  const dm_study *s, const char *const *sets,
+                                  size_t n_sets, char *why, size_t wl, char *ep,
+                                  size_t el, dm_error *err) {
+  static const char *const types[] = {"piston_chamber"};
+  double x0 = effects_value(m, "piston_chamber", "x_air", 0.0);
+  if (effects_free_tied(o, m, s, types, 1, "x_air", "compressibility.x_air",
+                        fmax(2.0 * x0, 0.005), 0.0, 0.3)) {
+    snprintf(ep, el, "compressibility.x_air");
+    return 1;
+  }
+  /* no oil volume of its own (a flow bench): a compliant volume on the
+   * node the flow is fed into, whose bulk modulus is fitted */
+  long ni = effects_driven_node(m, s);
+  if (ni < 0 || m->nodes[ni].n_ports == 0 ||
+      m->comps[m->nodes[ni].ports[0].comp].type->ports[0].domain !=
+          DM_HYDRAULIC) {
+    snprintf(why, wl, "no oil volume and no driven hydraulic node");
+    return 0;
+  }
+  if (!effects_name_free(m, "effect_volume")) {
+    snprintf(why, wl, "the name 'effect_volume' is taken");
+    return 0;
+  }
+  double p0;
+  int rc = dm_simexp_initial(s->model, &s->e, &s->data[0], sets, n_sets,
+                             m->nodes[ni].name, &p0, err);
+  if (rc)
+    return -rc;
+  effects_add(o->comps, sizeof o->comps, &o->nc,
+              "  # the oil between the pump and the valve, with its "
+              "effective bulk modulus\n"
+              "  effect_volume: {type: chamber, V: 1e-4, K: 1.5e9, "
+              "p0: %.17g}\n",
+              p0);
+  effects_node(o, m, ni, "effect_volume.a");
+  effects_add(o->fit, sizeof o->fit, &o->nf,
+              "  compressibility.K: {targets: [effect_volume.K], initial: "
+              "1e11, min: 1e6, max: 1e12}\n");
+  snprintf(ep, el, "compressibility.K");
+  return 1;
+}
+
+static int effect_cavitation(effects_out *o, const dm_model *m,
+                             const dm_study *s, char *why, size_t wl, char *ep,
+                             size_t el) {
+  static const char *const types[] = {"piston_chamber"};
+  if (!effects_free_tied(o, m, s, types, 1, "p_vap", "cavitation.p_vap", 50e3,
+                         1e3, 5e5)) {
+    snprintf(why, wl, "no oil chamber whose cavitation pressure is free");
+    return 0;
+  }
+  snprintf(ep, el, "cavitation.p_vap");
+  return 1;
+}
+
+static int effect_thermal(effects_out *o, const dm_registry *reg,
+                          const dm_model *m, char *why, size_t wl, char *ep,
+                          size_t el) {
+  char heat[4096];
+  size_t hl = 0, n = 0;
+  if (!dm_registry_find(reg, "heat_capacity") ||
+      !dm_registry_find(reg, "thermal_conductance") ||
+      !dm_registry_find(reg, "temperature_source")) {
+    snprintf(why, wl, "the thermal components are not available");
+    return 0;
+  }
+  for (size_t ci = 0; ci < m->n_comps; ci++)
+    for (size_t k = 0;
+         k < sizeof effects_thermal_swap / sizeof effects_thermal_swap[0]; k++)
+      if (effects_is(m, ci, effects_thermal_swap[k][0]) &&
+          dm_registry_find(reg, effects_thermal_swap[k][1])) {
+        effects_add(o->comps, sizeof o->comps, &o->nc, "  %s: {type: %s}\n",
+                    m->comps[ci].name, effects_thermal_swap[k][1]);
+        effects_add(heat, sizeof heat, &hl, "%s.heat, ", m->comps[ci].name);
+        n++;
+      }
+  if (!n) {
+    snprintf(why, wl, "no restriction whose flow depends on viscosity");
+    return 0;
+  }
+  if (!effects_name_free(m, "effect_oil") ||
+      !effects_name_free(m, "effect_ambient")) {
+    snprintf(why, wl, "the names 'effect_oil'/'effect_ambient' are taken");
+    return 0;
+  }
+  /* the oil and the damper body as one heat capacity, cooled to the
+   * ambient at 25 C (the restrictions' reference temperature) */
+  effects_add(o->comps, sizeof o->comps, &o->nc,
+              "  effect_oil: {type: heat_capacity, C: 500, T0: 298.15}\n"
+              "  effect_cooling: {type: thermal_conductance, G: 2}\n"
+              "  effect_ambient: {type: temperature_source, T: 298.15}\n");
+  effects_add(o->conns, sizeof o->conns, &o->nn,
+              "  effect_oil_node: [%seffect_oil.a, effect_cooling.a]\n"
+              "  effect_ambient_node: [effect_cooling.b, effect_ambient.a]\n",
+              heat);
+  effects_add(o->fit, sizeof o->fit, &o->nf,
+              "  thermal.C: {targets: [effect_oil.C], initial: 300, min: 5, "
+              "max: 1e5}\n");
+  snprintf(ep, el, "thermal.C");
+  return 1;
+}
+
+static int effect_seal_friction(effects_out *o, const dm_model *m,
+                                const dm_study *s, char *why, size_t wl,
+                                char *ep, size_t el) {
+  long rod = effects_driven_node(m, s), body = effects_fixed_node(m);
+  if (s->e.kind != DM_EXP_DYNO || rod < 0 || body < 0 ||
+      m->comps[m->nodes[rod].ports[0].comp]
+              .type->ports[m->nodes[rod].ports[0].port]
+              .domain != DM_TRANSLATIONAL) {
+    snprintf(why, wl, "not a dyno test with a driven rod and a fixed body");
+    return 0;
+  }
+  if (!effects_name_free(m, "effect_seal")) {
+    snprintf(why, wl, "the name 'effect_seal' is taken");
+    return 0;
+  }
+  effects_add(o->comps, sizeof o->comps, &o->nc,
+              "  # Coulomb friction between the rod and the body\n"
+              "  effect_seal: {type: seal_friction, model: 0, Fc: 20, Fs: "
+              "20, sigma2: 0}\n");
+  effects_node(o, m, rod, "effect_seal.a");
+  effects_node(o, m, body, "effect_seal.b");
+  effects_add(o->fit, sizeof o->fit, &o->nf,
+              "  seal_friction.Fc: {targets: [effect_seal.Fc, "
+              "effect_seal.Fs], initial: 20, min: 1, max: 5000}\n");
+  snprintf(ep, el, "seal_friction.Fc");
+  return 1;
+}
+
+int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
+                    const dm_study *s, const char *const *sets, size_t n_sets,
+                    const dm_fit_result *base, const char *path,
+                    int *applicable, char *reason, size_t reason_len,
+                    char *effect_params, size_t ep_len, dm_error *err) {
+  effects_out *o = calloc(1, sizeof *o);
+  if (!o)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  reason[0] = effect_params[0] = '\0';
+  /* the baseline's parameters start where the baseline fit ended */
+  for (size_t i = 0; base && i < s->e.n_free; i++) {
+    const dm_fit_param *f = &s->e.free[i];
+    double v = fmin(fmax(base->value[i], f->min), f->max);
+    effects_add(o->fit, sizeof o->fit, &o->nf, "  %s: {initial: %.17g}\n",
+                f->name, v);
+  }
+  int ok;
+  const char *id = dm_effects[k].id;
+  if (strcmp(id, "none") == 0)
+    ok = 1;
+  else if (strcmp(id, "disc_friction") == 0)
+    ok = effect_disc_friction(o, m, s, reason, reason_len, effect_params,
+                              ep_len);
+  else if (strcmp(id, "compressibility") == 0)
+    ok = effect_compressibility(o, m, s, sets, n_sets, reason, reason_len,
+                                effect_params, ep_len, err);
+  else if (strcmp(id, "cavitation") == 0)
+    ok = effect_cavitation(o, m, s, reason, reason_len, effect_params, ep_len);
+  else if (strcmp(id, "thermal") == 0)
+    ok = effect_thermal(o, reg, m, reason, reason_len, effect_params, ep_len);
+  else
+    ok = effect_seal_friction(o, m, s, reason, reason_len, effect_params,
+                              ep_len);
+  if (ok < 0) {
+    free(o);
+    return -ok;
+  }
+  *applicable = ok;
+  int rc = DM_OK;
+  if (ok) {
+    dm_file *h;
+    FILE *f;
+    if (!(rc = dm_file_open(&h, &f, path, err))) {
+      fprintf(f, "# candidate '%s': %s\n# written by damper diagnose\n", id,
+              dm_effects[k].physics);
+      fprintf(f, "extends: \"");
+      for (const char *c = s->model; *c; c++)
+        fprintf(f, (*c == '"' || *c == '\\') ? "\\%c" : "%c", *c);
+      fprintf(f, "\"\n");
+      if (o->nc)
+        fprintf(f, "components:\n%s", o->comps);
+      if (o->nn)
+        fprintf(f, "connections:\n%s", o->conns);
+      if (o->nf)
+        fprintf(f, "fit:\n%s", o->fit);
+      rc = dm_file_commit(h, err);
+    }
+  }
+  free(o);
+  return rc;
+}

@@ -1,0 +1,28 @@
+/* The outputs of damper diagnose: residual signatures, diagnosis.json and
+ * the HTML report. */
+#ifndef DM_CLI_DIAG_H
+#define DM_CLI_DIAG_H
+
+#include "dm_diagnose.h"
+
+/* Per data file: what the misfit looks like. */
+typedef struct cli_diag_sig {
+  double h_data, h_base, h_ext;          /* Eq. 5 [%] */
+  double area_data, area_base, area_ext; /* loop areas */
+  double rms_rising, rms_falling;        /* baseline residual on each branch */
+  double loop_bias;         /* mean residual falling - rising (data - model) */
+  double drift;             /* baseline residual: change over the file */
+  double rms_base, rms_ext; /* over the whole file */
+  int holdout;              /* the file is (partly) held out */
+} cli_diag_sig;
+
+/* The excitation each file is plotted against: flow on a bench, velocity
+ * on a dyno (from the measured stroke). Caller frees. */
+double *cli_diag_excitation(const dm_diagnosis *dg, size_t f);
+void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig);
+int cli_diag_json(const char *path, const dm_diagnosis *dg,
+                  const cli_diag_sig *sig, dm_error *err);
+int cli_diag_report(const char *path, const dm_diagnosis *dg,
+                    const cli_diag_sig *sig, dm_error *err);
+
+#endif

@@ -1,0 +1,198 @@
+/* Residual signatures and diagnosis.json of damper diagnose. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cli_diag.h"
+#include "dm_file.h"
+#include "dm_signature.h"
+
+double *cli_diag_excitation(const dm_diagnosis *dg, size_t f) {
+  const dm_data *d = &dg->s.data[f];
+  double *x = malloc(d->n * sizeof *x);
+  if (!x)
+    return NULL;
+  if (dg->s.e.kind == DM_EXP_DYNO)
+    dm_data_derivative(d, d->drive[0], x);
+  else
+    memcpy(x, d->drive[0], d->n * sizeof *x);
+  return x;
+}
+
+static double sig_rms(const double *a, const double *b, size_t n) {
+  double s = 0;
+  size_t k = 0;
+  for (size_t i = 0; i < n; i++)
+    if (isfinite(b[i])) {
+      s += (a[i] - b[i]) * (a[i] - b[i]);
+      k++;
+    }
+  return k ? sqrt(s / (double)k) : NAN;
+}
+
+void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig) {
+  const dm_study *s = &dg->s;
+  size_t nc = s->e.n_compare;
+  const dm_fit_result *ext = dg->cause ? &dg->cand[dg->cause].fit : &dg->base;
+  for (size_t f = 0; f < s->n_data; f++) {
+    const dm_data *d = &s->data[f];
+    cli_diag_sig *g = &sig[f];
+    const double *y = d->meas[0], *pb = dg->base.pred[f * nc],
+                 *pe = ext->pred[f * nc];
+    double *x = cli_diag_excitation(dg, f);
+    double *r = malloc(d->n * sizeof *r);
+    g->h_data = g->h_base = g->h_ext = NAN;
+    if (x && r) {
+      /* H and areas over the loop the data traces: the excitation on the
+       * x axis for a bench (flow), the stroke for the dyno's area */
+      const double *xa = s->e.kind == DM_EXP_DYNO ? d->drive[0] : x;
+      g->h_data = dm_sig_hysteresis(x, y, d->n, 40);
+      g->h_base = dm_sig_hysteresis(x, pb, d->n, 40);
+      g->h_ext = dm_sig_hysteresis(x, pe, d->n, 40);
+      g->area_data = dm_sig_loop_area(xa, y, d->n);
+      g->area_base = dm_sig_loop_area(xa, pb, d->n);
+      g->area_ext = dm_sig_loop_area(xa, pe, d->n);
+      double su = 0, sd = 0, nu = 0, nd = 0, mu = 0, md = 0;
+      for (size_t i = 0; i < d->n; i++) {
+        r[i] = y[i] - pb[i];
+        int up = i + 1 < d->n ? x[i + 1] > x[i] : x[i] > x[i - 1];
+        if (up) {
+          su += r[i] * r[i];
+          mu += r[i];
+          nu++;
+        } else {
+          sd += r[i] * r[i];
+          md += r[i];
+          nd++;
+        }
+      }
+      g->rms_rising = nu ? sqrt(su / nu) : NAN;
+      g->rms_falling = nd ? sqrt(sd / nd) : NAN;
+      g->loop_bias = (nd ? md / nd : 0) - (nu ? mu / nu : 0);
+      g->drift = dm_sig_slope(d->t, r, d->n) * (d->t[d->n - 1] - d->t[0]);
+    }
+    g->rms_base = sig_rms(y, pb, d->n);
+    g->rms_ext = sig_rms(y, pe, d->n);
+    for (size_t i = 0; i < d->n; i++)
+      g->holdout |= !s->train[f][i];
+    free(x);
+    free(r);
+  }
+}
+
+static void diag_json_fit(FILE *f, const dm_fit_result *r) {
+  cli_fit_json(f, r, "      ");
+}
+
+int cli_diag_json(const char *path, const dm_diagnosis *dg,
+                  const cli_diag_sig *sig, dm_error *err) {
+  dm_file *h;
+  FILE *f;
+  int rc = dm_file_open(&h, &f, path, err);
+  if (rc)
+    return rc;
+  const dm_study *s = &dg->s;
+  const dm_candidate *cc = &dg->cand[dg->cause];
+  const dm_fit_result *ext = dg->cause ? &cc->fit : &dg->base;
+  fputs("{\n  \"model\": ", f);
+  cli_json_str(f, s->model);
+  fputs(",\n  \"data\": [", f);
+  for (size_t i = 0; i < s->n_data; i++) {
+    fprintf(f, "%s", i ? ", " : "");
+    cli_json_str(f, s->data[i].path);
+  }
+  fprintf(f, "],\n  \"kind\": \"%s\",\n  \"cause\": \"%s\",\n  \"physics\": ",
+          s->e.kind == DM_EXP_DYNO    ? "dyno"
+          : s->e.kind == DM_EXP_BENCH ? "bench"
+                                      : "other",
+          dm_effects[dg->cause].id);
+  cli_json_str(f, dm_effects[dg->cause].physics);
+  fputs(",\n  \"rms_unit\": ", f);
+  cli_json_str(f, s->e.n_compare == 1 ? s->e.compare[0].unit : "scaled");
+  fputs(",\n  \"noise_rms\": ", f);
+  cli_json_num(f, dg->noise_rms);
+  fprintf(f, ",\n  \"baseline_misfits\": %s",
+          dg->baseline_misfits ? "true" : "false");
+  fputs(",\n  \"baseline\": {\n", f);
+  diag_json_fit(f, &dg->base);
+  fputs("\n  },\n  \"candidates\": [", f);
+  int first = 1;
+  for (size_t k = 0; k < DM_EFFECT_COUNT; k++) {
+    const dm_candidate *c = &dg->cand[k];
+    if (!c->applicable)
+      continue;
+    fprintf(f, "%s\n    {\n      \"id\": \"%s\",\n      \"fitted\": %s,\n",
+            first ? "" : ",", dm_effects[k].id, c->fitted ? "true" : "false");
+    first = 0;
+    fprintf(f, "      \"wins\": %s,\n      \"gain\": ",
+            k && c->wins ? "true" : "false");
+    cli_json_num(f, k ? c->gain : 0.0);
+    fputs(",\n      \"effect_params\": ", f);
+    cli_json_str(f, c->effect_params);
+    if (k && !c->fitted) {
+      fputs(",\n      \"error\": ", f);
+      cli_json_str(f, c->reason);
+      fputs("\n    }", f);
+      continue;
+    }
+    fputs(",\n", f);
+    diag_json_fit(f, k ? &c->fit : &dg->base);
+    fputs("\n    }", f);
+  }
+  fputs("\n  ],\n  \"not_applicable\": {", f);
+  first = 1;
+  for (size_t k = 1; k < DM_EFFECT_COUNT; k++)
+    if (!dg->cand[k].applicable) {
+      fprintf(f, "%s\"%s\": ", first ? "" : ", ", dm_effects[k].id);
+      cli_json_str(f, dg->cand[k].reason);
+      first = 0;
+    }
+  fputs("},\n  \"gain\": {\"holdout_rms_before\": ", f);
+  cli_json_num(f, dg->base.rms_holdout);
+  fputs(", \"holdout_rms_after\": ", f);
+  cli_json_num(f, ext->rms_holdout);
+  fputs(", \"absolute\": ", f);
+  cli_json_num(f, dg->base.rms_holdout - ext->rms_holdout);
+  fputs(", \"fraction\": ", f);
+  cli_json_num(f, dg->cause ? cc->gain : 0.0);
+  fputs("},\n  \"effect\": {", f);
+  first = 1;
+  for (size_t k = 0; dg->cause && k < cc->fit.n_par; k++)
+    if (dm_diagnose_is_effect_param(cc->effect_params, cc->fit.names[k])) {
+      fprintf(f, "%s", first ? "" : ", ");
+      cli_json_str(f, cc->fit.names[k]);
+      fputs(": {\"value\": ", f);
+      cli_json_num(f, cc->fit.value[k]);
+      fputs(", \"stderr\": ", f);
+      cli_json_num(f, cc->fit.stderr_[k]);
+      fputs(", \"uncertainty\": ", f);
+      cli_json_num(f, 1.96 * cc->fit.stderr_[k]);
+      fputs(", \"unit\": ", f);
+      cli_json_str(f, cc->fit.units[k]);
+      fputs("}", f);
+      first = 0;
+    }
+  fputs("},\n  \"files\": [", f);
+  for (size_t i = 0; i < s->n_data; i++) {
+    const cli_diag_sig *g = &sig[i];
+    fprintf(f, "%s\n    {\"file\": ", i ? "," : "");
+    cli_json_str(f, s->data[i].path);
+    fprintf(f, ", \"held_out\": %s", g->holdout ? "true" : "false");
+    const char *names[] = {"H_data",     "H_baseline",    "H_extended",
+                           "area_data",  "area_baseline", "area_extended",
+                           "rms_rising", "rms_falling",   "loop_bias",
+                           "drift",      "rms_baseline",  "rms_extended"};
+    const double vals[] = {g->h_data,     g->h_base,      g->h_ext,
+                           g->area_data,  g->area_base,   g->area_ext,
+                           g->rms_rising, g->rms_falling, g->loop_bias,
+                           g->drift,      g->rms_base,    g->rms_ext};
+    for (size_t k = 0; k < sizeof vals / sizeof vals[0]; k++) {
+      fprintf(f, ", \"%s\": ", names[k]);
+      cli_json_num(f, vals[k]);
+    }
+    fputc('}', f);
+  }
+  fprintf(f, "\n  ],\n  \"seconds\": %.3f\n}\n", dg->seconds);
+  return dm_file_commit(h, err);
+}
