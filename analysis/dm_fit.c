@@ -484,7 +484,10 @@ static int fit_scan(fit_ctx *cx, double *q) {
       }
     }
   }
-  if (moved) {
+  int failed = 0;
+  for (size_t f = 0; f < cx->pb->n_data; f++)
+    failed |= cx->rcs[f] != 0;
+  if (moved || failed) {
     fit_batch(cx, 0, 1);
     fit_best_offsets(cx, 0, q);
   }
@@ -513,10 +516,11 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
     cx.zs[0][k] = z;
     gsl_vector_set(x, k, log(z / (1.0 - z)));
   }
-  /* the initial point: must run */
+  /* the initial point must run, or a scan must find one that does */
   fit_batch(&cx, 0, 1);
-  if ((rc = fit_first_error(&cx, 0, err)))
+  if ((rc = fit_first_error(&cx, 0, err)) && !pb->scan)
     goto done;
+  rc = DM_OK;
   {
     double q0[64] = {0};
     fit_rms(&cx, q0, &res->rms_train0, &res->rms_holdout0, NULL);

@@ -127,7 +127,8 @@ static size_t simexp_sets(const dm_experiment *e, const dm_data *d,
   for (size_t i = 0; i < e->n_drive; i++) {
     char *b = bufs + 8192 * i;
     simexp_quote(qc, sizeof qc, e->drive[i].column);
-    snprintf(b, 8192, "%s={type: csv, file: %s, column: %s, time: %s}",
+    snprintf(b, 8192,
+             "%s={type: csv, file: %s, column: %s, time: %s, interp: spline}",
              e->drive[i].param, qf, qc, qt);
     all[k++] = b;
   }

@@ -15,6 +15,7 @@ struct dm_signal {
   double t0, t1, v0, v1;           /* ramp */
   size_t n;                        /* table */
   double *t, *v;
+  double *m2; /* spline: second derivative at each point; NULL: linear */
 };
 
 double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
@@ -54,7 +55,10 @@ double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
     break;
   }
   case SIG_TABLE: {
-    if (t <= s->t[0]) {
+    /* the rate is right-continuous: at the first point it is the first
+     * segment's slope, which a run starting there needs to begin
+     * consistently */
+    if (t < s->t[0] || s->n == 1) {
       v = s->v[0];
     } else if (t >= s->t[s->n - 1]) {
       v = s->v[s->n - 1];
@@ -67,8 +71,16 @@ double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
         else
           hi = mid;
       }
-      d = (s->v[hi] - s->v[lo]) / (s->t[hi] - s->t[lo]);
+      double h = s->t[hi] - s->t[lo];
+      d = (s->v[hi] - s->v[lo]) / h;
       v = s->v[lo] + d * (t - s->t[lo]);
+      if (s->m2) {
+        /* cubic on the segment with end curvatures m2[lo], m2[hi] */
+        double a = (s->t[hi] - t) / h, b = 1.0 - a;
+        double ml = s->m2[lo], mh = s->m2[hi];
+        v += ((a * a * a - a) * ml + (b * b * b - b) * mh) * h * h / 6.0;
+        d += ((1.0 - 3.0 * a * a) * ml + (3.0 * b * b - 1.0) * mh) * h / 6.0;
+      }
     }
     break;
   }
@@ -83,6 +95,7 @@ void dm_signal_free(dm_signal *s) {
     return;
   free(s->t);
   free(s->v);
+  free(s->m2);
   free(s);
 }
 
@@ -127,6 +140,44 @@ int dm_signal_new_table(const double *t, const double *v, size_t n,
   return DM_OK;
 }
 
+/* Makes a table a natural cubic spline (zero curvature at both ends):
+ * value, slope and curvature are continuous, so a model driven by
+ * measured samples sees a smooth rate instead of one step per sample.
+ * Tridiagonal system for the curvatures, solved by elimination. */
+static int signal_make_spline(dm_signal *s, dm_error *err) {
+  size_t n = s->n;
+  s->m2 = calloc(n, sizeof *s->m2);
+  double *c = calloc(n, sizeof *c);
+  if (!s->m2 || !c) {
+    free(c);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  for (size_t i = 1; i + 1 < n; i++) {
+    double h0 = s->t[i] - s->t[i - 1], h1 = s->t[i + 1] - s->t[i];
+    double r =
+        6.0 * ((s->v[i + 1] - s->v[i]) / h1 - (s->v[i] - s->v[i - 1]) / h0);
+    double diag = 2.0 * (h0 + h1) - h0 * c[i - 1];
+    c[i] = h1 / diag;
+    s->m2[i] = (r - h0 * s->m2[i - 1]) / diag;
+  }
+  for (size_t i = n - 1; i-- > 1;)
+    s->m2[i] -= c[i] * s->m2[i + 1];
+  free(c);
+  return DM_OK;
+}
+
+/* The optional `interp: linear | spline` of a table or csv input. */
+static int signal_interp(const dm_ynode *map, dm_signal *s, dm_error *err) {
+  const dm_ynode *n = dm_yaml_get(map, "interp");
+  if (!n)
+    return DM_OK;
+  if (n->kind == DM_Y_SCALAR && strcmp(n->str, "linear") == 0)
+    return DM_OK;
+  if (n->kind == DM_Y_SCALAR && strcmp(n->str, "spline") == 0)
+    return s->n >= 3 ? signal_make_spline(s, err) : DM_OK;
+  return dm_yaml_error(err, n, "'interp' must be linear or spline");
+}
+
 /* Reads an optional quantity key of a signal mapping. */
 static int signal_opt(const dm_ynode *map, const char *key, const char *unit,
                       double def, double *out, dm_error *err) {
@@ -149,7 +200,7 @@ static int signal_req(const dm_ynode *map, const char *key, const char *unit,
 
 static int signal_parse_table(const dm_ynode *map, const char *unit,
                               dm_signal **out, dm_error *err) {
-  static const char *const keys[] = {"type", "points", NULL};
+  static const char *const keys[] = {"type", "points", "interp", NULL};
   int rc = dm_yaml_check_keys(map, keys, "a table input", err);
   if (rc)
     return rc;
@@ -182,6 +233,10 @@ static int signal_parse_table(const dm_ynode *map, const char *unit,
   }
   if (!rc)
     rc = dm_signal_new_table(t, v, pts->n, out, err);
+  if (!rc && (rc = signal_interp(map, *out, err))) {
+    dm_signal_free(*out);
+    *out = NULL;
+  }
   free(t);
   free(v);
   return rc;
@@ -190,7 +245,8 @@ static int signal_parse_table(const dm_ynode *map, const char *unit,
 static int signal_parse_csv(const dm_ynode *map, const char *unit,
                             const char *base_dir, dm_signal **out,
                             dm_error *err) {
-  static const char *const keys[] = {"type", "file", "time", "column", NULL};
+  static const char *const keys[] = {"type",   "file",   "time",
+                                     "column", "interp", NULL};
   int rc = dm_yaml_check_keys(map, keys, "a csv input", err);
   if (rc)
     return rc;
@@ -241,6 +297,10 @@ static int signal_parse_csv(const dm_ynode *map, const char *unit,
     goto done;
   }
   rc = dm_signal_new_table(t, v, csv.n_rows, out, err);
+  if (!rc && (rc = signal_interp(map, *out, err))) {
+    dm_signal_free(*out);
+    *out = NULL;
+  }
 done:
   free(t);
   free(v);
