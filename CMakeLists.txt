@@ -59,7 +59,8 @@ add_library(damperlab STATIC
   core/dm_solver.c
   core/dm_plugin.c
   core/dm_expr.c
-  core/dm_eqtype.c)
+  core/dm_eqtype.c
+  core/dm_hyst.c)
 target_include_directories(damperlab PUBLIC core
                            PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(damperlab PUBLIC

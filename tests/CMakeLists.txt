@@ -11,6 +11,7 @@ dm_test(test_csv unit/test_csv.c)
 dm_test(test_engine unit/test_engine.c)
 dm_test(test_closed_form unit/test_closed_form.c)
 dm_test(test_events unit/test_events.c)
+dm_test(test_hyst unit/test_hyst.c)
 dm_test(test_conformance components/test_conformance.c)
 
 # The command line, end to end, and the bad-input catalogue.
