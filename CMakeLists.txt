@@ -77,7 +77,8 @@ target_link_libraries(damperlab_components PUBLIC damperlab)
 
 add_executable(damper cli/main.c cli/cli_common.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
-               cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c)
+               cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
+               cli/cli_pool.c cli/cli_bench.c)
 find_package(Threads REQUIRED)
 target_link_libraries(damper PRIVATE damperlab_components Threads::Threads)
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).

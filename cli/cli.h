@@ -14,6 +14,7 @@ int cli_check(int argc, char **argv);
 int cli_list(int argc, char **argv);
 int cli_regress(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
+int cli_bench(int argc, char **argv);
 int cli_stack(int argc, char **argv);
 /* damper stack writing to the given streams (for tests). */
 int cli_stack_to(int argc, char **argv, FILE *out, FILE *errf);
@@ -35,5 +36,21 @@ int cli_is_help(const char *arg);
 /* Writes s as XML text or attribute content (<, >, &, ", newline
  * escaped): the JUnit report, the SVG plots. */
 void cli_xml_escape(FILE *f, const char *s);
+/* "20,50 mm/s" or "0.02,0.05": numbers with one optional unit after the
+ * last, converted to `unit`; a message naming `damper CMD` on stderr and
+ * DM_EUSAGE for a bad or empty list. Free *out. */
+int cli_number_list(const char *cmd, const char *text, const char *unit,
+                    double **out, size_t *n);
+/* --over COMP.PARAM=V1,V2,...: copies it into buf (size bytes), which then
+ * holds the key as a string; vals[0..n-1] point at the values (text, they
+ * may carry units) inside buf. At most max values. DM_EUSAGE with a
+ * message on stderr when malformed. */
+int cli_over_split(const char *cmd, const char *over, char *buf, size_t size,
+                   char **vals, size_t max, size_t *n);
+/* Runs task(ctx, k) for k = 0..n-1 on `jobs` threads, k handed out in
+ * order, a progress bar on stderr when it is a terminal. Ctrl-C stops
+ * handing out tasks (the running ones finish): returns 1 then, else 0. */
+int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
+                 void *ctx);
 
 #endif

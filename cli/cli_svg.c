@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static const char *const svg_colors[] = {"#1f77b4", "#d62728", "#2ca02c",
@@ -74,11 +75,12 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   cli_xml_escape(f, ylabel);
   fputs("</text>\n", f);
   for (size_t k = 0; k < n_series; k++) {
-    const char *c = svg_colors[k % (sizeof svg_colors / sizeof *svg_colors)];
+    size_t ci = s[k].color > 0 ? (size_t)s[k].color - 1 : k;
+    const char *c = svg_colors[ci % (sizeof svg_colors / sizeof *svg_colors)];
     fprintf(f,
             "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" "
-            "stroke-width=\"1.5\" points=\"",
-            c);
+            "stroke-width=\"1.5\"%s points=\"",
+            c, s[k].dashed ? " stroke-dasharray=\"6 4\"" : "");
     for (size_t i = 0; i < s[k].n; i++)
       fprintf(f, "%s%.1f,%.1f", i ? " " : "", SX(s[k].x[i]), SY(s[k].y[i]));
     fputs("\"/>\n", f);
@@ -96,4 +98,42 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
 #undef SY
   fputs("</svg>\n", f);
   return ferror(f) ? -1 : 0;
+}
+
+FILE *svg_report_open(const char *dir, const char *command, const char *subject,
+                      const char *const *svgs, size_t n) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/report.html", dir);
+  FILE *f = fopen(path, "w");
+  if (!f)
+    return NULL;
+  fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>damper ",
+        f);
+  cli_xml_escape(f, command);
+  fputs("</title></head>\n<body style=\"font-family:sans-serif\">\n<h1>damper ",
+        f);
+  cli_xml_escape(f, command);
+  fputs(": ", f);
+  cli_xml_escape(f, subject);
+  fputs("</h1>\n", f);
+  for (size_t k = 0; k < n; k++) {
+    snprintf(path, sizeof path, "%s/%s", dir, svgs[k]);
+    FILE *in = fopen(path, "r");
+    if (!in)
+      continue;
+    fputs("<div>\n", f);
+    char buf[4096];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, in)) > 0)
+      fwrite(buf, 1, got, f);
+    fclose(in);
+    fputs("</div>\n", f);
+  }
+  return f;
+}
+
+int svg_report_close(FILE *f) {
+  fputs("</body></html>\n", f);
+  int bad = ferror(f);
+  return fclose(f) || bad ? DM_EIO : 0;
 }

@@ -11,11 +11,22 @@ typedef struct svg_series {
   size_t n;
   const char *label;
   int markers; /* draw a dot at each point */
+  int dashed;  /* dashed line (e.g. the falling branch of a loop) */
+  int color;   /* palette entry + 1; 0: the series' own position */
 } svg_series;
 
 /* Writes one plot (width x height px) with axes, ticks, labels and a
  * legend. Returns 0, or -1 on a write error. */
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height);
+
+/* DIR/report.html begun: a self-contained page titled "damper COMMAND:
+ * SUBJECT" with the plots DIR/svgs[0..n-1] inline (a missing one is left
+ * out). The caller adds its table and ends with svg_report_close. NULL if
+ * it cannot be written. */
+FILE *svg_report_open(const char *dir, const char *command, const char *subject,
+                      const char *const *svgs, size_t n);
+/* Ends the page and closes it: 0, or DM_EIO. */
+int svg_report_close(FILE *f);
 
 #endif

@@ -3,7 +3,6 @@
  * the peak velocity asked for, discards the first cycle, and records the
  * peak rebound (max) and compression (min) force; runs go in parallel. */
 #include <pthread.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -45,16 +44,9 @@ typedef struct sweep_ctx {
   double stroke;
   int cycles;
   sweep_run *runs;
-  size_t n_runs, next, finished;
+  size_t n_runs;
   pthread_mutex_t lock;
-  int tty;
 } sweep_ctx;
-
-static volatile sig_atomic_t sweep_stop;
-static void sweep_sigint(int sig) {
-  (void)sig;
-  sweep_stop = 1;
-}
 
 typedef struct sweep_loop {
   dm_netlist *net;
@@ -79,7 +71,8 @@ static int sweep_sample(void *user, double t, const double *y, const double *yp,
   return 0;
 }
 
-static void sweep_one(sweep_ctx *cx, size_t k) {
+static void sweep_one(void *ctx, size_t k) {
+  sweep_ctx *cx = ctx;
   sweep_run *r = &cx->runs[k];
   double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
   char drive[256], tend[64], dt[64], over[128];
@@ -138,62 +131,7 @@ static void sweep_one(sweep_ctx *cx, size_t k) {
   if (rc)
     snprintf(r->msg, sizeof r->msg, "%s", err.msg);
   r->done = 1;
-  cx->finished++;
-  if (cx->tty) {
-    int w = 40, fill = (int)(w * cx->finished / cx->n_runs);
-    fprintf(stderr, "\r[%.*s%*s] %zu/%zu", fill,
-            "========================================", w - fill, "",
-            cx->finished, cx->n_runs);
-    fflush(stderr);
-  }
   pthread_mutex_unlock(&cx->lock);
-}
-
-static void *sweep_worker(void *arg) {
-  sweep_ctx *cx = arg;
-  for (;;) {
-    pthread_mutex_lock(&cx->lock);
-    size_t k = cx->next < cx->n_runs && !sweep_stop ? cx->next++ : (size_t)-1;
-    pthread_mutex_unlock(&cx->lock);
-    if (k == (size_t)-1)
-      return NULL;
-    sweep_one(cx, k);
-  }
-}
-
-/* "20,50 mm/s" or "0.02,0.05": a list of numbers with one optional unit. */
-static int sweep_list(const char *text, const char *unit, double **out,
-                      size_t *n) {
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s", text);
-  const char *u =
-      strpbrk(buf, " abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ");
-  char suffix[64] = "";
-  if (u && strcmp(unit, "1") != 0) {
-    snprintf(suffix, sizeof suffix, "%s", u);
-    buf[u - buf] = '\0';
-  }
-  *n = 0;
-  *out = NULL;
-  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-    char q[128];
-    snprintf(q, sizeof q, "%s %s", tok, suffix);
-    double v;
-    dm_error err = {0};
-    if (dm_units_convert(q, unit, &v, &err)) {
-      fprintf(stderr, "damper sweep: '%s': %s\n", tok, err.msg);
-      free(*out);
-      return DM_EUSAGE;
-    }
-    double *o = realloc(*out, (*n + 1) * sizeof *o);
-    if (!o) {
-      free(*out);
-      return DM_ENOMEM;
-    }
-    *out = o;
-    (*out)[(*n)++] = v;
-  }
-  return *n ? 0 : DM_EUSAGE;
 }
 
 /* The force-velocity curve (compression at -v, rebound at +v, one series
@@ -238,7 +176,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
              cx->over_key ? cx->over_key : "peak force",
              cx->over_key ? " = " : "",
              cx->over_key ? cx->runs[a * n_vel].over_text : "");
-    sr[ns] = (svg_series){xs, ys, m, labels[ns], 1};
+    sr[ns] = (svg_series){xs, ys, m, labels[ns], 1, 0, 0};
     ns++;
   }
   snprintf(path, sizeof path, "%s/fv.svg", cx->dir);
@@ -276,7 +214,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       lf[i] = loops[nl].data[i * 4 + 3];
     }
     snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
-    sr[nl] = (svg_series){lx, lf, rows, labels[n_over + nl], 0};
+    sr[nl] = (svg_series){lx, lf, rows, labels[n_over + nl], 0, 0, 0};
     nl++;
   }
   snprintf(path, sizeof path, "%s/loops.svg", cx->dir);
@@ -301,29 +239,10 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   if (rc)
     return rc;
   /* One self-contained page: both SVGs inline, then the table. */
-  snprintf(path, sizeof path, "%s/report.html", cx->dir);
-  f = fopen(path, "w");
+  const char *svgs[] = {"fv.svg", "loops.svg"};
+  f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 2);
   if (!f)
     return DM_EIO;
-  fprintf(f,
-          "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">"
-          "<title>damper sweep</title></head>\n<body style=\"font-family:"
-          "sans-serif\">\n<h1>damper sweep: %s</h1>\n",
-          cx->model);
-  const char *svgs[] = {"fv.svg", "loops.svg"};
-  for (int k = 0; k < 2; k++) {
-    snprintf(path, sizeof path, "%s/%s", cx->dir, svgs[k]);
-    FILE *in = fopen(path, "r");
-    if (!in)
-      continue;
-    fputs("<div>\n", f);
-    char buf[4096];
-    size_t got;
-    while ((got = fread(buf, 1, sizeof buf, in)) > 0)
-      fwrite(buf, 1, got, f);
-    fclose(in);
-    fputs("</div>\n", f);
-  }
   fprintf(f,
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th>"
           "<th>%s</th><th>v [m/s]</th><th>F rebound [N]</th>"
@@ -344,8 +263,8 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
               "<td>%.1f</td><td>%ld</td></tr>\n",
               k + 1, r->over_text, r->v, r->f_reb, r->f_comp, r->steps);
   }
-  fputs("</table>\n</body></html>\n", f);
-  return fclose(f) ? DM_EIO : 0;
+  fputs("</table>\n", f);
+  return svg_report_close(f);
 }
 
 int cli_sweep(int argc, char **argv) {
@@ -397,7 +316,7 @@ int cli_sweep(int argc, char **argv) {
   }
   double *vels;
   size_t n_vel;
-  if (sweep_list(vel, "m/s", &vels, &n_vel))
+  if (cli_number_list("sweep", vel, "m/s", &vels, &n_vel))
     return DM_EUSAGE;
   /* --over comp.param=v1,v2: values kept as text (they may carry units). */
   char over_buf[1024] = "";
@@ -405,19 +324,12 @@ int cli_sweep(int argc, char **argv) {
   size_t n_over = 1;
   overs[0] = NULL;
   if (over) {
-    const char *eq = strchr(over, '=');
-    if (!eq || eq == over) {
-      fprintf(stderr, "damper sweep: --over wants COMP.PARAM=V1,V2,...\n");
+    if (cli_over_split("sweep", over, over_buf, sizeof over_buf, overs, 256,
+                       &n_over)) {
       free(vels);
       return DM_EUSAGE;
     }
-    snprintf(over_buf, sizeof over_buf, "%s", over);
-    over_buf[eq - over] = '\0';
     cx.over_key = over_buf;
-    n_over = 0;
-    for (char *tok = strtok(over_buf + (eq - over) + 1, ",");
-         tok && n_over < 256; tok = strtok(NULL, ","))
-      overs[n_over++] = tok;
   }
   cx.n_runs = n_over * n_vel;
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
@@ -433,24 +345,8 @@ int cli_sweep(int argc, char **argv) {
                overs[a] ? overs[a] : "");
     }
   free(vels);
-  cx.tty = isatty(STDERR_FILENO);
   pthread_mutex_init(&cx.lock, NULL);
-  sweep_stop = 0;
-  signal(SIGINT, sweep_sigint);
-  if ((size_t)jobs > cx.n_runs)
-    jobs = (long)cx.n_runs;
-  pthread_t *th = calloc((size_t)jobs, sizeof *th);
-  long started = 0;
-  for (long i = 0; th && i < jobs; i++)
-    started += pthread_create(&th[i], NULL, sweep_worker, &cx) == 0;
-  if (started == 0)
-    sweep_worker(&cx);
-  for (long i = 0; i < started; i++)
-    pthread_join(th[i], NULL);
-  free(th);
-  signal(SIGINT, SIG_DFL);
-  if (cx.tty)
-    fputc('\n', stderr);
+  int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx);
   /* One tidy row per run that finished, in run order (deterministic
    * whatever the number of threads). */
   char path[4096];
@@ -505,7 +401,7 @@ int cli_sweep(int argc, char **argv) {
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;
-  if (sweep_stop)
+  if (stopped)
     return 130;
   return failed ? DM_ESOLVER : 0;
 }
