@@ -1,6 +1,540 @@
+/* damper bench: the isolated-valve flow-stand program (the shim-valve
+ * paper's test). Each run ramps the model's flow input 0 -> Qmax -> 0,
+ * records the pressure drop against the flow and measures the loop of the
+ * last ramp: hysteresis width H (paper Eq. 5, dm_hyst_width), opening
+ * pressure, peak pressure, loop area. Runs go in parallel (cli_parallel). */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
 #include "cli.h"
+#include "cli_svg.h"
+#include "dm_csv.h"
+#include "dm_hyst.h"
+#include "dm_solver.h"
+#include "dm_units.h"
+
+static const char bench_usage[] =
+    "usage: damper bench MODEL.yaml [--input COMP.PARAM] [--flow PATH]\n"
+    "                    [--dp PATH] [--lift PATH|none] [--qmax LIST]\n"
+    "                    [--ramp-time T] [--ramps N] [--open-lift Y]\n"
+    "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
+    "\n"
+    "The valve flow stand: for every peak flow of --qmax (default 30 l/min)\n"
+    "and every value of --over, the input --input (default pump.Q) becomes\n"
+    "a ramp 0 -> Qmax in --ramp-time (default 2 s) and back to 0, repeated\n"
+    "--ramps times (default 1); the last ramp is measured. The flow is the\n"
+    "output --flow (default pump.Q), the pressure drop --dp (default\n"
+    "valve.dp), the lift --lift (default valve.lift). Measured: H =\n"
+    "max(p_up - p_down) / p_max * 100 % at equal flow (5..95 % of Qmax),\n"
+    "the opening pressure (dp where the lift first reaches --open-lift,\n"
+    "default 1 % of the run's largest lift), p_max and the loop area.\n"
+    "Writes DIR/bench.csv (one row per run), DIR/loop_K.csv (time, Q, dp,\n"
+    "lift, branch: +1 rising, -1 falling) per run, DIR/dpq.svg, DIR/h.svg\n"
+    "(H against the --over value) and DIR/report.html. Runs in parallel on\n"
+    "-j threads (default: all cores); a failing run is reported and the\n"
+    "others go on; Ctrl-C keeps the runs that finished.\n";
+
+typedef struct bench_run {
+  double qmax;        /* peak flow [m^3/s] */
+  char over_text[64]; /* the --over value as written */
+  int done, rc;
+  dm_hyst h;
+  double p_open; /* [Pa]; -1: not measured */
+  long steps;
+  double *t, *q, *dp, *lift; /* the last ramp */
+  size_t n;
+  char msg[sizeof(((dm_error *)0)->msg)];
+} bench_run;
+
+typedef struct bench_ctx {
+  const char *model, *input, *flow, *dp, *lift, *over_key, *dir;
+  double t_ramp, open_lift; /* open_lift 0: 1 % of the largest lift */
+  int ramps;
+  bench_run *runs;
+  size_t n_runs;
+  pthread_mutex_t lock;
+} bench_ctx;
+
+typedef struct bench_rec {
+  dm_netlist *net;
+  dm_probe pr[3]; /* flow, dp, lift */
+  int n_pr;
+  double t_keep;
+  double *t, *q, *dp, *lift;
+  size_t n, cap;
+} bench_rec;
+
+static int bench_sample(void *user, double t, const double *y, const double *yp,
+                        dm_error *err) {
+  bench_rec *s = user;
+  double v[3] = {0, 0, 0};
+  if (dm_probe_eval(s->net, s->pr, (size_t)s->n_pr, t, y, yp, v))
+    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
+  if (t < s->t_keep)
+    return 0;
+  if (s->n == s->cap) {
+    size_t cap = s->cap ? 2 * s->cap : 1024;
+    double *b[4] = {s->t, s->q, s->dp, s->lift};
+    for (int i = 0; i < 4; i++) {
+      double *nb = realloc(b[i], cap * sizeof *nb);
+      if (!nb)
+        return dm_error_set(err, DM_ENOMEM, "out of memory");
+      b[i] = nb;
+      /* keep what was moved, so that a later failure frees it */
+      if (i == 0)
+        s->t = nb;
+      else if (i == 1)
+        s->q = nb;
+      else if (i == 2)
+        s->dp = nb;
+      else
+        s->lift = nb;
+    }
+    s->cap = cap;
+  }
+  s->t[s->n] = t;
+  s->q[s->n] = v[0];
+  s->dp[s->n] = v[1];
+  s->lift[s->n] = v[2];
+  s->n++;
+  return 0;
+}
+
+/* The flow program as an inline table input: 0, Qmax, 0, Qmax, ... 0. */
+static int bench_program(const bench_ctx *cx, double qmax, char *buf,
+                         size_t size) {
+  int len = snprintf(buf, size, "%s={type: table, points: [[0, 0]", cx->input);
+  for (int k = 1; k <= 2 * cx->ramps && len > 0 && (size_t)len < size; k++)
+    len += snprintf(buf + len, size - (size_t)len, ", [%.17g, %.17g]",
+                    k * cx->t_ramp, k % 2 ? qmax : 0.0);
+  if (len > 0 && (size_t)len < size)
+    len += snprintf(buf + len, size - (size_t)len, "]}");
+  return len > 0 && (size_t)len < size ? 0 : -1;
+}
+
+static int bench_measure(const bench_ctx *cx, bench_run *r, dm_error *err) {
+  int rc = dm_hyst_width(r->q, r->dp, r->n, NULL, &r->h, err);
+  if (rc)
+    return rc;
+  r->p_open = -1;
+  if (cx->lift) {
+    double ymax = 0;
+    for (size_t k = 0; k <= r->h.i_top; k++)
+      ymax = fmax(ymax, r->lift[k]);
+    double level = cx->open_lift > 0 ? cx->open_lift : 0.01 * ymax;
+    double p =
+        ymax > 0 ? dm_hyst_first_crossing(r->dp, r->lift, r->h.i_top + 1, level)
+                 : NAN;
+    if (!isnan(p))
+      r->p_open = p;
+  }
+  return 0;
+}
+
+static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
+  const bench_run *r = &cx->runs[k];
+  static const char *const cols[] = {"time", "Q", "dp", "lift", "branch"};
+  char path[4096];
+  snprintf(path, sizeof path, "%s/loop_%zu.csv", cx->dir, k + 1);
+  dm_csv_writer *w;
+  int rc = dm_csv_writer_open(&w, path, 5, cols, err);
+  for (size_t i = 0; !rc && i < r->n; i++) {
+    double row[5] = {r->t[i], r->q[i], r->dp[i], r->lift[i],
+                     i <= r->h.i_top ? 1.0 : -1.0};
+    rc = dm_csv_writer_row(w, row, err);
+  }
+  if (rc) {
+    dm_csv_writer_abort(w);
+    return rc;
+  }
+  return dm_csv_writer_close(w, err);
+}
+
+static void bench_one(void *ctx, size_t k) {
+  bench_ctx *cx = ctx;
+  bench_run *r = &cx->runs[k];
+  char input[4096], tend[64], dt[64], over[160];
+  const char *sets[4] = {input, tend, dt, over};
+  size_t n_sets = 3;
+  dm_error err = {0};
+  int rc = 0;
+  if (bench_program(cx, r->qmax, input, sizeof input))
+    rc = dm_error_set(&err, DM_EUSAGE, "--ramps %d: program too long",
+                      cx->ramps);
+  snprintf(tend, sizeof tend, "solver.t_end=%.17g",
+           2.0 * cx->ramps * cx->t_ramp);
+  snprintf(dt, sizeof dt, "solver.dt_out=%.17g", cx->t_ramp / 400);
+  if (cx->over_key) {
+    snprintf(over, sizeof over, "%s=%s", cx->over_key, r->over_text);
+    n_sets = 4;
+  }
+  dm_registry *reg = NULL;
+  dm_model *m = NULL;
+  dm_netlist *net = NULL;
+  bench_rec s = {0};
+  if (!rc)
+    rc = cli_load(cx->model, sets, n_sets, &reg, &m, &net, &err);
+  if (!rc) {
+    s.net = net;
+    s.t_keep = 2.0 * (cx->ramps - 1) * cx->t_ramp * (1.0 - 1e-9);
+    const char *paths[3] = {cx->flow, cx->dp, cx->lift};
+    s.n_pr = cx->lift ? 3 : 2;
+    for (int i = 0; !rc && i < s.n_pr; i++)
+      rc = dm_probe_resolve(net, paths[i], NULL, &s.pr[i], &err);
+  }
+  dm_solver_stats st = {0};
+  if (!rc)
+    rc = dm_solver_run(net, &m->opts, bench_sample, &s, &st, &err);
+  cli_unload(reg, m, net);
+  r->t = s.t;
+  r->q = s.q;
+  r->dp = s.dp;
+  r->lift = s.lift;
+  r->n = s.n;
+  if (!rc)
+    rc = bench_measure(cx, r, &err);
+  if (!rc)
+    rc = bench_write_loop(cx, k, &err);
+  pthread_mutex_lock(&cx->lock);
+  r->rc = rc;
+  r->steps = st.steps;
+  if (rc)
+    snprintf(r->msg, sizeof r->msg, "%s", err.msg);
+  r->done = 1;
+  pthread_mutex_unlock(&cx->lock);
+}
+
+static int bench_ok(const bench_run *r) { return r->done && !r->rc; }
+
+/* A label for run r: the --over value and the peak flow. */
+static void bench_label(const bench_ctx *cx, const bench_run *r, char *buf,
+                        size_t size) {
+  snprintf(buf, size, "%s%s%s%sQmax %g l/min", cx->over_key ? cx->over_key : "",
+           cx->over_key ? " = " : "", cx->over_key ? r->over_text : "",
+           cx->over_key ? ", " : "", r->qmax * 60000.0);
+}
+
+/* dpq.svg: every finished run's loop in l/min and bar, the rising branch
+ * solid and labelled, the falling branch dashed in the same colour. */
+static int bench_plot_loops(const bench_ctx *cx) {
+  size_t n = 0;
+  for (size_t k = 0; k < cx->n_runs; k++)
+    n += bench_ok(&cx->runs[k]) ? cx->runs[k].n : 0;
+  double *x = malloc((n + 1) * sizeof *x), *y = malloc((n + 1) * sizeof *y);
+  svg_series *sr = calloc(2 * cx->n_runs + 1, sizeof *sr);
+  char(*labels)[160] = calloc(cx->n_runs + 1, sizeof *labels);
+  int rc = x && y && sr && labels ? 0 : DM_ENOMEM;
+  size_t ns = 0, at = 0;
+  for (size_t k = 0; !rc && k < cx->n_runs; k++) {
+    const bench_run *r = &cx->runs[k];
+    if (!bench_ok(r))
+      continue;
+    for (size_t i = 0; i < r->n; i++) {
+      x[at + i] = r->q[i] * 60000.0;
+      y[at + i] = r->dp[i] * 1e-5;
+    }
+    bench_label(cx, r, labels[k], sizeof labels[k]);
+    int color = (int)(ns / 2) + 1;
+    size_t top = r->h.i_top;
+    sr[ns++] = (svg_series){x + at, y + at, top + 1, labels[k], 0, 0, color};
+    sr[ns++] =
+        (svg_series){x + at + top, y + at + top, r->n - top, NULL, 0, 1, color};
+    at += r->n;
+  }
+  char path[4096];
+  snprintf(path, sizeof path, "%s/dpq.svg", cx->dir);
+  FILE *f = rc ? NULL : fopen(path, "w");
+  if (!rc && !f)
+    rc = DM_EIO;
+  if (f) {
+    if (svg_plot(f, "dp-Q loops (solid: rising flow, dashed: falling)",
+                 "flow [l/min]", "pressure drop [bar]", sr, ns, 720, 480))
+      rc = DM_EIO;
+    if (fclose(f))
+      rc = DM_EIO;
+  }
+  free(x);
+  free(y);
+  free(sr);
+  free(labels);
+  return rc;
+}
+
+/* h.svg: H against the number the --over value starts with, one series
+ * per peak flow (only with --over). */
+static int bench_plot_h(const bench_ctx *cx, size_t n_over, size_t n_q) {
+  double *x = calloc(cx->n_runs + 1, sizeof *x);
+  double *y = calloc(cx->n_runs + 1, sizeof *y);
+  svg_series *sr = calloc(n_q + 1, sizeof *sr);
+  char(*labels)[64] = calloc(n_q + 1, sizeof *labels);
+  int rc = x && y && sr && labels ? 0 : DM_ENOMEM;
+  size_t ns = 0;
+  for (size_t b = 0; !rc && b < n_q; b++) {
+    size_t m = 0;
+    double *xs = x + b * n_over, *ys = y + b * n_over;
+    for (size_t a = 0; a < n_over; a++) {
+      const bench_run *r = &cx->runs[a * n_q + b];
+      if (bench_ok(r)) {
+        xs[m] = atof(r->over_text);
+        ys[m++] = r->h.H;
+      }
+    }
+    if (!m)
+      continue;
+    snprintf(labels[b], sizeof labels[b], "Qmax %g l/min",
+             cx->runs[b].qmax * 60000.0);
+    sr[ns++] = (svg_series){xs, ys, m, labels[b], 1, 0, 0};
+  }
+  char path[4096], xl[200];
+  snprintf(path, sizeof path, "%s/h.svg", cx->dir);
+  snprintf(xl, sizeof xl, "%s (as written)", cx->over_key);
+  FILE *f = rc ? NULL : fopen(path, "w");
+  if (!rc && !f)
+    rc = DM_EIO;
+  if (f) {
+    if (svg_plot(f, "Hysteresis width H (paper Eq. 5)", xl, "H [%]", sr, ns,
+                 720, 400))
+      rc = DM_EIO;
+    if (fclose(f))
+      rc = DM_EIO;
+  }
+  free(x);
+  free(y);
+  free(sr);
+  free(labels);
+  return rc;
+}
+
+static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
+  int rc = bench_plot_loops(cx);
+  if (!rc && cx->over_key)
+    rc = bench_plot_h(cx, n_over, n_q);
+  if (rc)
+    return rc;
+  const char *svgs[] = {"dpq.svg", "h.svg"};
+  FILE *f =
+      svg_report_open(cx->dir, "bench", cx->model, svgs, cx->over_key ? 2 : 1);
+  if (!f)
+    return DM_EIO;
+  fprintf(f,
+          "<p>H = max(p_up - p_down) / p_max &times; 100 %% at equal flow "
+          "(5..95 %% of Qmax), last of %d ramp(s) of %g s each way; opening "
+          "pressure: the pressure drop where the lift first reaches %s.</p>\n"
+          "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th><th>",
+          cx->ramps, cx->t_ramp,
+          cx->open_lift > 0 ? "--open-lift" : "1 % of its largest value");
+  cli_xml_escape(f, cx->over_key ? cx->over_key : "");
+  fputs("</th><th>Qmax [l/min]</th><th>H [%]</th><th>opening pressure "
+        "[bar]</th><th>p_max [bar]</th><th>loop area [W]</th><th>steps</th>"
+        "</tr>\n",
+        f);
+  for (size_t k = 0; k < cx->n_runs; k++) {
+    const bench_run *r = &cx->runs[k];
+    if (!r->done)
+      continue;
+    fprintf(f, "<tr><td>%zu</td><td>", k + 1);
+    cli_xml_escape(f, r->over_text);
+    fprintf(f, "</td><td>%g</td>", r->qmax * 60000.0);
+    if (r->rc) {
+      fputs("<td colspan=\"5\">failed: ", f);
+      cli_xml_escape(f, r->msg);
+      fputs("</td></tr>\n", f);
+    } else if (r->p_open < 0) {
+      fprintf(f,
+              "<td>%.3f</td><td>-</td><td>%.2f</td><td>%.3g</td>"
+              "<td>%ld</td></tr>\n",
+              r->h.H, r->h.p_max * 1e-5, r->h.area, r->steps);
+    } else {
+      fprintf(f,
+              "<td>%.3f</td><td>%.2f</td><td>%.2f</td><td>%.3g</td>"
+              "<td>%ld</td></tr>\n",
+              r->h.H, r->p_open * 1e-5, r->h.p_max * 1e-5, r->h.area, r->steps);
+    }
+  }
+  fputs("</table>\n", f);
+  return svg_report_close(f);
+}
+
+static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
+                             dm_error *err) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/bench.csv", cx->dir);
+  static const char *const cols[] = {"run",    "over",  "Qmax", "H",
+                                     "p_open", "p_max", "area", "Q_at_H",
+                                     "steps",  "ok"};
+  dm_csv_writer *w = NULL;
+  int rc = dm_csv_writer_open(&w, path, 10, cols, err);
+  for (size_t k = 0; !rc && k < cx->n_runs; k++) {
+    const bench_run *r = &cx->runs[k];
+    if (!r->done)
+      continue;
+    (*done)++;
+    int ok = !r->rc;
+    if (!ok) {
+      (*failed)++;
+      fprintf(stderr,
+              "damper bench: run %zu (Qmax = %g l/min%s%s) failed: %s\n", k + 1,
+              r->qmax * 60000.0, cx->over_key ? ", " : "",
+              cx->over_key ? r->over_text : "", r->msg);
+    }
+    double row[10] = {(double)(k + 1),
+                      cx->over_key ? atof(r->over_text) : 0.0,
+                      r->qmax,
+                      ok ? r->h.H : 0.0,
+                      ok ? r->p_open : -1.0,
+                      ok ? r->h.p_max : 0.0,
+                      ok ? r->h.area : 0.0,
+                      ok ? r->h.q_at : 0.0,
+                      (double)r->steps,
+                      ok ? 1.0 : 0.0};
+    rc = dm_csv_writer_row(w, row, err);
+  }
+  if (w && !rc)
+    return dm_csv_writer_close(w, err);
+  if (w)
+    dm_csv_writer_abort(w);
+  return rc;
+}
+
+/* A positive quantity of the given unit, or a usage error naming it. */
+static int bench_quantity(const char *opt, const char *text, const char *unit,
+                          double *v) {
+  dm_error err = {0};
+  if (dm_units_convert(text, unit, v, &err) || !(*v > 0)) {
+    fprintf(stderr, "damper bench: %s: %s\n", opt,
+            err.msg[0] ? err.msg : "must be positive");
+    return DM_EUSAGE;
+  }
+  return 0;
+}
+
 int cli_bench(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  return 1;
+  bench_ctx cx = {.input = "pump.Q",
+                  .flow = "pump.Q",
+                  .dp = "valve.dp",
+                  .lift = "valve.lift",
+                  .dir = ".",
+                  .t_ramp = 2.0,
+                  .ramps = 1};
+  const char *qlist = "30 l/min", *over = NULL;
+  long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (cli_is_help(a)) {
+      fputs(bench_usage, stdout);
+      return 0;
+    } else if (v && strcmp(a, "--input") == 0) {
+      cx.input = argv[++i];
+    } else if (v && strcmp(a, "--flow") == 0) {
+      cx.flow = argv[++i];
+    } else if (v && strcmp(a, "--dp") == 0) {
+      cx.dp = argv[++i];
+    } else if (v && strcmp(a, "--lift") == 0) {
+      cx.lift = strcmp(v, "none") == 0 ? NULL : v;
+      i++;
+    } else if (v && strcmp(a, "--qmax") == 0) {
+      qlist = argv[++i];
+    } else if (v && strcmp(a, "--over") == 0) {
+      over = argv[++i];
+    } else if (v && strcmp(a, "-o") == 0) {
+      cx.dir = argv[++i];
+    } else if (v && strcmp(a, "-j") == 0) {
+      jobs = atol(argv[++i]);
+    } else if (v && strcmp(a, "--ramps") == 0) {
+      cx.ramps = atoi(argv[++i]);
+    } else if (v && strcmp(a, "--ramp-time") == 0) {
+      if (bench_quantity(a, argv[++i], "s", &cx.t_ramp))
+        return DM_EUSAGE;
+    } else if (v && strcmp(a, "--open-lift") == 0) {
+      if (bench_quantity(a, argv[++i], "m", &cx.open_lift))
+        return DM_EUSAGE;
+    } else if (a[0] == '-' || cx.model) {
+      fprintf(stderr, "damper bench: unexpected argument '%s'\n\n%s", a,
+              bench_usage);
+      return DM_EUSAGE;
+    } else {
+      cx.model = a;
+    }
+  }
+  if (!cx.model || cx.ramps < 1 || cx.ramps > 50 || jobs < 1 ||
+      !strchr(cx.input, '.')) {
+    fputs(bench_usage, stderr);
+    return DM_EUSAGE;
+  }
+  double *qs;
+  size_t n_q;
+  if (cli_number_list("bench", qlist, "m^3/s", &qs, &n_q))
+    return DM_EUSAGE;
+  for (size_t b = 0; b < n_q; b++)
+    if (!(qs[b] > 0)) {
+      fprintf(stderr, "damper bench: --qmax: %g m^3/s is not positive\n",
+              qs[b]);
+      free(qs);
+      return DM_EUSAGE;
+    }
+  char over_buf[1024] = "";
+  char *overs[256] = {NULL};
+  size_t n_over = 1;
+  if (over) {
+    if (cli_over_split("bench", over, over_buf, sizeof over_buf, overs, 256,
+                       &n_over)) {
+      free(qs);
+      return DM_EUSAGE;
+    }
+    cx.over_key = over_buf;
+  }
+  cx.n_runs = n_over * n_q;
+  cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
+  if (!cx.runs) {
+    free(qs);
+    return DM_ENOMEM;
+  }
+  for (size_t a = 0; a < n_over; a++)
+    for (size_t b = 0; b < n_q; b++) {
+      bench_run *r = &cx.runs[a * n_q + b];
+      r->qmax = qs[b];
+      snprintf(r->over_text, sizeof r->over_text, "%s",
+               overs[a] ? overs[a] : "");
+    }
+  free(qs);
+  pthread_mutex_init(&cx.lock, NULL);
+  int stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
+  /* Rows in run order, whatever the number of threads. */
+  dm_error err = {0};
+  size_t done = 0, failed = 0;
+  int rc = bench_write_table(&cx, &done, &failed, &err);
+  if (!rc && (rc = bench_report(&cx, n_over, n_q)))
+    dm_error_set(&err, rc, "%s: cannot write the plots and report", cx.dir);
+  if (rc) {
+    fprintf(stderr, "damper: %s\n", err.msg);
+  } else {
+    printf("%zu of %zu runs done, %zu failed; wrote %s/bench.csv, dpq.svg%s "
+           "and report.html\n",
+           done, cx.n_runs, failed, cx.dir, cx.over_key ? ", h.svg" : "");
+    printf("%-12s %12s %9s %14s %12s %12s\n", cx.over_key ? cx.over_key : "",
+           "Qmax [l/min]", "H [%]", "p_open [bar]", "p_max [bar]", "area [W]");
+    for (size_t k = 0; k < cx.n_runs; k++) {
+      const bench_run *r = &cx.runs[k];
+      if (bench_ok(r))
+        printf("%-12s %12g %9.3f %14.2f %12.2f %12.4g\n", r->over_text,
+               r->qmax * 60000.0, r->h.H,
+               r->p_open < 0 ? NAN : r->p_open * 1e-5, r->h.p_max * 1e-5,
+               r->h.area);
+    }
+  }
+  for (size_t k = 0; k < cx.n_runs; k++) {
+    free(cx.runs[k].t);
+    free(cx.runs[k].q);
+    free(cx.runs[k].dp);
+    free(cx.runs[k].lift);
+  }
+  free(cx.runs);
+  pthread_mutex_destroy(&cx.lock);
+  if (rc)
+    return rc;
+  if (stopped)
+    return 130;
+  return failed ? DM_ESOLVER : 0;
 }

@@ -74,6 +74,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
           T + ph / 2);
   cli_xml_escape(f, ylabel);
   fputs("</text>\n", f);
+  size_t n_legend = 0; /* unlabelled series take no legend line */
   for (size_t k = 0; k < n_series; k++) {
     size_t ci = s[k].color > 0 ? (size_t)s[k].color - 1 : k;
     const char *c = svg_colors[ci % (sizeof svg_colors / sizeof *svg_colors)];
@@ -89,7 +90,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
               SX(s[k].x[i]), SY(s[k].y[i]), c);
     if (s[k].label) {
       fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"%s\">", L + 12,
-              T + 16 + 15.0 * (double)k, c);
+              T + 16 + 15.0 * (double)n_legend++, c);
       cli_xml_escape(f, s[k].label);
       fputs("</text>\n", f);
     }

@@ -44,6 +44,8 @@ int main(int argc, char **argv) {
     return cli_check(argc - 1, argv + 1);
   if (strcmp(cmd, "sweep") == 0)
     return cli_sweep(argc - 1, argv + 1);
+  if (strcmp(cmd, "bench") == 0)
+    return cli_bench(argc - 1, argv + 1);
   if (strcmp(cmd, "regress") == 0)
     return cli_regress(argc - 1, argv + 1);
   if (strcmp(cmd, "list") == 0)
