@@ -41,7 +41,8 @@ typedef struct bench_run {
   char over_text[64]; /* the --over value as written */
   int done, rc;
   dm_hyst h;
-  double p_open; /* [Pa]; -1: not measured */
+  double p_open; /* [Pa], lift threshold; -1: not measured */
+  double p_knee; /* [Pa], knee of the rising dp-Q branch; -1: none */
   long steps;
   double *t, *q, *dp, *lift; /* the last ramp */
   size_t n;
@@ -118,6 +119,9 @@ static int bench_measure(const bench_ctx *cx, bench_run *r, dm_error *err) {
   int rc = dm_hyst_width(r->q, r->dp, r->n, NULL, &r->h, err);
   if (rc)
     return rc;
+  r->p_knee = dm_hyst_knee(r->q, r->dp, r->h.i_top + 1);
+  if (isnan(r->p_knee))
+    r->p_knee = -1;
   r->p_open = -1;
   if (cx->lift) {
     double ymax = 0;
@@ -152,38 +156,48 @@ static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
   return dm_csv_writer_close(w, err);
 }
 
-static void bench_one(void *ctx, size_t k) {
-  bench_ctx *cx = ctx;
-  bench_run *r = &cx->runs[k];
+/* The model of one run: the flow program, its duration and sampling, the
+ * --over value (over_text NULL: none), and the recorder's probes. */
+static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
+                      dm_registry **reg, dm_model **m, dm_netlist **net,
+                      bench_rec *s, dm_error *err) {
   char input[4096], tend[64], dt[64], over[160];
   const char *sets[4] = {input, tend, dt, over};
   size_t n_sets = 3;
-  dm_error err = {0};
-  int rc = 0;
-  if (bench_program(cx, r->qmax, input, sizeof input))
-    rc = dm_error_set(&err, DM_EUSAGE, "--ramps %d: program too long",
-                      cx->ramps);
+  *reg = NULL;
+  *m = NULL;
+  *net = NULL;
+  if (bench_program(cx, qmax, input, sizeof input))
+    return dm_error_set(err, DM_EUSAGE, "--ramps %d: program too long",
+                        cx->ramps);
   snprintf(tend, sizeof tend, "solver.t_end=%.17g",
            2.0 * cx->ramps * cx->t_ramp);
   snprintf(dt, sizeof dt, "solver.dt_out=%.17g", cx->t_ramp / 400);
-  if (cx->over_key) {
-    snprintf(over, sizeof over, "%s=%s", cx->over_key, r->over_text);
+  if (cx->over_key && over_text) {
+    snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
     n_sets = 4;
   }
-  dm_registry *reg = NULL;
-  dm_model *m = NULL;
-  dm_netlist *net = NULL;
+  int rc = cli_load(cx->model, sets, n_sets, reg, m, net, err);
+  if (rc)
+    return rc;
+  s->net = *net;
+  s->t_keep = 2.0 * (cx->ramps - 1) * cx->t_ramp * (1.0 - 1e-9);
+  const char *paths[3] = {cx->flow, cx->dp, cx->lift};
+  s->n_pr = cx->lift ? 3 : 2;
+  for (int i = 0; !rc && i < s->n_pr; i++)
+    rc = dm_probe_resolve(*net, paths[i], NULL, &s->pr[i], err);
+  return rc;
+}
+
+static void bench_one(void *ctx, size_t k) {
+  bench_ctx *cx = ctx;
+  bench_run *r = &cx->runs[k];
+  dm_error err = {0};
+  dm_registry *reg;
+  dm_model *m;
+  dm_netlist *net;
   bench_rec s = {0};
-  if (!rc)
-    rc = cli_load(cx->model, sets, n_sets, &reg, &m, &net, &err);
-  if (!rc) {
-    s.net = net;
-    s.t_keep = 2.0 * (cx->ramps - 1) * cx->t_ramp * (1.0 - 1e-9);
-    const char *paths[3] = {cx->flow, cx->dp, cx->lift};
-    s.n_pr = cx->lift ? 3 : 2;
-    for (int i = 0; !rc && i < s.n_pr; i++)
-      rc = dm_probe_resolve(net, paths[i], NULL, &s.pr[i], &err);
-  }
+  int rc = bench_load(cx, r->qmax, r->over_text, &reg, &m, &net, &s, &err);
   dm_solver_stats st = {0};
   if (!rc)
     rc = dm_solver_run(net, &m->opts, bench_sample, &s, &st, &err);
@@ -321,13 +335,16 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
   fprintf(f,
           "<p>H = max(p_up - p_down) / p_max &times; 100 %% at equal flow "
           "(5..95 %% of Qmax), last of %d ramp(s) of %g s each way; opening "
-          "pressure: the pressure drop where the lift first reaches %s.</p>\n"
+          "pressure: the pressure drop where the lift first reaches %s; "
+          "knee: where the rising branch lies farthest above the diagonal of "
+          "its scaled dp-Q box.</p>\n"
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th><th>",
           cx->ramps, cx->t_ramp,
           cx->open_lift > 0 ? "--open-lift" : "1 % of its largest value");
   cli_xml_escape(f, cx->over_key ? cx->over_key : "");
   fputs("</th><th>Qmax [l/min]</th><th>H [%]</th><th>opening pressure "
-        "[bar]</th><th>p_max [bar]</th><th>loop area [W]</th><th>steps</th>"
+        "[bar]</th><th>knee [bar]</th><th>p_max [bar]</th><th>loop area "
+        "[W]</th><th>steps</th>"
         "</tr>\n",
         f);
   for (size_t k = 0; k < cx->n_runs; k++) {
@@ -338,19 +355,16 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
     cli_xml_escape(f, r->over_text);
     fprintf(f, "</td><td>%g</td>", r->qmax * 60000.0);
     if (r->rc) {
-      fputs("<td colspan=\"5\">failed: ", f);
+      fputs("<td colspan=\"6\">failed: ", f);
       cli_xml_escape(f, r->msg);
       fputs("</td></tr>\n", f);
-    } else if (r->p_open < 0) {
-      fprintf(f,
-              "<td>%.3f</td><td>-</td><td>%.2f</td><td>%.3g</td>"
-              "<td>%ld</td></tr>\n",
-              r->h.H, r->h.p_max * 1e-5, r->h.area, r->steps);
     } else {
-      fprintf(f,
-              "<td>%.3f</td><td>%.2f</td><td>%.2f</td><td>%.3g</td>"
-              "<td>%ld</td></tr>\n",
-              r->h.H, r->p_open * 1e-5, r->h.p_max * 1e-5, r->h.area, r->steps);
+      fprintf(f, "<td>%.3f</td>", r->h.H);
+      double ps[2] = {r->p_open, r->p_knee};
+      for (int i = 0; i < 2; i++)
+        fprintf(f, ps[i] < 0 ? "<td>-</td>" : "<td>%.2f</td>", ps[i] * 1e-5);
+      fprintf(f, "<td>%.2f</td><td>%.3g</td><td>%ld</td></tr>\n",
+              r->h.p_max * 1e-5, r->h.area, r->steps);
     }
   }
   fputs("</table>\n", f);
@@ -361,11 +375,11 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
                              dm_error *err) {
   char path[4096];
   snprintf(path, sizeof path, "%s/bench.csv", cx->dir);
-  static const char *const cols[] = {"run",    "over",  "Qmax", "H",
-                                     "p_open", "p_max", "area", "Q_at_H",
-                                     "steps",  "ok"};
+  static const char *const cols[] = {"run",    "over",   "Qmax",  "H",
+                                     "p_open", "p_knee", "p_max", "area",
+                                     "Q_at_H", "steps",  "ok"};
   dm_csv_writer *w = NULL;
-  int rc = dm_csv_writer_open(&w, path, 10, cols, err);
+  int rc = dm_csv_writer_open(&w, path, 11, cols, err);
   for (size_t k = 0; !rc && k < cx->n_runs; k++) {
     const bench_run *r = &cx->runs[k];
     if (!r->done)
@@ -379,11 +393,12 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
               r->qmax * 60000.0, cx->over_key ? ", " : "",
               cx->over_key ? r->over_text : "", r->msg);
     }
-    double row[10] = {(double)(k + 1),
+    double row[11] = {(double)(k + 1),
                       cx->over_key ? atof(r->over_text) : 0.0,
                       r->qmax,
                       ok ? r->h.H : 0.0,
                       ok ? r->p_open : -1.0,
+                      ok ? r->p_knee : -1.0,
                       ok ? r->h.p_max : 0.0,
                       ok ? r->h.area : 0.0,
                       ok ? r->h.q_at : 0.0,
@@ -499,6 +514,21 @@ int cli_bench(int argc, char **argv) {
                overs[a] ? overs[a] : "");
     }
   free(qs);
+  /* The model, the flow input and the output paths checked once, before
+   * any run: a mistake there would fail every run the same way. */
+  {
+    dm_error err = {0};
+    dm_registry *reg;
+    dm_model *m;
+    dm_netlist *net;
+    bench_rec s = {0};
+    int rc = bench_load(&cx, cx.runs[0].qmax, NULL, &reg, &m, &net, &s, &err);
+    cli_unload(reg, m, net);
+    if (rc) {
+      free(cx.runs);
+      return cli_fail(&err);
+    }
+  }
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
   /* Rows in run order, whatever the number of threads. */
@@ -513,14 +543,16 @@ int cli_bench(int argc, char **argv) {
     printf("%zu of %zu runs done, %zu failed; wrote %s/bench.csv, dpq.svg%s "
            "and report.html\n",
            done, cx.n_runs, failed, cx.dir, cx.over_key ? ", h.svg" : "");
-    printf("%-12s %12s %9s %14s %12s %12s\n", cx.over_key ? cx.over_key : "",
-           "Qmax [l/min]", "H [%]", "p_open [bar]", "p_max [bar]", "area [W]");
+    printf("%-12s %12s %9s %13s %11s %12s %10s\n",
+           cx.over_key ? cx.over_key : "", "Qmax [l/min]", "H [%]",
+           "p_open [bar]", "knee [bar]", "p_max [bar]", "area [W]");
     for (size_t k = 0; k < cx.n_runs; k++) {
       const bench_run *r = &cx.runs[k];
       if (bench_ok(r))
-        printf("%-12s %12g %9.3f %14.2f %12.2f %12.4g\n", r->over_text,
+        printf("%-12s %12g %9.3f %13.2f %11.2f %12.2f %10.4g\n", r->over_text,
                r->qmax * 60000.0, r->h.H,
-               r->p_open < 0 ? NAN : r->p_open * 1e-5, r->h.p_max * 1e-5,
+               r->p_open < 0 ? NAN : r->p_open * 1e-5,
+               r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5,
                r->h.area);
     }
   }

@@ -83,3 +83,27 @@ double dm_hyst_first_crossing(const double *x, const double *y, size_t n,
   }
   return NAN;
 }
+
+double dm_hyst_knee(const double *q, const double *p, size_t n) {
+  if (n < 3)
+    return NAN;
+  double q0 = q[0], q1 = q[0], p0 = p[0], p1 = p[0];
+  for (size_t k = 1; k < n; k++) {
+    q0 = fmin(q0, q[k]);
+    q1 = fmax(q1, q[k]);
+    p0 = fmin(p0, p[k]);
+    p1 = fmax(p1, p[k]);
+  }
+  if (!(q1 > q0) || !(p1 > p0))
+    return NAN;
+  size_t best = 0;
+  double d = -HUGE_VAL;
+  for (size_t k = 0; k < n; k++) {
+    double e = (p[k] - p0) / (p1 - p0) - (q[k] - q0) / (q1 - q0);
+    if (e > d) {
+      d = e;
+      best = k;
+    }
+  }
+  return p[best];
+}

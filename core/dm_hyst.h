@@ -51,4 +51,13 @@ int dm_hyst_width(const double *q, const double *p, size_t n,
 double dm_hyst_first_crossing(const double *x, const double *y, size_t n,
                               double level);
 
+/* The knee of a rising branch q[0..n-1], p[0..n-1] (q from about zero to
+ * its peak): with q scaled to 0..1 by its peak and p to 0..1 between its
+ * least and largest value, the sample farthest above the diagonal
+ * (largest p' - q'), as in the "Kneedle" method. A preloaded valve's
+ * pressure rises at almost no flow until it opens and then climbs slowly
+ * with the flow: the knee is the opening. Returns p there; NAN for fewer
+ * than 3 samples or a flat branch. */
+double dm_hyst_knee(const double *q, const double *p, size_t n);
+
 #endif

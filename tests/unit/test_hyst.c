@@ -102,6 +102,14 @@ int main(void) {
   CHECK(fabs(dm_hyst_first_crossing(x, y, 5, 1.0) - 4.0) < 1e-12, "crossing");
   CHECK(isnan(dm_hyst_first_crossing(x, y, 5, 7.0)), "never reached");
   CHECK(dm_hyst_first_crossing(x, y, 5, -5.0) == 0, "reached at once");
+  /* knee: pressure up to 30 at (almost) no flow, then 30 + 20 (q - 0.01): the
+   * corner is the sample (0.01, 30) */
+  double kq[6] = {0, 0.005, 0.01, 0.4, 0.7, 1.0}, kp[6];
+  for (int i = 0; i < 6; i++)
+    kp[i] = kq[i] <= 0.01 ? 3000 * kq[i] : 30 + 20 * (kq[i] - 0.01);
+  CHECK(fabs(dm_hyst_knee(kq, kp, 6) - 30.0) < 1e-12, "knee %g, corner 30",
+        dm_hyst_knee(kq, kp, 6));
+  CHECK(isnan(dm_hyst_knee(kq, z, 3)), "flat branch has no knee");
   free(q);
   free(p);
   return dm_test_end();
