@@ -92,3 +92,8 @@ set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# damper bench: the valve flow stand, end to end
+add_test(NAME bench_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})

@@ -1,7 +1,7 @@
 #!/bin/sh
-# The sweep report as a person sees it: headless Chromium loads
-# report.html with no script errors, and both plots are in its DOM with
-# their series.
+# The sweep and bench reports as a person sees them: headless Chromium
+# loads each report.html with no script errors, and the plots are in its
+# DOM with their series.
 set -u
 damper=$1
 src=$2
@@ -24,5 +24,22 @@ if [ -n "$chromium" ]; then
   expect "5 series (2 F-v + 3 loops)" [ "$(grep -o '<polyline class="series"' "$tmp/dom.html" | wc -l)" -eq 5 ]
   expect "the table is there" grep -q "F rebound \[N\]" "$tmp/dom.html"
   expect "no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/chromium.log")" -eq 0 ]
+fi
+mkdir "$tmp/bench"
+"$damper" bench "$src/models/valve_bench.yaml" --over valve.h_pre=0,0.2mm \
+  -o "$tmp/bench" >/dev/null
+expect "bench writes the report" [ -s "$tmp/bench/report.html" ]
+if [ -n "$chromium" ]; then
+  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu \
+    --disable-quic --no-first-run --disable-background-networking \
+    --disable-component-update --disable-sync --user-data-dir="$tmp/profile" \
+    --enable-logging=stderr --dump-dom "file://$tmp/bench/report.html" \
+    >"$tmp/bdom.html" 2>"$tmp/bchromium.log"
+  expect "chromium loads the bench report" [ $? -eq 0 ]
+  expect "bench: both plots in the DOM" [ "$(grep -c '<svg' "$tmp/bdom.html")" -eq 2 ]
+  expect "bench: 5 series (2 rising + 2 falling + H)" [ "$(grep -o '<polyline class="series"' "$tmp/bdom.html" | wc -l)" -eq 5 ]
+  expect "bench: the falling branches dashed" [ "$(grep -o 'stroke-dasharray' "$tmp/bdom.html" | wc -l)" -eq 2 ]
+  expect "bench: the table is there" grep -q "opening pressure" "$tmp/bdom.html"
+  expect "bench: no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/bchromium.log")" -eq 0 ]
 fi
 expect_summary

@@ -1,0 +1,128 @@
+#!/bin/sh
+# damper bench on the shim-valve paper's flow stand (models/valve_bench.yaml,
+# Valve 1): no loop without disc friction, a loop with it that widens with
+# preload, is independent of the ramp rate, opens where the stack mechanics
+# (damper stack) says; the files, plots and report; deterministic across
+# thread counts; a failing run is reported while the others go on; Ctrl-C
+# keeps the runs that finished; bad input.
+set -u
+damper=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/../lib/expect.sh"
+model="$src/models/valve_bench.yaml"
+# bench.csv columns: 1 run, 2 over, 3 Qmax, 4 H, 5 p_open, 6 p_knee,
+# 7 p_max, 8 area, 9 Q_at_H, 10 steps, 11 ok
+col() { awk -F, -v r="$2" -v c="$3" 'NR == r + 1 { print $c }' "$1/bench.csv"; }
+mkdir "$tmp/f" "$tmp/p" "$tmp/p1" "$tmp/r" "$tmp/fail" "$tmp/int"
+
+# friction: none gives no loop (H below 0.1 %; the model's own viscous
+# filter leaves 2e-6), the paper's mu = 0.25 a loop of percents
+"$damper" bench "$model" --over valve.mu_f=0,0.25 -o "$tmp/f" >"$tmp/f.out" 2>&1
+expect "bench runs (mu_f 0, 0.25)" [ $? -eq 0 ] || cat "$tmp/f.out"
+h0=$(col "$tmp/f" 1 4)
+h1=$(col "$tmp/f" 2 4)
+expect "no friction, no loop (H = $h0 %)" awk -v h="$h0" 'BEGIN { exit !(h < 0.1 && h > -0.1) }'
+expect "disc friction opens a loop (H = $h1 %)" awk -v h="$h1" 'BEGIN { exit !(h > 1) }'
+# the loop area is no larger than its widest gap times the peak flow, and
+# positive (p_up > p_down) with friction; nearly nothing without
+expect "loop area within its bound" awk -F, 'NR == 3 { a = $8; b = $4 / 100 * $7 * $3; exit !(a > 0 && a < b) }' "$tmp/f/bench.csv"
+expect "no friction, no area" awk -F, 'NR == 2 { a = $8 < 0 ? -$8 : $8; exit !(a < 1e-4 * $7 * $3) }' "$tmp/f/bench.csv"
+
+# preload: H grows with the hub-land height (paper Fig. 13), and the
+# opening pressure is the stack's (damper stack, same geometry) within
+# 1 bar: the lift threshold (1 % of the largest lift) lies about
+# 0.01 (p_max - p_open) = 0.2-0.3 bar above the opening on the stack's
+# linear lift law, and the ports add a little drop
+"$damper" bench "$model" --over valve.h_pre=0,0.1mm,0.2mm -o "$tmp/p" -j 2 >"$tmp/p.out" 2>&1
+expect "bench runs (h_pre 0, 0.1, 0.2 mm)" [ $? -eq 0 ] || cat "$tmp/p.out"
+ha=$(col "$tmp/p" 1 4)
+hb=$(col "$tmp/p" 2 4)
+hc=$(col "$tmp/p" 3 4)
+expect "H grows with preload ($ha < $hb < $hc %)" awk -v a="$ha" -v b="$hb" -v c="$hc" 'BEGIN { exit !(a < b && b < c) }'
+k=1
+for pre in 0 0.1mm 0.2mm; do
+  ps=$("$damper" stack --discs "17.6x0.15*5,17.6x0.20,17.6x0.25" --clamp 4.5mm \
+    --port-radius 6mm --preload $pre | awk '/^opening pressure/ { print $3 }')
+  po=$(col "$tmp/p" $k 5)
+  expect "h_pre $pre: opens at $po Pa, damper stack $ps bar" awk -v o="$po" -v s="$ps" 'BEGIN { d = o / 1e5 - s; exit !(s != "" && d > -1 && d < 1) }'
+  k=$((k + 1))
+done
+expect "the knee of the 0.2 mm loop is the opening too" awk -F, 'NR == 4 { d = ($6 - $5) / 1e5; exit !(d > -1 && d < 1) }' "$tmp/p/bench.csv"
+expect "p_max above the opening" awk -F, 'NR > 1 { if (!($7 > $5)) bad = 1 } END { exit bad }' "$tmp/p/bench.csv"
+
+# the files: a loop per run (rising then falling, up to Qmax), the plot
+# with a solid and a dashed branch per run, H against the --over value,
+# the report with both plots and the table
+expect "loop_3.csv: header" [ "$(head -1 "$tmp/p/loop_3.csv")" = "time,Q,dp,lift,branch" ]
+expect "loop_3.csv: rising to 30 l/min, then falling" awk -F, 'NR > 1 { if ($2 > q) q = $2; if ($5 == 1 && seen) bad = 1; if ($5 == -1) seen = 1 } END { exit !(!bad && seen && q > 0.000499 && q < 0.000501) }' "$tmp/p/loop_3.csv"
+expect "dpq.svg: 6 branches" [ "$(grep -c '<polyline class="series"' "$tmp/p/dpq.svg")" -eq 6 ]
+expect "dpq.svg: 3 dashed (falling)" [ "$(grep -c 'stroke-dasharray' "$tmp/p/dpq.svg")" -eq 3 ]
+expect "dpq.svg: the runs are labelled" grep -q "valve.h_pre = 0.2mm, Qmax 30 l/min" "$tmp/p/dpq.svg"
+expect "h.svg: one series of 3 points" [ "$(grep -c '<circle' "$tmp/p/h.svg")" -eq 3 ]
+expect "report: both plots inline" [ "$(grep -c '<svg' "$tmp/p/report.html")" -eq 2 ]
+expect "report: 3 rows" [ "$(grep -c '^<tr><td>' "$tmp/p/report.html")" -eq 3 ]
+expect "report: no external files" [ "$(grep -c 'src=\|href=' "$tmp/p/report.html")" -eq 0 ]
+
+# deterministic: one thread writes the same files as two
+"$damper" bench "$model" --over valve.h_pre=0,0.1mm,0.2mm -o "$tmp/p1" -j 1 >/dev/null 2>&1
+same=0
+for f in bench.csv loop_1.csv loop_2.csv loop_3.csv dpq.svg; do
+  cmp -s "$tmp/p/$f" "$tmp/p1/$f" || same=1
+done
+expect "-j 1 and -j 2 give the same files" [ $same -eq 0 ]
+
+# rate and amplitude: Coulomb friction makes the relative loop width
+# independent of the ramp time; 30 and 60 l/min (paper Fig. 14) within 20 %
+"$damper" bench "$model" --ramp-time 0.5s --qmax 30,60l/min --ramps 2 -o "$tmp/r" >"$tmp/r.out" 2>&1
+expect "bench runs (0.5 s ramps, 30 and 60 l/min)" [ $? -eq 0 ] || cat "$tmp/r.out"
+expect "H the same at 0.5 s as at 2 s ramps" awk -F, -v h="$h1" 'NR == 2 { d = $4 / h - 1; exit !(d > -0.02 && d < 0.02) }' "$tmp/r/bench.csv"
+expect "H at 60 l/min within 20 % of 30 l/min" awk -F, 'NR == 2 { a = $4 } NR == 3 { r = $4 / a; exit !(r > 0.8 && r < 1.2) }' "$tmp/r/bench.csv"
+expect "--ramps 2: the loop is the second ramp" awk -F, 'NR == 2 { exit !($1 > 0.999 && $1 < 1.001) }' "$tmp/r/loop_1.csv"
+
+# a failing run is reported, the others go on (exit 4)
+"$damper" bench "$model" --over valve.h_pre=0.1mm,-1mm,0.2mm -o "$tmp/fail" >"$tmp/fail.out" 2>&1
+expect "a failing run exits 4" [ $? -eq 4 ]
+expect "it names the run and the parameter" grep -q "run 2 (Qmax = 30 l/min, -1mm) failed: .*'h_pre' of 'valve'.*out of range" "$tmp/fail.out"
+expect "the others finish (ok 1, 0, 1)" [ "$(awk -F, 'NR > 1 { printf "%s", $11 }' "$tmp/fail/bench.csv")" = "101" ]
+expect "the report shows the failure" grep -q "failed: " "$tmp/fail/report.html"
+
+# --lift none: no lift-based opening (-1), the knee still
+"$damper" bench "$model" --lift none -o "$tmp/f" >/dev/null 2>&1
+expect "--lift none" awk -F, 'NR == 2 { exit !($5 == -1 && $6 > 30e5 && $6 < 40e5) }' "$tmp/f/bench.csv"
+
+# Ctrl-C after the first run: exit 130, the finished runs written
+"$damper" bench "$model" --ramps 50 --over valve.h_pre=0,0.05mm,0.1mm,0.15mm,0.2mm,0.25mm \
+  -j 1 -o "$tmp/int" >"$tmp/int.out" 2>&1 &
+pid=$!
+i=0
+while [ ! -f "$tmp/int/loop_1.csv" ] && [ $i -lt 600 ]; do
+  sleep 0.05
+  i=$((i + 1))
+done
+kill -INT $pid
+wait $pid
+expect "Ctrl-C exits 130" [ $? -eq 130 ]
+rows=$(awk -F, 'NR > 1 && $11 == 1' "$tmp/int/bench.csv" | wc -l)
+expect "Ctrl-C keeps the finished runs ($rows of 6)" [ "$rows" -ge 1 -a "$rows" -lt 6 ]
+expect "Ctrl-C: no unfinished run in the table" [ "$(awk 'END { print NR - 1 }' "$tmp/int/bench.csv")" -eq "$rows" ]
+
+# bad input
+"$damper" bench >/dev/null 2>&1
+expect "no model: exit 1" [ $? -eq 1 ]
+"$damper" bench "$model" --qmax -5l/min -o "$tmp" >"$tmp/e.out" 2>&1
+expect "negative --qmax: exit 1" [ $? -eq 1 ]
+expect "negative --qmax: message" grep -q "damper bench: --qmax: .* is not positive" "$tmp/e.out"
+"$damper" bench "$model" --ramp-time 2kg -o "$tmp" >"$tmp/e.out" 2>&1
+expect "--ramp-time in kg: exit 1" [ $? -eq 1 ]
+"$damper" bench "$model" --ramps 0 -o "$tmp" >/dev/null 2>&1
+expect "--ramps 0: exit 1" [ $? -eq 1 ]
+"$damper" bench "$model" --dp valve.nope -o "$tmp" >"$tmp/e.out" 2>&1
+expect "unknown output: exit 2, before any run" [ $? -eq 2 -a ! -f "$tmp/bench.csv" ]
+expect "unknown output: message" grep -q "output 'valve.nope': component 'valve' (shim_stack) has no 'nope'" "$tmp/e.out"
+"$damper" bench "$model" --over valve.h_pre -o "$tmp" >"$tmp/e.out" 2>&1
+expect "--over without values: exit 1" [ $? -eq 1 ]
+"$damper" bench --help | grep -q "usage: damper bench MODEL.yaml"
+expect "--help" [ $? -eq 0 ]
+expect_summary
