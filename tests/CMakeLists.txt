@@ -97,3 +97,7 @@ add_test(NAME report_in_chromium
 add_test(NAME bench_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# The hysteresis study example reproduces the paper's findings.
+add_test(NAME example_hysteresis_study
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_hysteresis_study.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
