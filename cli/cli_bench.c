@@ -118,7 +118,8 @@ static int bench_program(const bench_ctx *cx, double qmax, char *buf,
 static int bench_measure(const bench_ctx *cx, bench_run *r, dm_error *err) {
   int rc = dm_hyst_width(r->q, r->dp, r->n, NULL, &r->h, err);
   if (rc)
-    return rc;
+    return dm_error_prefix(err, "the loop of --flow %s and --dp %s: ", cx->flow,
+                           cx->dp);
   r->p_knee = dm_hyst_knee(r->q, r->dp, r->h.i_top + 1);
   if (isnan(r->p_knee))
     r->p_knee = -1;
@@ -161,7 +162,7 @@ static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
 static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
                       dm_registry **reg, dm_model **m, dm_netlist **net,
                       bench_rec *s, dm_error *err) {
-  char input[4096], tend[64], dt[64], over[160];
+  char input[16384], tend[64], dt[64], over[160];
   const char *sets[4] = {input, tend, dt, over};
   size_t n_sets = 3;
   *reg = NULL;

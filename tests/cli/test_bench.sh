@@ -121,6 +121,11 @@ expect "--ramps 0: exit 1" [ $? -eq 1 ]
 "$damper" bench "$model" --dp valve.nope -o "$tmp" >"$tmp/e.out" 2>&1
 expect "unknown output: exit 2, before any run" [ $? -eq 2 -a ! -f "$tmp/bench.csv" ]
 expect "unknown output: message" grep -q "output 'valve.nope': component 'valve' (shim_stack) has no 'nope'" "$tmp/e.out"
+# the tank's flow is the flow into the tank: negative, no rising ramp
+mkdir "$tmp/neg"
+"$damper" bench "$model" --flow tank.Q -o "$tmp/neg" >"$tmp/e.out" 2>&1
+expect "a flow that never rises: exit 4" [ $? -eq 4 ]
+expect "a flow that never rises: message" grep -q "the loop of --flow tank.Q and --dp valve.dp: hysteresis: peak flow 0 and peak pressure .* must be positive" "$tmp/e.out"
 "$damper" bench "$model" --over valve.h_pre -o "$tmp" >"$tmp/e.out" 2>&1
 expect "--over without values: exit 1" [ $? -eq 1 ]
 "$damper" bench --help | grep -q "usage: damper bench MODEL.yaml"
