@@ -19,7 +19,8 @@ static const char bench_usage[] =
     "usage: damper bench MODEL.yaml [--input COMP.PARAM] [--flow PATH]\n"
     "                    [--dp PATH] [--lift PATH|none] [--qmax LIST]\n"
     "                    [--ramp-time T] [--ramps N] [--open-lift Y]\n"
-    "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
+    "                    [--over COMP.PARAM=V1,V2,...] [--set C.P=V ...]\n"
+    "                    [-o DIR] [-j N]\n"
     "\n"
     "The valve flow stand: for every peak flow of --qmax (default 30 l/min)\n"
     "and every value of --over, the input --input (default pump.Q) becomes\n"
@@ -34,7 +35,10 @@ static const char bench_usage[] =
     "lift, branch: +1 rising, -1 falling) per run, DIR/dpq.svg, DIR/h.svg\n"
     "(H against the --over value) and DIR/report.html. Runs in parallel on\n"
     "-j threads (default: all cores); a failing run is reported and the\n"
-    "others go on; Ctrl-C keeps the runs that finished.\n";
+    "others go on; Ctrl-C keeps the runs that finished. --set changes the\n"
+    "model for every run, as for damper run.\n";
+
+#define BENCH_MAX_SETS 32
 
 typedef struct bench_run {
   double qmax;        /* peak flow [m^3/s] */
@@ -53,6 +57,8 @@ typedef struct bench_ctx {
   const char *model, *input, *flow, *dp, *lift, *over_key, *dir;
   double t_ramp, open_lift; /* open_lift 0: 1 % of the largest lift */
   int ramps;
+  const char *user_sets[BENCH_MAX_SETS]; /* --set */
+  size_t n_user_sets;
   bench_run *runs;
   size_t n_runs;
   pthread_mutex_t lock;
@@ -163,8 +169,14 @@ static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
                       dm_registry **reg, dm_model **m, dm_netlist **net,
                       bench_rec *s, dm_error *err) {
   char input[16384], tend[64], dt[64], over[160];
-  const char *sets[4] = {input, tend, dt, over};
-  size_t n_sets = 3;
+  /* the user's --set first, so that the program's own settings win */
+  const char *sets[BENCH_MAX_SETS + 4];
+  size_t n_sets = 0;
+  for (size_t i = 0; i < cx->n_user_sets; i++)
+    sets[n_sets++] = cx->user_sets[i];
+  sets[n_sets++] = input;
+  sets[n_sets++] = tend;
+  sets[n_sets++] = dt;
   *reg = NULL;
   *m = NULL;
   *net = NULL;
@@ -176,7 +188,7 @@ static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
   snprintf(dt, sizeof dt, "solver.dt_out=%.17g", cx->t_ramp / 400);
   if (cx->over_key && over_text) {
     snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
-    n_sets = 4;
+    sets[n_sets++] = over;
   }
   int rc = cli_load(cx->model, sets, n_sets, reg, m, net, err);
   if (rc)
@@ -450,6 +462,12 @@ int cli_bench(int argc, char **argv) {
     } else if (v && strcmp(a, "--lift") == 0) {
       cx.lift = strcmp(v, "none") == 0 ? NULL : v;
       i++;
+    } else if (v && strcmp(a, "--set") == 0) {
+      if (cx.n_user_sets == BENCH_MAX_SETS) {
+        fprintf(stderr, "damper bench: more than %d --set\n", BENCH_MAX_SETS);
+        return DM_EUSAGE;
+      }
+      cx.user_sets[cx.n_user_sets++] = argv[++i];
     } else if (v && strcmp(a, "--qmax") == 0) {
       qlist = argv[++i];
     } else if (v && strcmp(a, "--over") == 0) {

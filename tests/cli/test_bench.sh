@@ -25,6 +25,10 @@ h0=$(col "$tmp/f" 1 4)
 h1=$(col "$tmp/f" 2 4)
 expect "no friction, no loop (H = $h0 %)" awk -v h="$h0" 'BEGIN { exit !(h < 0.1 && h > -0.1) }'
 expect "disc friction opens a loop (H = $h1 %)" awk -v h="$h1" 'BEGIN { exit !(h > 1) }'
+# --set applies to every run: no friction, no loop at any preload
+mkdir "$tmp/s"
+"$damper" bench "$model" --over valve.h_pre=0,0.2mm --set valve.mu_f=0 -o "$tmp/s" >/dev/null 2>&1
+expect "--set valve.mu_f=0: no loop at h_pre 0 and 0.2 mm" awk -F, 'NR > 1 { n++; if (!($4 < 0.1 && $4 > -0.1 && $11 == 1)) bad = 1 } END { exit !(n == 2 && !bad) }' "$tmp/s/bench.csv"
 # the loop area is no larger than its widest gap times the peak flow, and
 # positive (p_up > p_down) with friction; nearly nothing without
 expect "loop area within its bound" awk -F, 'NR == 3 { a = $8; b = $4 / 100 * $7 * $3; exit !(a > 0 && a < b) }' "$tmp/f/bench.csv"
@@ -116,6 +120,8 @@ expect "negative --qmax: exit 1" [ $? -eq 1 ]
 expect "negative --qmax: message" grep -q "damper bench: --qmax: .* is not positive" "$tmp/e.out"
 "$damper" bench "$model" --ramp-time 2kg -o "$tmp" >"$tmp/e.out" 2>&1
 expect "--ramp-time in kg: exit 1" [ $? -eq 1 ]
+"$damper" bench "$model" --set valve.bogus=1 -o "$tmp" >"$tmp/e.out" 2>&1
+expect "--set of an unknown parameter: exit 1, message" [ $? -eq 1 ] && grep -q "has no parameter 'bogus'" "$tmp/e.out"
 "$damper" bench "$model" --ramps 0 -o "$tmp" >/dev/null 2>&1
 expect "--ramps 0: exit 1" [ $? -eq 1 ]
 "$damper" bench "$model" --dp valve.nope -o "$tmp" >"$tmp/e.out" 2>&1
