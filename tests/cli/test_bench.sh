@@ -121,7 +121,8 @@ expect "negative --qmax: message" grep -q "damper bench: --qmax: .* is not posit
 "$damper" bench "$model" --ramp-time 2kg -o "$tmp" >"$tmp/e.out" 2>&1
 expect "--ramp-time in kg: exit 1" [ $? -eq 1 ]
 "$damper" bench "$model" --set valve.bogus=1 -o "$tmp" >"$tmp/e.out" 2>&1
-expect "--set of an unknown parameter: exit 1, message" [ $? -eq 1 ] && grep -q "has no parameter 'bogus'" "$tmp/e.out"
+expect "--set of an unknown parameter: exit 1" [ $? -eq 1 ]
+expect "--set of an unknown parameter: message" grep -q "has no parameter 'bogus'" "$tmp/e.out"
 "$damper" bench "$model" --ramps 0 -o "$tmp" >/dev/null 2>&1
 expect "--ramps 0: exit 1" [ $? -eq 1 ]
 "$damper" bench "$model" --dp valve.nope -o "$tmp" >"$tmp/e.out" 2>&1
