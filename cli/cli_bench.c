@@ -6,6 +6,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -149,7 +150,7 @@ static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
   static const char *const cols[] = {"time", "Q", "dp", "lift", "branch"};
   char path[4096];
   snprintf(path, sizeof path, "%s/loop_%zu.csv", cx->dir, k + 1);
-  dm_csv_writer *w;
+  dm_csv_writer *w = NULL;
   int rc = dm_csv_writer_open(&w, path, 5, cols, err);
   for (size_t i = 0; !rc && i < r->n; i++) {
     double row[5] = {r->t[i], r->q[i], r->dp[i], r->lift[i],
@@ -168,7 +169,7 @@ static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
 static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
                       dm_registry **reg, dm_model **m, dm_netlist **net,
                       bench_rec *s, dm_error *err) {
-  char input[16384], tend[64], dt[64], over[160];
+  char input[16384], tend[64], dt[64], over[1200];
   /* the user's --set first, so that the program's own settings win */
   const char *sets[BENCH_MAX_SETS + 4];
   size_t n_sets = 0;
@@ -533,8 +534,15 @@ int cli_bench(int argc, char **argv) {
                overs[a] ? overs[a] : "");
     }
   free(qs);
-  /* The model, the flow input and the output paths checked once, before
-   * any run: a mistake there would fail every run the same way. */
+  /* The output directory, the model, the flow input and the output paths
+   * checked once, before any run: a mistake there would fail every run
+   * the same way. */
+  struct stat sb;
+  if (stat(cx.dir, &sb) || !S_ISDIR(sb.st_mode) || access(cx.dir, W_OK)) {
+    fprintf(stderr, "damper: -o %s: not a writable directory\n", cx.dir);
+    free(cx.runs);
+    return DM_EIO;
+  }
   {
     dm_error err = {0};
     dm_registry *reg;

@@ -53,7 +53,7 @@ int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
     jobs = 1;
   if ((size_t)jobs > n)
     jobs = (long)n;
-  pthread_t th[256];
+  pthread_t th[256]; /* more threads than that would not help */
   long started = 0;
   for (long i = 0; i < jobs && i < 256; i++)
     started += pthread_create(&th[started], NULL, pool_worker, &p) == 0;

@@ -133,6 +133,9 @@ mkdir "$tmp/neg"
 "$damper" bench "$model" --flow tank.Q -o "$tmp/neg" >"$tmp/e.out" 2>&1
 expect "a flow that never rises: exit 4" [ $? -eq 4 ]
 expect "a flow that never rises: message" grep -q "the loop of --flow tank.Q and --dp valve.dp: hysteresis: peak flow 0 and peak pressure .* must be positive" "$tmp/e.out"
+"$damper" bench "$model" -o "$tmp/none" >"$tmp/e.out" 2>&1
+expect "no output directory: exit 6" [ $? -eq 6 ]
+expect "no output directory: message" grep -q "damper: -o $tmp/none: not a writable directory" "$tmp/e.out"
 "$damper" bench "$model" --over valve.h_pre -o "$tmp" >"$tmp/e.out" 2>&1
 expect "--over without values: exit 1" [ $? -eq 1 ]
 "$damper" bench --help | grep -q "usage: damper bench MODEL.yaml"
