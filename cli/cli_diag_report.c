@@ -40,11 +40,11 @@ static int report_file(FILE *f, const dm_diagnosis *dg, size_t k) {
   char ext_label[128];
   snprintf(ext_label, sizeof ext_label, "extended (%s)",
            dm_effects[dg->cause].id);
-  svg_series a[3] = {{x, d->meas[0], d->n, "data", 0},
-                     {x, pb, d->n, "baseline", 0},
-                     {x, pe, d->n, ext_label, 0}};
-  svg_series r[2] = {{d->t, rb, d->n, "data - baseline", 0},
-                     {d->t, re, d->n, "data - extended", 0}};
+  svg_series a[3] = {{x, d->meas[0], d->n, "data", 0, 0, 0},
+                     {x, pb, d->n, "baseline", 0, 1, 0},
+                     {x, pe, d->n, ext_label, 0, 0, 0}};
+  svg_series r[2] = {{d->t, rb, d->n, "data - baseline", 0, 1, 0},
+                     {d->t, re, d->n, "data - extended", 0, 0, 0}};
   char title[512], ylab[300];
   const char *slash = strrchr(d->path, '/');
   snprintf(title, sizeof title, "%s", slash ? slash + 1 : d->path);

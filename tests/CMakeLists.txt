@@ -11,6 +11,7 @@ dm_test(test_csv unit/test_csv.c)
 dm_test(test_engine unit/test_engine.c)
 dm_test(test_closed_form unit/test_closed_form.c)
 dm_test(test_events unit/test_events.c)
+dm_test(test_hyst unit/test_hyst.c)
 dm_test(test_conformance components/test_conformance.c)
 
 # The command line, end to end, and the bad-input catalogue.
@@ -90,4 +91,13 @@ add_test(NAME bench_stencil
 set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# damper bench: the valve flow stand, end to end
+add_test(NAME bench_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# The hysteresis study example reproduces the paper's findings.
+add_test(NAME example_hysteresis_study
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_hysteresis_study.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
