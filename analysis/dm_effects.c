@@ -290,9 +290,14 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
   if (!o)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   reason[0] = effect_params[0] = '\0';
-  /* the baseline's parameters start where the baseline fit ended */
+  /* the baseline's parameters start where the baseline fit ended, unless
+   * it ended on a bound: a baseline that lacks the effect may push its
+   * parameters there to make up for it, and from a bound the fit could
+   * not come back */
   for (size_t i = 0; base && i < s->e.n_free; i++) {
     const dm_fit_param *f = &s->e.free[i];
+    if (base->at_bound[i])
+      continue;
     double v = fmin(fmax(base->value[i], f->min), f->max);
     effects_add(o->fit, sizeof o->fit, &o->nf, "  %s: {initial: %.17g}\n",
                 f->name, v);

@@ -16,7 +16,7 @@
 #define FIT_PENALTY 1e3
 /* Forward-difference step in the normalized coordinate z in [0, 1]: large
  * against the solver's tolerance noise, small against the bounds. */
-#define FIT_DZ 1e-3
+#define FIT_DZ 1e-4
 /* Initial values are kept this far inside the bounds (the change of
  * variable has no finite preimage of a bound). */
 #define FIT_Z_EDGE 1e-3
@@ -398,29 +398,31 @@ void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
   memset(res, 0, sizeof *res);
 }
 
-/* Standard errors and correlations from s^2 (J^T J)^-1 in the parameters
- * themselves (J in z converted by dtheta/dz; offsets in SI). */
+/* Standard errors and correlations from s^2 (J^T J)^-1, computed in the
+ * well-scaled coordinates z (and offsets in units of the signal's
+ * scale), then carried to the parameters by dtheta/dz: in the parameters
+ * themselves the columns of J can differ by twenty orders of magnitude
+ * (a bulk modulus next to a friction coefficient), which a rank-revealing
+ * factorization would take for a rank loss. */
 static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
                            dm_fit_result *res) {
   size_t p = cx->p;
   gsl_matrix *J = gsl_matrix_alloc(cx->n_res, p);
   gsl_matrix *C = gsl_matrix_alloc(p, p);
-  if (!J || !C)
+  double d[128];
+  if (!J || !C || p > 128)
     goto done;
   double dz[64];
   fit_jac_z(cx, x, J, dz);
   for (size_t k = 0; k < p; k++) {
-    double d = k < cx->n_free
-                   ? fit_dtheta_dz(cx, k, fit_sigmoid(gsl_vector_get(x, k)))
-                   : 0;
-    if (k >= cx->n_free) {
-      size_t c = 0;
-      while (c < cx->nc && cx->off_of[c] != (long)(k - cx->n_free))
-        c++;
-      d = cx->scale[c];
+    if (k < cx->n_free) {
+      d[k] = fit_dtheta_dz(cx, k, fit_sigmoid(gsl_vector_get(x, k)));
+      continue;
     }
-    gsl_vector_view col = gsl_matrix_column(J, k);
-    gsl_vector_scale(&col.vector, 1.0 / d);
+    size_t c = 0;
+    while (c < cx->nc && cx->off_of[c] != (long)(k - cx->n_free))
+      c++;
+    d[k] = cx->scale[c];
   }
   gsl_multifit_nlinear_covar(J, 1e-12, C);
   double dof = (double)cx->n_res - (double)p;
@@ -428,7 +430,7 @@ static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
   /* residuals are scaled: s2 is in scaled units, as J's rows are */
   for (size_t a = 0; a < p; a++) {
     double caa = gsl_matrix_get(C, a, a);
-    res->stderr_[a] = sqrt(s2 * caa);
+    res->stderr_[a] = fabs(d[a]) * sqrt(s2 * caa);
     for (size_t b = 0; b < p; b++) {
       double cbb = gsl_matrix_get(C, b, b);
       res->corr[a * p + b] =

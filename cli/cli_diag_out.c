@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "cli_diag.h"
 #include "dm_file.h"
+#include "dm_hyst.h"
 #include "dm_signature.h"
 
 double *cli_diag_excitation(const dm_diagnosis *dg, size_t f) {
@@ -31,6 +32,19 @@ static double sig_rms(const double *a, const double *b, size_t n) {
   return k ? sqrt(s / (double)k) : NAN;
 }
 
+/* H of Eq. 5: on a bench as `damper bench` computes it (one ramp up and
+ * down); over a signed, cycling excitation (a dyno's velocity) with both
+ * branches told apart by the excitation's direction. */
+static double sig_h(dm_exp_kind kind, const double *x, const double *y,
+                    size_t n) {
+  if (kind == DM_EXP_BENCH) {
+    dm_hyst h;
+    dm_error e;
+    return dm_hyst_width(x, y, n, NULL, &h, &e) ? NAN : h.H;
+  }
+  return dm_sig_hysteresis(x, y, n, 40);
+}
+
 void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig) {
   const dm_study *s = &dg->s;
   size_t nc = s->e.n_compare;
@@ -47,9 +61,9 @@ void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig) {
       /* H and areas over the loop the data traces: the excitation on the
        * x axis for a bench (flow), the stroke for the dyno's area */
       const double *xa = s->e.kind == DM_EXP_DYNO ? d->drive[0] : x;
-      g->h_data = dm_sig_hysteresis(x, y, d->n, 40);
-      g->h_base = dm_sig_hysteresis(x, pb, d->n, 40);
-      g->h_ext = dm_sig_hysteresis(x, pe, d->n, 40);
+      g->h_data = sig_h(s->e.kind, x, y, d->n);
+      g->h_base = sig_h(s->e.kind, x, pb, d->n);
+      g->h_ext = sig_h(s->e.kind, x, pe, d->n);
       g->area_data = dm_sig_loop_area(xa, y, d->n);
       g->area_base = dm_sig_loop_area(xa, pb, d->n);
       g->area_ext = dm_sig_loop_area(xa, pe, d->n);

@@ -61,8 +61,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
            dg->base.rms_holdout, c->fit.rms_holdout, u, 100.0 * c->gain);
     for (size_t k = 0; k < c->fit.n_par; k++)
       if (dm_diagnose_is_effect_param(c->effect_params, c->fit.names[k]))
-        printf("  %s = %.5g +/- %.2g %s (95 %%)\n", c->fit.names[k],
-               c->fit.value[k], 1.96 * c->fit.stderr_[k], c->fit.units[k]);
+        printf("  %s = %.5g +/- %.2g%s%s (95 %%)\n", c->fit.names[k],
+               c->fit.value[k], 1.96 * c->fit.stderr_[k],
+               strcmp(c->fit.units[k], "1") ? " " : "",
+               strcmp(c->fit.units[k], "1") ? c->fit.units[k] : "");
   } else
     printf("  the baseline's held-out error %.4g %s is %s\n",
            dg->base.rms_holdout, u,
