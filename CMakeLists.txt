@@ -52,6 +52,7 @@ add_library(damperlab STATIC
   core/dm_strmap.c
   core/dm_registry.c
   core/dm_signal.c
+  core/dm_composite.c
   core/dm_model.c
   core/dm_netlist.c
   core/dm_dae.c

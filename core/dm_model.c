@@ -1,5 +1,6 @@
 #include "dm_model.h"
 
+#include "dm_composite.h"
 #include "dm_eqtype.h"
 #include "dm_plugin.h"
 
@@ -9,11 +10,7 @@
 #include <string.h>
 
 /* A command-line override, parsed into its own one-value document. */
-typedef struct model_set {
-  char *comp, *key;
-  const dm_ynode *value;
-  int used;
-} model_set;
+typedef dm_composite_set model_set;
 
 typedef struct model_ctx {
   dm_model *m;
@@ -22,6 +19,7 @@ typedef struct model_ctx {
   unsigned char *input_used; /* per input */
   model_set *sets;
   size_t n_sets;
+  int flat; /* flattened composites: names may hold dots */
 } model_ctx;
 
 static char *model_strdup(const char *s) {
@@ -117,7 +115,11 @@ static int model_parse_sets(model_ctx *cx, const char *const *sets, size_t n,
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   cx->n_sets = n;
   for (size_t i = 0; i < n; i++) {
-    const char *s = sets[i], *dot = strchr(s, '.'), *eq = strchr(s, '=');
+    /* COMP may be a path (piston.stack): split at the last dot. */
+    const char *s = sets[i], *eq = strchr(s, '='), *dot = NULL;
+    for (const char *q = s; eq && q < eq; q++)
+      if (*q == '.')
+        dot = q;
     if (!dot || !eq || dot > eq || dot == s || eq == dot + 1)
       return dm_error_set(err, DM_EUSAGE,
                           "--set '%s': expected COMPONENT.PARAMETER=VALUE", s);
@@ -284,7 +286,7 @@ static int model_component(model_ctx *cx, const dm_ynode *key,
     return dm_yaml_error(err, key, "component name longer than %d characters",
                          DM_MODEL_MAX_NAME);
   for (const char *s = key->str; *s; s++)
-    if (!(isalnum((unsigned char)*s) || *s == '_'))
+    if (!(isalnum((unsigned char)*s) || *s == '_' || (cx->flat && *s == '.')))
       return dm_yaml_error(err, key,
                            "component name '%s': use letters, digits and '_'",
                            key->str);
@@ -408,7 +410,7 @@ static int model_port_ref(model_ctx *cx, const dm_ynode *n,
   int rc = dm_yaml_expect(n, DM_Y_SCALAR, "a connection entry", err);
   if (rc)
     return rc;
-  const char *dot = strchr(n->str, '.');
+  const char *dot = strrchr(n->str, '.'); /* the component may be a path */
   if (!dot || dot == n->str || !dot[1])
     return dm_yaml_error(err, n, "'%s' is not COMPONENT.PORT", n->str);
   char comp[256];
@@ -520,7 +522,8 @@ static int model_connections(model_ctx *cx, const dm_ynode *con,
         return dm_yaml_error(err, k, "node name longer than %d characters",
                              DM_MODEL_MAX_NAME);
       for (const char *s = k->str; *s; s++)
-        if (!(isalnum((unsigned char)*s) || *s == '_'))
+        if (!(isalnum((unsigned char)*s) || *s == '_' ||
+              (cx->flat && *s == '.')))
           return dm_yaml_error(
               err, k, "node name '%s': use letters, digits and '_'", k->str);
       rc = model_node(cx, k->str, k, con->items[i], 0, err);
@@ -743,8 +746,9 @@ static int model_types(model_ctx *cx, const dm_ynode *types, dm_error *err) {
 static int model_build(model_ctx *cx, const dm_ynode *root, dm_error *err) {
   /* `definitions` holds YAML anchors for merge keys; the model ignores it. */
   static const char *const keys[] = {
-      "name",       "description", "extends", "definitions", "plugins", "types",
-      "components", "connections", "inputs",  "outputs",     "solver",  NULL};
+      "name",    "description", "extends",    "definitions", "plugins",
+      "types",   "composites",  "components", "connections", "inputs",
+      "outputs", "solver",      NULL};
   int rc;
   if ((rc = dm_yaml_expect(root, DM_Y_MAP, "the model file", err)) ||
       (rc = dm_yaml_check_keys(root, keys, "the model", err)))
@@ -771,6 +775,16 @@ static int model_build(model_ctx *cx, const dm_ynode *root, dm_error *err) {
   if ((rc = model_plugins(cx, dm_yaml_get(root, "plugins"), err)) ||
       (rc = model_types(cx, dm_yaml_get(root, "types"), err)))
     return rc;
+  dm_ydoc *flat;
+  if ((rc = dm_composite_flatten(root, cx->reg, cx->sets, cx->n_sets, &flat,
+                                 err)))
+    return rc;
+  if (flat) {
+    if ((rc = model_add_doc(m, flat, err)))
+      return rc;
+    root = dm_yaml_root(flat);
+    cx->flat = 1;
+  }
   const dm_ynode *comps = dm_yaml_get(root, "components");
   if (!comps)
     return dm_yaml_error(err, root, "the model has no 'components'");

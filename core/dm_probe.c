@@ -51,17 +51,40 @@ static void probe_offers(const dm_component_type *t, char *buf, size_t len) {
 #undef PROBE_ADD
 }
 
+/* The component or node a path starts with, copied into head; its length.
+ * Names of inner components of composites hold dots (piston.stack), so
+ * the longest component name wins, then the longest node name, else the
+ * first segment (for the error message). */
+static size_t probe_head(const dm_model *m, const char *path, char *head,
+                         size_t len) {
+  size_t n = strlen(path);
+  for (int pass = 0; pass < 2; pass++)
+    for (size_t l = n; l > 0; l--) {
+      if ((path[l] && path[l] != '.') || l >= len)
+        continue;
+      memcpy(head, path, l);
+      head[l] = '\0';
+      if (pass ? dm_model_find_node(m, head) >= 0
+               : dm_model_find_comp(m, head) >= 0)
+        return l;
+    }
+  const char *dot = strchr(path, '.');
+  size_t l = dot ? (size_t)(dot - path) : n;
+  if (l < len) {
+    memcpy(head, path, l);
+    head[l] = '\0';
+  }
+  return l;
+}
+
 int dm_probe_resolve(const dm_netlist *net, const char *path,
                      const dm_ynode *where, dm_probe *out, dm_error *err) {
   const dm_model *m = net->model;
   char head[256];
-  const char *dot = strchr(path, '.');
-  size_t hl = dot ? (size_t)(dot - path) : strlen(path);
+  size_t hl = probe_head(m, path, head, sizeof head);
   if (hl == 0 || hl >= sizeof head)
     return dm_yaml_error(err, where, "output '%s' is not a valid path", path);
-  memcpy(head, path, hl);
-  head[hl] = '\0';
-  const char *rest = dot ? dot + 1 : "";
+  const char *rest = path[hl] ? path + hl + 1 : "";
   long ci = dm_model_find_comp(m, head);
   if (ci < 0) {
     long nd = dm_model_find_node(m, head);

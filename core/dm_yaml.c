@@ -544,3 +544,18 @@ int dm_yaml_merge(const dm_ynode *base, const dm_ynode *over, const char *skip,
   }
   return DM_OK;
 }
+
+dm_ynode *dm_yaml_clone(const dm_ynode *n) { return yaml_clone(n); }
+
+void dm_yaml_node_free(dm_ynode *n) { yaml_node_free(n); }
+
+int dm_yaml_adopt(const char *name, dm_ynode *root, dm_ydoc **out,
+                  dm_error *err) {
+  int rc = yaml_new_doc(name, out, err);
+  if (rc) {
+    yaml_node_free(root);
+    return rc;
+  }
+  (*out)->root = root;
+  return DM_OK;
+}

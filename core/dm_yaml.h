@@ -60,6 +60,17 @@ int dm_yaml_check_keys(const dm_ynode *map, const char *const *allowed,
 int dm_yaml_merge(const dm_ynode *base, const dm_ynode *over, const char *skip,
                   const char *name, dm_ydoc **out, dm_error *err);
 
+/* Building documents (used to flatten composite components). A deep copy
+ * of n, keeping every file:line:col (so keep the source documents alive);
+ * NULL when out of memory. */
+dm_ynode *dm_yaml_clone(const dm_ynode *n);
+/* Frees a tree of nodes from dm_yaml_clone or built with malloc, which no
+ * document owns; each node and string is owned by exactly one parent. */
+void dm_yaml_node_free(dm_ynode *n);
+/* A document that owns root (freed on failure too). */
+int dm_yaml_adopt(const char *name, dm_ynode *root, dm_ydoc **out,
+                  dm_error *err);
+
 /* A scalar quantity with optional unit, converted to SI for si_unit; the
  * error names the location and `what` (e.g. "parameter 'V' of 'ch1'"). */
 int dm_yaml_quantity(const dm_ynode *n, const char *si_unit, const char *what,

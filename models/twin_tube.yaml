@@ -11,28 +11,57 @@
 name: twin_tube
 definitions:
   oil: &oil {K: 1.5 GPa, x_air: 0.001, p_vap: 2 kPa, p0: 3 bar}
+composites:
+  # The piston and the base valve are built alike: a shim stack passing
+  # flow from a to b, and a check valve in parallel passing it back.
+  valve_pair:
+    doc: shim stack from a to b with a check valve from b to a
+    ports: {a: a, b: b}
+    parameters:
+      discs: {doc: "the discs of the stack, as for shim_stack"}
+      r_clamp: {value: 4.5 mm, unit: m}
+      r_port: {value: 6 mm, unit: m}
+      h_pre: {unit: m, doc: preload of the stack}
+      A_port: {unit: m^2}
+      p_crack: {unit: Pa, doc: cracking pressure of the check valve}
+      dp_open: {unit: Pa}
+      A_max: {unit: m^2}
+    components:
+      stack:
+        type: shim_stack
+        discs: $discs
+        r_clamp: $r_clamp
+        r_port: $r_port
+        h_pre: $h_pre
+        A_port: $A_port
+      check: {type: check_valve, p_crack: $p_crack, dp_open: $dp_open, A_max: $A_max}
+    connections:
+      a: [stack.a, check.b]
+      b: [stack.b, check.a]
 components:
   dyno:  {type: position_source, x: stroke}
   body:  {type: fixed}
   rebound:     {type: piston_chamber, A: 6.8151e-4 m^2, s: -1, V0: 80 cm^3, <<: *oil}
   compression: {type: piston_chamber, A: 8.0425e-4 m^2, s: 1, V0: 90 cm^3, <<: *oil}
   reserve:     {type: gas_reservoir, V_g0: 150 cm^3, V_oil0: 150 cm^3, p0: 3 bar, n: 1.4}
-  piston_rebound:
-    type: shim_stack
+  # piston valve: rebound stack R -> C, intake check C -> R
+  piston:
+    type: valve_pair
     discs: "17.6x0.15*3,17.6x0.20,15x0.20,13x0.20"
-    r_clamp: 4.5 mm
-    r_port: 6 mm
     h_pre: 0.1 mm
     A_port: 40 mm^2
-  piston_intake: {type: check_valve, p_crack: 0.3 bar, dp_open: 1 bar, A_max: 30 mm^2}
-  base_compression:
-    type: shim_stack
+    p_crack: 0.3 bar
+    dp_open: 1 bar
+    A_max: 30 mm^2
+  # base valve: compression stack C -> reserve, replenishing check back
+  base:
+    type: valve_pair
     discs: "17.6x0.15*5,17.6x0.20,17.6x0.25"     # the paper's Valve 1
-    r_clamp: 4.5 mm
-    r_port: 6 mm
     h_pre: 0.2 mm
     A_port: 50 mm^2
-  base_replenish: {type: check_valve, p_crack: 0.2 bar, dp_open: 0.5 bar, A_max: 40 mm^2}
+    p_crack: 0.2 bar
+    dp_open: 0.5 bar
+    A_max: 40 mm^2
   leakage:  {type: annular_leakage, D: 32 mm, c: 0.02 mm, L: 6 mm}
   rod_seal: {type: seal_friction, model: 0, Fc: 40 N, Fs: 50 N}
 inputs:
@@ -40,10 +69,10 @@ inputs:
 connections:
   rod:   [dyno.a, rebound.x, compression.x, leakage.x_piston, rod_seal.a]
   fixed: [body.a, leakage.x_wall, rod_seal.b]
-  R:     [rebound.a, piston_rebound.a, piston_intake.b, leakage.a]
-  C:     [compression.a, piston_rebound.b, piston_intake.a, base_compression.a, base_replenish.b, leakage.b]
-  res:   [reserve.a, base_compression.b, base_replenish.a]
+  R:     [rebound.a, piston.a, leakage.a]
+  C:     [compression.a, piston.b, base.a, leakage.b]
+  res:   [reserve.a, base.b]
 outputs: [dyno.a.x, dyno.v, dyno.F, rebound.p, compression.p, reserve.p,
-          reserve.V_oil, piston_rebound.Q, piston_intake.Q,
-          base_compression.Q, base_replenish.Q]
+          reserve.V_oil, piston.stack.Q, piston.check.Q,
+          base.stack.Q, base.check.Q]
 solver: {t_end: 2.4 s, dt_out: 1 ms, rtol: 1e-6, max_step: 2 ms}
