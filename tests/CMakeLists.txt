@@ -91,3 +91,9 @@ set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# Composite components: flattened models against their flat twins, --set
+# on composite and inner parameters.
+add_test(NAME composite
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/composite/test_composite.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
