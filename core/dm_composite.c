@@ -5,10 +5,12 @@
 #include "dm_composite.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_expr.h"
 #include "dm_units.h"
 
 /* A parameter of the composite being expanded, with the value this
@@ -17,11 +19,13 @@ typedef struct comp_param {
   const char *name;
   const dm_ynode *key;   /* its declaration */
   const dm_ynode *value; /* --set, the instance's value, or the default */
-  int used;              /* referenced by some `$name` */
+  const char *unit;      /* declared unit, or NULL */
+  int used;              /* referenced by some `$name` or `$(...)` */
 } comp_param;
 
 typedef struct comp_scope {
   const char *type; /* the composite's name; NULL at the model's top level */
+  size_t *budget;   /* nodes the flat components may still take */
   comp_param *params;
   size_t n_params;
 } comp_scope;
@@ -52,6 +56,7 @@ typedef struct comp_ctx {
   dm_ynode *scratch;      /* resolved parameter values, freed at the end */
   const char *stack[DM_COMPOSITE_MAX_DEPTH + 1];
   int depth;
+  size_t budget; /* nodes the flat document may still take */
 } comp_ctx;
 
 static int comp_oom(dm_error *err) {
@@ -77,13 +82,16 @@ static dm_ynode *comp_node(dm_ykind kind, const dm_ynode *at, const char *str) {
 /* Appends to a mapping (key != NULL) or a sequence; takes ownership of key
  * and val, also on failure. */
 static int comp_push(dm_ynode *n, dm_ynode *key, dm_ynode *val, dm_error *err) {
-  dm_ynode **items = val ? realloc(n->items, (n->n + 1) * sizeof *items) : NULL;
-  if (items)
+  /* The arrays hold the next power of two >= n entries: grow there. */
+  int grow = (n->n & (n->n - 1)) == 0;
+  size_t cap = n->n ? 2 * n->n : 1;
+  dm_ynode **items = n->items, **keys = n->keys;
+  if (val && grow && (items = realloc(n->items, cap * sizeof *items)))
     n->items = items;
-  dm_ynode **keys =
-      items && key ? realloc(n->keys, (n->n + 1) * sizeof *keys) : NULL;
-  if (keys)
+  if (items && key && grow && (keys = realloc(n->keys, cap * sizeof *keys)))
     n->keys = keys;
+  if (!val)
+    items = NULL;
   if (!items || (key && !keys) || (n->kind == DM_Y_MAP && !key)) {
     dm_yaml_node_free(key);
     dm_yaml_node_free(val);
@@ -123,11 +131,116 @@ static void comp_list_names(const dm_ynode *map, char *buf, size_t len) {
   }
 }
 
+/* A parameter's value in SI (its declared unit, else dimensionless), or
+ * NAN if it is not a number. */
+static double comp_si(const comp_param *p) {
+  double x;
+  if (p->value->kind != DM_Y_SCALAR ||
+      dm_units_convert(p->value->str, p->unit ? p->unit : "1", &x, NULL))
+    return NAN;
+  return x;
+}
+
+/* `$(expr)`: arithmetic over the composite's parameters, each in SI, the
+ * result handed down as a plain number (so in the inner parameter's SI
+ * unit). */
+static int comp_expr(const comp_scope *sc, const dm_ynode *v, dm_ynode **out,
+                     dm_error *err) {
+  size_t len = strlen(v->str);
+  if (len < 4 || v->str[len - 1] != ')')
+    return dm_yaml_error(err, v,
+                         "composite '%s': '%s': an expression is written "
+                         "$(...)",
+                         sc->type, v->str);
+  char *src = malloc(len);
+  dm_expr_sym *syms = calloc(sc->n_params ? sc->n_params : 1, sizeof *syms);
+  double *pv = calloc(sc->n_params ? sc->n_params : 1, sizeof *pv);
+  if (!src || !syms || !pv) {
+    free(src);
+    free(syms);
+    free(pv);
+    return comp_oom(err);
+  }
+  memcpy(src, v->str + 2, len - 3);
+  src[len - 3] = '\0';
+  for (size_t i = 0; i < sc->n_params; i++)
+    syms[i] = (dm_expr_sym){sc->params[i].name, DM_EXPR_PARAM, (int)i};
+  dm_expr *e = NULL;
+  int rc = dm_expr_compile(src, syms, sc->n_params, 0, &e, err);
+  if (rc)
+    rc = dm_error_prefix(err,
+                         "%s:%d:%d: composite '%s': expression '%s': ", v->file,
+                         v->line, v->col, sc->type, src);
+  /* The parameters it names: used, and each must be a number. */
+  for (const char *q = src; !rc && *q;) {
+    if (!(isalpha((unsigned char)*q) || *q == '_')) {
+      q++;
+      continue;
+    }
+    const char *b = q;
+    while (isalnum((unsigned char)*q) || *q == '_' || *q == '.')
+      q++;
+    for (size_t i = 0; i < sc->n_params; i++) {
+      comp_param *p = &sc->params[i];
+      if (strlen(p->name) != (size_t)(q - b) ||
+          strncmp(p->name, b, (size_t)(q - b)) != 0)
+        continue;
+      p->used = 1;
+      if (isnan(pv[i] = comp_si(p)))
+        rc = dm_yaml_error(err, v,
+                           "composite '%s': expression '%s': parameter '%s' "
+                           "(%s) is not a number%s",
+                           sc->type, src, p->name, p->value->str,
+                           p->unit ? "" : " (give it a 'unit')");
+    }
+  }
+  double x = 0;
+  double *work = NULL;
+  if (!rc && !(work = malloc((dm_expr_work_size(e) + 1) * sizeof *work)))
+    rc = comp_oom(err);
+  dm_expr_env env = {.p = pv};
+  if (!rc && dm_expr_eval(e, &env, work, &x, NULL))
+    rc = dm_yaml_error(err, v,
+                       "composite '%s': expression '%s' has no finite value",
+                       sc->type, src);
+  char num[64];
+  snprintf(num, sizeof num, "%.17g", x);
+  if (!rc && !(*out = comp_node(DM_Y_SCALAR, v, num)))
+    rc = comp_oom(err);
+  dm_expr_free(e);
+  free(work);
+  free(src);
+  free(syms);
+  free(pv);
+  return rc;
+}
+
 /* A copy of v with every scalar `$name` replaced by the value of the
- * scope's parameter `name`. */
+ * scope's parameter `name`, and every `$(expr)` by its value. */
+static size_t comp_count(const dm_ynode *n) {
+  size_t c = 1;
+  for (size_t i = 0; i < n->n; i++)
+    c += comp_count(n->items[i]) + (n->keys ? 1 : 0);
+  return c;
+}
+
 static int comp_subst(const comp_scope *sc, const dm_ynode *v, dm_ynode **out,
                       dm_error *err) {
   *out = NULL;
+  /* Composites multiply: a few nested ones in a hostile file could
+   * otherwise expand to billions of nodes. */
+  size_t cost = v->kind == DM_Y_SCALAR && v->str[0] == '$' ? 8 : 1;
+  for (size_t i = 0; cost == 8 && i < sc->n_params; i++)
+    if (strcmp(sc->params[i].name, v->str + 1) == 0)
+      cost = comp_count(sc->params[i].value);
+  if (*sc->budget < cost)
+    return dm_yaml_error(err, v,
+                         "composites expand to more than %d nodes of YAML",
+                         DM_COMPOSITE_MAX_NODES);
+  *sc->budget -= cost;
+  if (v->kind == DM_Y_SCALAR && v->str[0] == '$' && v->str[1] == '(' &&
+      sc->type)
+    return comp_expr(sc, v, out, err);
   if (v->kind == DM_Y_SCALAR && v->str[0] == '$') {
     const char *name = v->str + 1;
     if (!sc->type)
@@ -297,6 +410,7 @@ static int comp_scope_new(comp_ctx *cx, const char *full, const dm_ynode *inst,
       p->value = decl->kind == DM_Y_MAP ? dm_yaml_get(decl, "value") : decl;
     const dm_ynode *unit =
         decl->kind == DM_Y_MAP ? dm_yaml_get(decl, "unit") : NULL;
+    p->unit = unit ? unit->str : NULL;
     if (!p->value)
       return dm_yaml_error(
           err, inst,
@@ -349,7 +463,7 @@ static int comp_instance(comp_ctx *cx, const char *full, const dm_ynode *key,
     inst->ports[i].name = pdefs->keys[i]->str;
     inst->ports[i].where = pdefs->items[i];
   }
-  comp_scope sc = {0};
+  comp_scope sc = {.budget = parent->budget};
   int rc = comp_scope_new(cx, full, v, type->str, cdef, parent, &sc, err);
   char *prefix = rc ? NULL : comp_join(full, ".", "");
   if (!rc && !prefix)
@@ -386,7 +500,6 @@ static void comp_port_free(comp_port *p) {
 static int comp_ref(comp_ctx *cx, const char *prefix, const dm_ynode *r,
                     comp_inst *insts, size_t n_insts, dm_ynode *list,
                     dm_error *err) {
-  (void)cx;
   int rc = dm_yaml_expect(r, DM_Y_SCALAR, "a connection entry", err);
   if (rc)
     return rc;
@@ -423,6 +536,11 @@ static int comp_ref(comp_ctx *cx, const char *prefix, const dm_ynode *r,
                          r->str, in->local, in->type, dot + 1,
                          in->n_ports ? list_s : "none");
   }
+  if (cx->budget == 0)
+    return dm_yaml_error(err, r,
+                         "composites expand to more than %d nodes of YAML",
+                         DM_COMPOSITE_MAX_NODES);
+  cx->budget--;
   char *s = comp_join(prefix, r->str, "");
   dm_ynode *f = s ? comp_node(DM_Y_SCALAR, r, s) : NULL;
   free(s);
@@ -746,7 +864,8 @@ int dm_composite_flatten(const dm_ynode *root, const dm_registry *reg,
   cx.scratch = comp_node(DM_Y_SEQ, root, NULL);
   if (!flat || !cx.comps || !cx.cons || !cx.scratch)
     rc = comp_oom(err);
-  comp_scope top = {0};
+  cx.budget = DM_COMPOSITE_MAX_NODES;
+  comp_scope top = {.budget = &cx.budget};
   if (!rc)
     rc = comp_body(&cx, "", root, &top, NULL, 0, err);
   for (size_t i = 0; !rc && i < root->n; i++) {

@@ -13,6 +13,9 @@
 
 /* A composite may contain composites, this many deep. */
 #define DM_COMPOSITE_MAX_DEPTH 8
+/* The flat components may take this many YAML nodes (a bound against
+ * hostile files: composites multiply). */
+#define DM_COMPOSITE_MAX_NODES 1000000
 
 /* A command-line override COMP.KEY=VALUE (COMP may contain dots: the path
  * of an inner component or of a composite instance). */

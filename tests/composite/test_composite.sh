@@ -54,6 +54,18 @@ expect "0.006 == the default 6 mm" same "$tmp/cb" "$tmp/c"
 expect "--set with unit" run cu "$m/composite_bench.yaml" --set "valve.rebound.d_port=4 mm"
 expect "4 mm changes the run" eval '! same "$tmp/cu" "$tmp/c"'
 
+# $(expr): A = n pi/4 d^2, so at a fixed turbulent flow dp ~ 1/A^2:
+# twice the bore, 1/16 the drop; two bores, 1/4
+dp_end() { tail -n 1 "$tmp/$1.csv" | cut -d, -f2; }
+ratio() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { q = a / b; exit !(q > r * (1 - 1e-4) && q < r * (1 + 1e-4)) }'; }
+expect "expr model runs" run e1 "$m/composite_expr.yaml"
+expect "expr, d = 4 mm" run e2 "$m/composite_expr.yaml" --set "valve.d=4 mm"
+expect "expr, n = 2" run e3 "$m/composite_expr.yaml" --set valve.n=2
+expect "dp(2 mm) / dp(4 mm) = 16" ratio "$(dp_end e1)" "$(dp_end e2)" 16
+expect "dp(n=1) / dp(n=2) = 4" ratio "$(dp_end e1)" "$(dp_end e3)" 4
+"$damper" run "$m/composite_expr.yaml" -o "$tmp/x.csv" --set valve.d=wide 2>"$tmp/e"
+expect "non-number in an expression message" [ "$(head -n 1 "$tmp/e")" = "damper: $m/composite_expr.yaml:12:29: composite 'bore': expression 'n*pi/4*d^2': parameter 'd' (wide) is not a number" ]
+
 # errors
 "$damper" run "$m/composite_bench.yaml" -o "$tmp/x.csv" --set valve.nu=1 2>"$tmp/e"
 expect "unknown composite parameter exits 1" [ $? -eq 1 ]
