@@ -656,9 +656,7 @@ static int comp_connections(comp_ctx *cx, const char *prefix, const char *type,
       comp_port *p = &ports[absorbed[i]];
       p->refs = list->items;
       p->n_refs = list->n;
-      p->node = k ? name : NULL;
-      if (!k)
-        free(name);
+      p->node = name; /* an anonymous node is named after its first port */
       list->items = NULL;
       list->n = 0;
       dm_yaml_node_free(list);
@@ -702,6 +700,14 @@ static int comp_body(comp_ctx *cx, const char *prefix, const dm_ynode *body,
       break;
     }
     const dm_ynode *type = v->kind == DM_Y_MAP ? dm_yaml_get(v, "type") : NULL;
+    if (type && type->kind == DM_Y_SCALAR && type->str[0] == '$') {
+      free(full);
+      rc = dm_yaml_error(err, type,
+                         "component '%s': the type cannot be a parameter "
+                         "reference",
+                         k->str);
+      break;
+    }
     const dm_ynode *cdef = type && type->kind == DM_Y_SCALAR
                                ? dm_yaml_get(cx->defs, type->str)
                                : NULL;

@@ -68,8 +68,19 @@ static size_t probe_head(const dm_model *m, const char *path, char *head,
                : dm_model_find_comp(m, head) >= 0)
         return l;
     }
-  const char *dot = strchr(path, '.');
-  size_t l = dot ? (size_t)(dot - path) : n;
+  /* Not found: name the first segment that no component path continues
+   * (valve.nope in valve.nope.p, when valve is a composite). */
+  size_t l = 0;
+  for (;;) {
+    const char *dot = strchr(path + l + (l > 0), '.');
+    size_t next = dot ? (size_t)(dot - path) : n;
+    int more = 0;
+    for (size_t c = 0; dot && !more && c < m->n_comps; c++)
+      more = strncmp(m->comps[c].name, path, next + 1) == 0;
+    l = next;
+    if (!more)
+      break;
+  }
   if (l < len) {
     memcpy(head, path, l);
     head[l] = '\0';
