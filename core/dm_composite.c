@@ -581,9 +581,10 @@ static int comp_map_ports(comp_ctx *cx, const char *prefix, const char *type,
         return dm_yaml_error(err, w,
                              "composite '%s': port '%s' maps to '%s', which is "
                              "neither COMPONENT.PORT nor a node of its "
-                             "connections%s%s",
+                             "connections%s%s%s",
                              type, ports[k].name, w->str,
-                             list[0] ? " (nodes: " : "", list[0] ? list : "");
+                             list[0] ? " (nodes: " : "", list[0] ? list : "",
+                             list[0] ? ")" : "");
       }
     } else {
       nd = comp_node_with(con, w->str);

@@ -97,3 +97,4 @@ add_test(NAME report_in_chromium
 add_test(NAME composite
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/composite/test_composite.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+dm_test(test_composite unit/test_composite.c)
