@@ -101,3 +101,9 @@ add_test(NAME bench_cli
 add_test(NAME example_hysteresis_study
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_hysteresis_study.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# Composite components: flattened models against their flat twins, --set
+# on composite and inner parameters.
+add_test(NAME composite
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/composite/test_composite.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+dm_test(test_composite unit/test_composite.c)
