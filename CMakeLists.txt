@@ -53,6 +53,7 @@ add_library(damperlab STATIC
   core/dm_registry.c
   core/dm_signal.c
   core/dm_model.c
+  core/dm_domain.c
   core/dm_netlist.c
   core/dm_dae.c
   core/dm_probe.c

@@ -46,8 +46,7 @@ static void list_type(const dm_component_type *t) {
   printf("%s\n  %s\n\nports:\n", t->name, t->doc ? t->doc : "");
   for (size_t i = 0; i < t->n_ports; i++) {
     const dm_port_def *p = &t->ports[i];
-    printf("  %-10s %-13s %s%s%s\n", p->name,
-           p->domain == DM_HYDRAULIC ? "hydraulic" : "translational",
+    printf("  %-10s %-13s %s%s%s\n", p->name, dm_domain_get(p->domain)->name,
            p->doc ? p->doc : "", (p->flags & DM_PORT_STATE) ? " [state]" : "",
            (p->flags & DM_PORT_PRESCRIBES) ? " [prescribes]" : "");
   }

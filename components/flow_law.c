@@ -1,6 +1,7 @@
 #include "flow_law.h"
 
 #include <math.h>
+#include <stddef.h>
 
 static const double flow_law_pi = 3.14159265358979323846;
 
@@ -20,11 +21,20 @@ void dm_orifice_coef(const dm_orifice_law *law, double A, double *c,
  *   Written with dp/r and dp_cr/r so that nothing overflows. */
 double dm_orifice_flow(const dm_orifice_law *law, double A, double dp,
                        double *dQ_ddp, double *dQ_dA) {
+  return dm_orifice_flow_mu(law, A, dp, dQ_ddp, dQ_dA, NULL);
+}
+
+/* dQ/dmu = dQ/ddp_cr * 2 dp_cr / mu = -c dp dp_cr^2 / (mu r^(5/2))
+ *        = -(c/mu) (dp/r) (dp_cr/r)^2 sqrt(r). */
+double dm_orifice_flow_mu(const dm_orifice_law *law, double A, double dp,
+                          double *dQ_ddp, double *dQ_dA, double *dQ_dmu) {
   if (!(A > 0.0)) {
     if (dQ_ddp)
       *dQ_ddp = 0.0;
     if (dQ_dA)
       *dQ_dA = 0.0;
+    if (dQ_dmu)
+      *dQ_dmu = 0.0;
     return 0.0;
   }
   double c, dp_cr;
@@ -38,5 +48,7 @@ double dm_orifice_flow(const dm_orifice_law *law, double A, double dp,
   if (dQ_dA)
     /* a b^2 sqrt(r) = dp dp_cr^2 / r^(5/2) */
     *dQ_dA = Q / A + 0.5 * c * a * b * b * sr / A;
+  if (dQ_dmu)
+    *dQ_dmu = -c * a * b * b * sr / law->mu;
   return Q;
 }

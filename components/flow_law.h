@@ -25,5 +25,10 @@ void dm_orifice_coef(const dm_orifice_law *law, double A, double *c,
  * derivatives are 0. */
 double dm_orifice_flow(const dm_orifice_law *law, double A, double dp,
                        double *dQ_ddp, double *dQ_dA);
+/* The same with dQ/dmu as well (optional; for viscosities that follow a
+ * temperature). mu enters only through dp_cr, which is proportional to
+ * mu^2: the turbulent law does not feel it, the laminar one is 1/mu. */
+double dm_orifice_flow_mu(const dm_orifice_law *law, double A, double dp,
+                          double *dQ_ddp, double *dQ_dA, double *dQ_dmu);
 
 #endif

@@ -9,10 +9,10 @@ void dm_oil_defaults(dm_oil *o) {
   o->rho_ref = 860.0;
   o->T_rho = 298.15;
   o->alpha_T = 7e-4;
-  o->mu_ref = 0.017;
-  o->T_mu = 298.15;
-  o->B_mu = 1050.0;
-  o->T_eta = 120.0;
+  o->mu_ref = DM_OIL_MU_REF;
+  o->T_mu = DM_OIL_T_MU;
+  o->B_mu = DM_OIL_B_MU;
+  o->T_eta = DM_OIL_T_ETA;
   o->K_liq = 1.5e9;
   o->p_ref = 101325.0;
   o->x_air = 0.0;

@@ -62,6 +62,12 @@ typedef struct dm_oil {
  * K_liq 1.5e9 Pa, p_ref 101325 Pa, no free air (x_air 0, n_air 1, no
  * dissolution), p_vap 2000 Pa, dp_cav 100 Pa. */
 void dm_oil_defaults(dm_oil *o);
+/* The viscosity defaults as constants, for parameter tables (the thermal
+ * restrictions, thermal_visc.h). */
+#define DM_OIL_MU_REF 0.017 /* Pa*s at DM_OIL_T_MU */
+#define DM_OIL_T_MU 298.15  /* K, 25 C */
+#define DM_OIL_B_MU 1050.0  /* K */
+#define DM_OIL_T_ETA 120.0  /* K */
 /* Checks every field; the message names the field (struct name). */
 int dm_oil_check(const dm_oil *o, dm_error *err);
 

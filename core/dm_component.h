@@ -1,12 +1,13 @@
 /* The component interface: one static, const table per component type.
  *
  * A component sees only its local unknowns, numbered
- *   [0, n_ports)                across variable of each port (p or x)
+ *   [0, n_ports)                across variable of each port (p, x or T)
  *   [n_ports, n_ports + n_vars) its internal unknowns
  * and writes one local residual per local unknown:
  *   F[k], k < n_ports   the through variable INTO the component at port k
- *                       (flow Q or force F); the engine adds it to the
- *                       balance equation of the node the port sits on;
+ *                       (flow Q, force F or heat flow Q_flow); the engine
+ *                       adds it to the balance equation of the node the
+ *                       port sits on;
  *   F[n_ports + j]      the residual of internal equation j.
  * The engine gathers y, y' into local arrays and scatters F and the local
  * Jacobian into the global residual and CSC matrix. A component never sees
@@ -22,9 +23,12 @@
 /* Bumped on any incompatible change; the struct below is append-only. */
 #define DM_ABI_VERSION 1
 
+/* Append-only (plugins store these numbers). Through is always INTO the
+ * component; core/dm_domain.h holds the names, units and scales. */
 typedef enum dm_domain {
-  DM_HYDRAULIC = 0,    /* across p [Pa], through Q [m^3/s] */
-  DM_TRANSLATIONAL = 1 /* across x [m], through F [N] */
+  DM_HYDRAULIC = 0,     /* across p [Pa], through Q [m^3/s] */
+  DM_TRANSLATIONAL = 1, /* across x [m], through F [N] */
+  DM_THERMAL = 2        /* across T [K] (absolute), through heat flow [W] */
 } dm_domain;
 
 enum dm_port_flags {

@@ -126,16 +126,16 @@ static int dae_is_source(const dm_component_type *t) {
 /* Names a node value for a conflict message ("20 bar" style is up to the
  * reader: SI with the unit). */
 static const char *dae_node_unit(const dm_netlist *net, size_t node) {
-  return net->nodes[node].domain == DM_HYDRAULIC ? "Pa" : "m";
+  return dm_domain_get(net->nodes[node].domain)->across_unit;
 }
 
 int dm_dae_init(dm_netlist *net, double t0, double *y, double *yp,
                 dm_error *err) {
   memset(y, 0, net->n * sizeof *y);
   memset(yp, 0, net->n * sizeof *yp);
-  /* Nodes start at the domain's reference (1 bar, 0 m) unless told. */
+  /* Nodes start at the domain's reference (1 bar, 0 m, 20 C) unless told. */
   for (size_t i = 0; i < net->n_nodes; i++)
-    y[i] = net->nodes[i].domain == DM_HYDRAULIC ? 1e5 : 0.0;
+    y[i] = dm_domain_get(net->nodes[i].domain)->reference;
   /* Pass 0 shows every non-source the reference values of the nodes, so
    * that what it changes there is its own opinion whatever the order of
    * the components; two different opinions on one node are an error. */

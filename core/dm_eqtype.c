@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_domain.h"
 #include "dm_expr.h"
 #include "dm_units.h"
 
@@ -228,15 +229,9 @@ static int eqtype_ports(eqtype *eq, const char *tname, const dm_ynode *m,
     if ((rc = eqtype_check_name(eq, tname, k, "port", err)))
       return rc;
     dm_domain dom;
-    if (v->kind == DM_Y_SCALAR && strcmp(v->str, "hydraulic") == 0)
-      dom = DM_HYDRAULIC;
-    else if (v->kind == DM_Y_SCALAR && strcmp(v->str, "translational") == 0)
-      dom = DM_TRANSLATIONAL;
-    else
-      return dm_yaml_error(err, v,
-                           "type '%s': port '%s' must be hydraulic or "
-                           "translational",
-                           tname, k->str);
+    if (v->kind != DM_Y_SCALAR || dm_domain_parse(v->str, &dom) != 0)
+      return dm_yaml_error(err, v, "type '%s': port '%s' must be %s", tname,
+                           k->str, dm_domain_names());
     const char *name = eqtype_dup(eq, k->str);
     if (!name)
       return eqtype_nomem(err);
@@ -520,7 +515,7 @@ static int eqtype_build(eqtype *eq, const char *name, const dm_ynode *decl,
   for (size_t k = 0; k < np && !rc; k++) {
     char s[300];
     snprintf(s, sizeof s, "%s.%s", eq->ports[k].name,
-             eq->ports[k].domain == DM_HYDRAULIC ? "p" : "x");
+             dm_domain_across_name(eq->ports[k].domain));
     rc = eqtype_add_sym(eq, s, DM_EXPR_Y, (int)k);
   }
   for (size_t j = 0; j < t->n_vars && !rc; j++)

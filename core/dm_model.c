@@ -1,5 +1,6 @@
 #include "dm_model.h"
 
+#include "dm_domain.h"
 #include "dm_eqtype.h"
 #include "dm_plugin.h"
 
@@ -491,11 +492,8 @@ static int model_node(model_ctx *cx, const char *name, const dm_ynode *where,
       return dm_yaml_error(
           err, list->items[i], "node '%s': port '%s' is %s but '%s' is %s",
           name, list->items[i]->str,
-          m->comps[ref.comp].type->ports[ref.port].domain == DM_HYDRAULIC
-              ? "hydraulic"
-              : "translational",
-          nd->ports[0].where->str,
-          d0 == DM_HYDRAULIC ? "hydraulic" : "translational");
+          dm_domain_get(m->comps[ref.comp].type->ports[ref.port].domain)->name,
+          nd->ports[0].where->str, dm_domain_get(d0)->name);
     nd->ports[nd->n_ports++] = ref;
   }
   return DM_OK;

@@ -58,16 +58,6 @@ int dm_builder_depends_dense(dm_builder *b, dm_error *err) {
   return DM_OK;
 }
 
-double dm_domain_across_nominal(dm_domain d) {
-  return d == DM_HYDRAULIC ? 1e5 : 1e-2;
-}
-const char *dm_domain_across_name(dm_domain d) {
-  return d == DM_HYDRAULIC ? "p" : "x";
-}
-const char *dm_domain_through_name(dm_domain d) {
-  return d == DM_HYDRAULIC ? "Q" : "F";
-}
-
 void dm_netlist_free(dm_netlist *net) {
   if (!net)
     return;
@@ -221,8 +211,8 @@ void dm_netlist_unknown_name(const dm_netlist *net, size_t i, char *buf,
                              size_t len) {
   if (i < net->n_nodes) {
     const dm_node *nd = &net->nodes[i];
-    snprintf(buf, len, "%s of node '%s'",
-             nd->domain == DM_HYDRAULIC ? "pressure" : "position", nd->name);
+    snprintf(buf, len, "%s of node '%s'", dm_domain_get(nd->domain)->quantity,
+             nd->name);
     return;
   }
   const dm_inst *in = &net->inst[net->owner[i]];
@@ -236,7 +226,7 @@ void dm_netlist_equation_name(const dm_netlist *net, size_t i, char *buf,
   if (i < net->n_nodes) {
     const dm_node *nd = &net->nodes[i];
     snprintf(buf, len, "%s balance of node '%s'",
-             nd->domain == DM_HYDRAULIC ? "flow" : "force", nd->name);
+             dm_domain_get(nd->domain)->balance, nd->name);
     return;
   }
   const dm_inst *in = &net->inst[net->owner[i]];

@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "dm_component.h"
+#include "dm_domain.h"
 #include "dm_model.h"
 
 /* Engine-side instance: the public part plus index maps and workspace, so
@@ -71,11 +72,6 @@ static inline double dm_netlist_yp(const dm_netlist *net, size_t i,
              ? net->node_rate[i]
              : yp[i];
 }
-
-/* Nominal scale of the across variable of a domain (tolerances). */
-double dm_domain_across_nominal(dm_domain d);
-const char *dm_domain_across_name(dm_domain d);  /* "p" or "x" */
-const char *dm_domain_through_name(dm_domain d); /* "Q" or "F" */
 
 /* Builds instances (setup is called here), the unknowns and the pattern,
  * and runs the structural check. */

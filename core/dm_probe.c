@@ -3,28 +3,19 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *probe_across_unit(dm_domain d) {
-  return d == DM_HYDRAULIC ? "Pa" : "m";
-}
-
 static int probe_node(const dm_netlist *net, size_t nd, const char *rest,
                       dm_probe *out) {
-  dm_domain d = net->nodes[nd].domain;
+  const dm_domain_info *di = dm_domain_get(net->nodes[nd].domain);
   out->index = nd;
   out->inst = -1;
-  if (!*rest || strcmp(rest, dm_domain_across_name(d)) == 0) {
+  if (!*rest || strcmp(rest, di->across) == 0) {
     out->kind = DM_PROBE_Y;
-    out->unit = probe_across_unit(d);
+    out->unit = di->across_unit;
     return 1;
   }
-  if (d == DM_TRANSLATIONAL && strcmp(rest, "v") == 0) {
+  if (strcmp(rest, di->rate) == 0) {
     out->kind = DM_PROBE_YP;
-    out->unit = "m/s";
-    return 1;
-  }
-  if (d == DM_HYDRAULIC && strcmp(rest, "dpdt") == 0) {
-    out->kind = DM_PROBE_YP;
-    out->unit = "Pa/s";
+    out->unit = di->rate_unit;
     return 1;
   }
   return 0;
@@ -46,7 +37,7 @@ static void probe_offers(const dm_component_type *t, char *buf, size_t len) {
     const char *nm = t->ports[k].name;
     dm_domain d = t->ports[k].domain;
     PROBE_ADD("%s, %s.%s, %s.%s, %s.%s", nm, nm, dm_domain_across_name(d), nm,
-              d == DM_HYDRAULIC ? "dpdt" : "v", nm, dm_domain_through_name(d));
+              dm_domain_get(d)->rate, nm, dm_domain_through_name(d));
   }
 #undef PROBE_ADD
 }
@@ -68,11 +59,10 @@ int dm_probe_resolve(const dm_netlist *net, const char *path,
     if (nd >= 0 && probe_node(net, (size_t)nd, rest, out))
       return DM_OK;
     if (nd >= 0)
-      return dm_yaml_error(
-          err, where, "output '%s': node '%s' has '%s'%s", path, head,
-          dm_domain_across_name(net->nodes[nd].domain),
-          net->nodes[nd].domain == DM_TRANSLATIONAL ? " and 'v'"
-                                                    : " and 'dpdt'");
+      return dm_yaml_error(err, where,
+                           "output '%s': node '%s' has '%s' and '%s'", path,
+                           head, dm_domain_across_name(net->nodes[nd].domain),
+                           dm_domain_get(net->nodes[nd].domain)->rate);
     return dm_yaml_error(
         err, where, "output '%s': no component or node named '%s'", path, head);
   }
@@ -111,7 +101,7 @@ int dm_probe_resolve(const dm_netlist *net, const char *path,
     if (strcmp(q, dm_domain_through_name(d)) == 0) {
       out->kind = DM_PROBE_THROUGH;
       out->index = k;
-      out->unit = d == DM_HYDRAULIC ? "m^3/s" : "N";
+      out->unit = dm_domain_get(d)->through_unit;
       return DM_OK;
     }
     if (probe_node(net, in->gidx[k], q, out))

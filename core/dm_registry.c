@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_domain.h"
 #include "dm_units.h"
 
 struct dm_registry {
@@ -66,8 +67,7 @@ static int registry_validate(const dm_component_type *t, dm_error *err) {
                         "type '%s' declares %d roots but no root function",
                         t->name, t->n_roots);
   for (size_t i = 0; i < t->n_ports; i++)
-    if (!t->ports[i].name || (t->ports[i].domain != DM_HYDRAULIC &&
-                              t->ports[i].domain != DM_TRANSLATIONAL))
+    if (!t->ports[i].name || !dm_domain_valid((int)t->ports[i].domain))
       return dm_error_set(err, DM_EINPUT, "type '%s': port %zu is invalid",
                           t->name, i);
   for (size_t i = 0; i < t->n_params; i++) {

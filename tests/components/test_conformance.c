@@ -107,6 +107,11 @@ static void conf_type(dm_registry *reg, const dm_component_type *t) {
         double s = net->nominal[i];
         y[i] = s * (4 * conf_rand(&seed) - 2);
         yp[i] = s * 100 * (2 * conf_rand(&seed) - 1);
+        /* temperatures are absolute: 240..390 K around the 300 K nominal */
+        if (i < net->n_nodes && net->nodes[i].domain == DM_THERMAL) {
+          y[i] = s * (0.8 + 0.5 * conf_rand(&seed));
+          yp[i] = 0.1 * yp[i];
+        }
       }
     double t0 = 0.1 * trial, cj = trial % 3 == 0 ? 0.0 : 1e3 * trial;
     dm_jac_report r;

@@ -359,8 +359,8 @@ static void test_errors(void) {
                "per variable)");
   expect_error("types:\n  my_valve:\n    ports: {a: electric}\n"
                "    flows: {a: 0}\n",
-               "snippet:3:16: type 'my_valve': port 'a' must be hydraulic or "
-               "translational");
+               "snippet:3:16: type 'my_valve': port 'a' must be hydraulic, "
+               "translational or thermal");
   expect_error(HEAD "    parameters: {A: 1 mm^2}\n    flows: {a: 0, b: 0}\n",
                "snippet:4:21: type 'my_valve': parameter 'A': '1 mm^2' is not "
                "a plain number; a parameter with a unit reads {value: 1 mm^2, "
