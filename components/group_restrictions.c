@@ -8,9 +8,21 @@ extern const dm_component_type dm_type_annular_leakage;
 extern const dm_component_type dm_type_check_valve;
 extern const dm_component_type dm_type_check_valve_dynamic;
 extern const dm_component_type dm_type_bleed_thermal;
+extern const dm_component_type dm_type_orifice_thermal;
+extern const dm_component_type dm_type_laminar_restriction_thermal;
+extern const dm_component_type dm_type_annular_leakage_thermal;
 
+/* One type per line, so that adding one is one line. */
+/* clang-format off */
 const dm_component_type *const dm_types_restrictions[] = {
-    &dm_type_bleed,         &dm_type_annular_leakage,
-    &dm_type_check_valve,   &dm_type_check_valve_dynamic,
-    &dm_type_bleed_thermal, NULL,
+    &dm_type_bleed,
+    &dm_type_annular_leakage,
+    &dm_type_check_valve,
+    &dm_type_check_valve_dynamic,
+    &dm_type_bleed_thermal,
+    &dm_type_orifice_thermal,
+    &dm_type_laminar_restriction_thermal,
+    &dm_type_annular_leakage_thermal,
+    NULL,
 };
+/* clang-format on */

@@ -2,8 +2,10 @@
 #include "dm_builtin.h"
 
 extern const dm_component_type dm_type_shim_stack;
+extern const dm_component_type dm_type_shim_stack_thermal;
 
 const dm_component_type *const dm_types_valves[] = {
     &dm_type_shim_stack,
+    &dm_type_shim_stack_thermal,
     NULL,
 };

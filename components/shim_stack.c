@@ -25,13 +25,19 @@
  *   F[5] = t_rate p_r' + p_r - p_e
  *   F[6] = tau x' + x, F[7] = tau v' + v             quasi-static, or
  *   F[6] = x' - v, F[7] = m v' + c v - A_eff (dp_v - p_f - p_e)
- * See docs/components/shim_stack.md. */
+ * shim_stack_thermal (also here): the same with a port heat after b
+ * (local 2 = T [K]; the internal unknowns move up by one); the gap law's
+ * mu is the viscosity at T_ref and follows T (thermal_visc.h), and
+ * F[heat] = -(p_a - p_b) Q hands the dissipated power to the thermal node.
+ * See docs/components/shim_stack.md and docs/components/shim_stack_thermal.md.
+ */
 #include <math.h>
 #include <string.h>
 
 #include "dm_component.h"
 #include "flow_law.h"
 #include "stack.h"
+#include "thermal_visc.h"
 
 enum {
   SHIM_DISCS,
@@ -92,65 +98,88 @@ static const dm_port_def shim_ports[] = {
     {"b", DM_HYDRAULIC, 0u, "downstream side, behind the discs"},
 };
 
-static const dm_param_def shim_params[] = {
-    {"discs", "1", 0.0, 0.0, 0.0,
-     "the disc stack, front disc (facing the ports) first: diameter x "
-     "thickness in mm, *n repeats, e.g. \"17.6x0.15*5,17.6x0.20,17.6x0.25\"; "
-     "a disc no larger than the clamp is a spacer",
-     DM_PARAM_TEXT, DM_PARAM_REQUIRED},
-    DM_REAL_REQ_POS("r_clamp", "m",
-                    "clamp radius [m]: the discs are fixed inside it (hub / "
-                    "backup washer)"),
-    DM_REAL("r_port", "m", 0.0, 0.0, HUGE_VAL,
-            "opening radius [m]: the pressure acts on r_port..r_seat; 0: "
-            "from the port area by thesis Eq. 3.18, r_port = sqrt(r_seat^2 "
-            "- A_port/pi)"),
-    DM_REAL("r_seat", "m", 0.0, 0.0, HUGE_VAL,
-            "seat (land) radius [m], where the lift opens the gap; 0: the "
-            "front disc's rim"),
-    DM_REAL("h_pre", "m", 0.0, 0.0, HUGE_VAL,
-            "preload: height of the seat land above the clamp (hub-land "
-            "height difference) [m]"),
-    DM_REAL("y_max", "m", 0.0, 0.0, HUGE_VAL,
-            "stop: largest lift at the seat [m]; 0: no stop"),
-    DM_REAL_POS("E", "Pa", 210e9, "Young's modulus of the discs [Pa]"),
-    {"nu", "1", 0.3, -1.0, 0.49, "Poisson's ratio of the discs [1]",
-     DM_PARAM_REAL, DM_PARAM_MIN_OPEN},
-    DM_REAL_REQ_POS("A_port", "m^2",
-                    "total flow area of the ports in series with the gap "
-                    "[m^2] (thesis Eq. 3.13)"),
-    {"Cd_port", "1", 0.7, 0.0, 1.0, "discharge coefficient of the ports [1]",
-     DM_PARAM_REAL, DM_PARAM_MIN_OPEN},
-    {"Cd_gap", "1", 0.7, 0.0, 1.0,
-     "discharge coefficient of the lift gap [1] (thesis Eq. 3.12)",
-     DM_PARAM_REAL, DM_PARAM_MIN_OPEN},
-    DM_REAL_POS("A_leak", "m^2", 1e-9,
-                "leakage area of the closed valve [m^2]: keeps the gap law "
-                "smooth on the seat"),
-    DM_REAL_POS("rho", "kg/m^3", 860.0, "oil density [kg/m^3]"),
-    DM_REAL_POS("mu", "Pa*s", 0.017, "dynamic viscosity of the oil [Pa*s]"),
-    DM_REAL_POS("Re_gap", "1", 12.0,
-                "critical Reynolds number of the lift gap [1], on the "
-                "hydraulic diameter sqrt(4 A / pi) of its area"),
-    DM_REAL("mu_f", "1", 0.0, 0.0, 2.0,
-            "friction coefficient between discs [1]; 0: frictionless (the "
-            "paper fits 0.25)"),
-    DM_REAL_POS("x_presl", "m", 0.5e-6,
-                "presliding distance of the disc contacts [m]: the slip over "
-                "which friction builds up after a reversal (Dahl)"),
-    DM_REAL("m_eff", "kg", 0.0, 0.0, HUGE_VAL,
-            "effective moving mass of the discs [kg]; 0: quasi-static lift"),
-    DM_REAL("c_eff", "N*s/m", 0.0, 0.0, HUGE_VAL,
-            "damping of the disc motion [N*s/m] (with m_eff > 0)"),
-    DM_REAL("dp_smooth", "Pa", 0.0, 0.0, HUGE_VAL,
-            "half-width over which the kinks of the lift law (opening, "
-            "contacts, stop) are rounded [Pa]; 0: 1 % of the opening "
-            "pressure, at least 0.1 bar"),
-    DM_REAL_POS("t_rate", "s", 1e-5,
-                "time constant of the filter that gives the sliding rate of "
-                "the discs [s]: friction follows the stack's motion with this "
-                "lag; keep it far below the time scales of the excitation"),
-};
+/* The table of both types (shim_stack_thermal appends its own). */
+#define SHIM_PARAMS                                                            \
+  {"discs",                                                                    \
+   "1",                                                                        \
+   0.0,                                                                        \
+   0.0,                                                                        \
+   0.0,                                                                        \
+   "the disc stack, front disc (facing the ports) first: diameter x "          \
+   "thickness in mm, *n repeats, e.g. \"17.6x0.15*5,17.6x0.20,17.6x0.25\"; "   \
+   "a disc no larger than the clamp is a spacer",                              \
+   DM_PARAM_TEXT,                                                              \
+   DM_PARAM_REQUIRED},                                                         \
+      DM_REAL_REQ_POS(                                                         \
+          "r_clamp", "m",                                                      \
+          "clamp radius [m]: the discs are fixed inside it (hub / "            \
+          "backup washer)"),                                                   \
+      DM_REAL("r_port", "m", 0.0, 0.0, HUGE_VAL,                               \
+              "opening radius [m]: the pressure acts on r_port..r_seat; 0: "   \
+              "from the port area by thesis Eq. 3.18, r_port = sqrt(r_seat^2 " \
+              "- A_port/pi)"),                                                 \
+      DM_REAL("r_seat", "m", 0.0, 0.0, HUGE_VAL,                               \
+              "seat (land) radius [m], where the lift opens the gap; 0: the "  \
+              "front disc's rim"),                                             \
+      DM_REAL("h_pre", "m", 0.0, 0.0, HUGE_VAL,                                \
+              "preload: height of the seat land above the clamp (hub-land "    \
+              "height difference) [m]"),                                       \
+      DM_REAL("y_max", "m", 0.0, 0.0, HUGE_VAL,                                \
+              "stop: largest lift at the seat [m]; 0: no stop"),               \
+      DM_REAL_POS("E", "Pa", 210e9, "Young's modulus of the discs [Pa]"),      \
+      {"nu",          "1",                                                     \
+       0.3,           -1.0,                                                    \
+       0.49,          "Poisson's ratio of the discs [1]",                      \
+       DM_PARAM_REAL, DM_PARAM_MIN_OPEN},                                      \
+      DM_REAL_REQ_POS("A_port", "m^2",                                         \
+                      "total flow area of the ports in series with the gap "   \
+                      "[m^2] (thesis Eq. 3.13)"),                              \
+      {"Cd_port",     "1",                                                     \
+       0.7,           0.0,                                                     \
+       1.0,           "discharge coefficient of the ports [1]",                \
+       DM_PARAM_REAL, DM_PARAM_MIN_OPEN},                                      \
+      {"Cd_gap",                                                               \
+       "1",                                                                    \
+       0.7,                                                                    \
+       0.0,                                                                    \
+       1.0,                                                                    \
+       "discharge coefficient of the lift gap [1] (thesis Eq. 3.12)",          \
+       DM_PARAM_REAL,                                                          \
+       DM_PARAM_MIN_OPEN},                                                     \
+      DM_REAL_POS("A_leak", "m^2", 1e-9,                                       \
+                  "leakage area of the closed valve [m^2]: keeps the gap law " \
+                  "smooth on the seat"),                                       \
+      DM_REAL_POS("rho", "kg/m^3", 860.0, "oil density [kg/m^3]"),             \
+      DM_REAL_POS(                                                             \
+          "mu", "Pa*s", 0.017,                                                 \
+          "dynamic viscosity of the oil [Pa*s] (shim_stack_thermal: at "       \
+          "T_ref)"),                                                           \
+      DM_REAL_POS("Re_gap", "1", 12.0,                                         \
+                  "critical Reynolds number of the lift gap [1], on the "      \
+                  "hydraulic diameter sqrt(4 A / pi) of its area"),            \
+      DM_REAL("mu_f", "1", 0.0, 0.0, 2.0,                                      \
+              "friction coefficient between discs [1]; 0: frictionless (the "  \
+              "paper fits 0.25)"),                                             \
+      DM_REAL_POS(                                                             \
+          "x_presl", "m", 0.5e-6,                                              \
+          "presliding distance of the disc contacts [m]: the slip over "       \
+          "which friction builds up after a reversal (Dahl)"),                 \
+      DM_REAL(                                                                 \
+          "m_eff", "kg", 0.0, 0.0, HUGE_VAL,                                   \
+          "effective moving mass of the discs [kg]; 0: quasi-static lift"),    \
+      DM_REAL("c_eff", "N*s/m", 0.0, 0.0, HUGE_VAL,                            \
+              "damping of the disc motion [N*s/m] (with m_eff > 0)"),          \
+      DM_REAL("dp_smooth", "Pa", 0.0, 0.0, HUGE_VAL,                           \
+              "half-width over which the kinks of the lift law (opening, "     \
+              "contacts, stop) are rounded [Pa]; 0: 1 % of the opening "       \
+              "pressure, at least 0.1 bar"),                                   \
+      DM_REAL_POS(                                                             \
+          "t_rate", "s", 1e-5,                                                 \
+          "time constant of the filter that gives the sliding rate of "        \
+          "the discs [s]: friction follows the stack's motion with this "      \
+          "lag; keep it far below the time scales of the excitation")
+
+static const dm_param_def shim_params[] = {SHIM_PARAMS};
 _Static_assert(sizeof shim_params / sizeof shim_params[0] == SHIM_NPARAMS,
                "shim_stack parameter table out of step with its enum");
 
@@ -168,19 +197,21 @@ static const dm_var_def shim_vars[] = {
     {"v", "m/s", 1, 1e-2, "lift rate (disc dynamics only, else 0)"},
 };
 
-static const dm_output_def shim_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
-    {"dp", "Pa", "pressure drop p_a - p_b"},
-    {"lift", "m", "lift of the front disc at the seat"},
-    {"p_surf", "Pa", "pressure at the valve surface"},
-    {"F_friction", "N",
-     "disc friction as a force on the lift (friction pressure times the "
-     "effective area)"},
-    {"p_friction", "Pa", "friction pressure"},
-    {"p_elastic", "Pa", "elastic pressure"},
-    {"N_discs", "N", "sum of the contact forces between discs"},
-    {"v", "m/s", "lift rate"},
-};
+#define SHIM_OUTPUTS                                                           \
+  {"Q", "m^3/s", "volume flow from a to b"},                                   \
+      {"dp", "Pa", "pressure drop p_a - p_b"},                                 \
+      {"lift", "m", "lift of the front disc at the seat"},                     \
+      {"p_surf", "Pa", "pressure at the valve surface"},                       \
+      {"F_friction", "N",                                                      \
+       "disc friction as a force on the lift (friction pressure times the "    \
+       "effective area)"},                                                     \
+      {"p_friction", "Pa", "friction pressure"},                               \
+      {"p_elastic", "Pa", "elastic pressure"},                                 \
+      {"N_discs", "N", "sum of the contact forces between discs"}, {           \
+    "v", "m/s", "lift rate"                                                    \
+  }
+
+static const dm_output_def shim_outputs[] = {SHIM_OUTPUTS};
 
 /* A smoothed piecewise-linear function: the piece left of x[0] is
  * f0 + s0 (x - x[0]); at each x[k] the value jumps by jump[k] and the
@@ -259,10 +290,11 @@ static void shim_pw_add(shim_pw *f, double x, double fa, double sa, double fb,
   f->n++;
 }
 
-static dm_orifice_law shim_law(const double *p) {
+/* The gap's orifice law at viscosity mu. */
+static dm_orifice_law shim_law(const double *p, double mu) {
   return (dm_orifice_law){.Cd = p[SHIM_CD_GAP],
                           .rho = p[SHIM_RHO],
-                          .mu = p[SHIM_MU],
+                          .mu = mu,
                           .Re_cr = p[SHIM_RE_GAP]};
 }
 
@@ -377,7 +409,13 @@ static int shim_tables(shim_data *d, const dm_stack *s, const double *p,
   return DM_OK;
 }
 
-static int shim_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
+/* Local index of base unknown k in a type whose heat port (if any) sits at
+ * local 2: off = 0 (shim_stack) or 1 (shim_stack_thermal). */
+static int shim_idx(int k, int off) { return k < SHIM_PS ? k : k + off; }
+
+/* Everything but the pattern's heat entries; off as in shim_idx. */
+static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
+                          dm_error *err) {
   const double *p = inst->p;
   shim_data *d = inst->data;
   dm_stack_geom g;
@@ -442,10 +480,15 @@ static int shim_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
   const int(*pat)[2] = d->dynamic ? dy : qs;
   size_t np = d->dynamic ? sizeof dy / sizeof dy[0] : sizeof qs / sizeof qs[0];
   for (size_t k = 0; k < np; k++)
-    if ((rc = dm_builder_depends(b, pat[k][0], pat[k][1])))
+    if ((rc = dm_builder_depends(b, shim_idx(pat[k][0], off),
+                                 shim_idx(pat[k][1], off))))
       return dm_error_set(err, rc, "cannot declare Jacobian entry (%d,%d)",
                           pat[k][0], pat[k][1]);
   return DM_OK;
+}
+
+static int shim_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
+  return shim_setup_off(inst, b, 0, err);
 }
 
 /* x with P(x) = pe (P is increasing), by bisection. */
@@ -481,6 +524,7 @@ static int shim_init(dm_instance *inst, double t0, double *y, double *yp,
 /* Everything the residual and the Jacobian share. */
 typedef struct shim_eval {
   double Qg, gg, gA; /* gap flow, dQ/d(p_s - p_b), dQ/dA */
+  double gmu;        /* dQ/dmu */
   double r, dr;      /* share of the drop across the gap, dr/dA */
   double L, dL;      /* lift and dL/dp_e */
   double phi, dphi;  /* friction bound */
@@ -490,14 +534,16 @@ typedef struct shim_eval {
   double delta;
 } shim_eval;
 
-static void shim_compute(const dm_instance *inst, const dm_eval *ev,
+/* At viscosity mu of the oil in the gap. */
+static void shim_compute(const dm_instance *inst, const dm_eval *ev, double mu,
                          shim_eval *e) {
   const double *p = inst->p, *y = ev->y;
   const shim_data *d = inst->data;
-  const dm_orifice_law gap = shim_law(p);
+  const dm_orifice_law gap = shim_law(p, mu);
   e->L = shim_pw_eval(&d->lift, y[SHIM_PE], &e->dL);
   const double A = shim_pi * d->D_seat * e->L + p[SHIM_A_LEAK];
-  e->Qg = dm_orifice_flow(&gap, A, y[SHIM_PS] - y[SHIM_PB], &e->gg, &e->gA);
+  e->Qg = dm_orifice_flow_mu(&gap, A, y[SHIM_PS] - y[SHIM_PB], &e->gg, &e->gA,
+                             &e->gmu);
   /* Eqs. 3.12 = 3.13: (Cp Ap)^2 (p_a - p_s) = (Cg A)^2 (p_s - p_b) */
   const double cp = p[SHIM_CD_PORT] * p[SHIM_A_PORT], cg = p[SHIM_CD_GAP] * A;
   const double sum = cp * cp + cg * cg;
@@ -513,11 +559,12 @@ static void shim_compute(const dm_instance *inst, const dm_eval *ev,
     e->P = e->dP = 0.0;
 }
 
-static int shim_residual(dm_instance *inst, const dm_eval *ev, double *F) {
+static int shim_residual_mu(dm_instance *inst, const dm_eval *ev, double mu,
+                            double *F) {
   const double *p = inst->p, *y = ev->y, *yp = ev->yp;
   const shim_data *d = inst->data;
   shim_eval e;
-  shim_compute(inst, ev, &e);
+  shim_compute(inst, ev, mu, &e);
   const double dpv = y[SHIM_PS] - y[SHIM_PB];
   F[SHIM_PA] = e.Qg;
   F[SHIM_PB] = -e.Qg;
@@ -541,12 +588,16 @@ static int shim_residual(dm_instance *inst, const dm_eval *ev, double *F) {
   return 0;
 }
 
-static int shim_jacobian(dm_instance *inst, const dm_eval *ev, double cj,
-                         double *J) {
+static int shim_residual(dm_instance *inst, const dm_eval *ev, double *F) {
+  return shim_residual_mu(inst, ev, inst->p[SHIM_MU], F);
+}
+
+static int shim_jacobian_mu(dm_instance *inst, const dm_eval *ev, double cj,
+                            double mu, double *J) {
   const double *p = inst->p, *y = ev->y, *yp = ev->yp;
   const shim_data *d = inst->data;
   shim_eval e;
-  shim_compute(inst, ev, &e);
+  shim_compute(inst, ev, mu, &e);
 #define SJ(r, c) J[(r)*SHIM_N + (c)]
   /* the flow Q_g(p_s - p_b, A(L(p_e))) in at a and out at b */
   const double dA_dpe = shim_pi * d->D_seat * e.dL;
@@ -595,6 +646,11 @@ static int shim_jacobian(dm_instance *inst, const dm_eval *ev, double cj,
   return 0;
 }
 
+static int shim_jacobian(dm_instance *inst, const dm_eval *ev, double cj,
+                         double *J) {
+  return shim_jacobian_mu(inst, ev, cj, inst->p[SHIM_MU], J);
+}
+
 /* The sliding direction reverses when the filtered elastic rate p_r' (the
  * discs slide at s p_r') opposes it by more than the threshold. Without
  * friction there is nothing to switch. */
@@ -623,11 +679,12 @@ static int shim_event(dm_instance *inst, const dm_eval *ev, const int *which,
   return 1;
 }
 
-static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
+static void shim_output_mu(dm_instance *inst, const dm_eval *ev, double mu,
+                           double *out) {
   const shim_data *d = inst->data;
   const double *y = ev->y, *yp = ev->yp;
   shim_eval e;
-  shim_compute(inst, ev, &e);
+  shim_compute(inst, ev, mu, &e);
   out[0] = e.Qg;
   out[1] = y[SHIM_PA] - y[SHIM_PB];
   out[2] = e.L;
@@ -637,20 +694,27 @@ static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
   out[6] = y[SHIM_PE];
   out[7] = shim_pw_eval(&d->ntot, y[SHIM_PE], NULL);
   out[8] = d->dynamic ? y[SHIM_V] : e.dL * yp[SHIM_PE];
+}
+
+static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
+  shim_output_mu(inst, ev, inst->p[SHIM_MU], out);
   return 0;
 }
+
+#define SHIM_DOC                                                               \
+  "Shim disc stack valve from its geometry: the discs (diameter x "            \
+  "thickness), clamp, port and seat radii and the preload give, by "           \
+  "annular plate theory and the force method with unilateral disc "            \
+  "contacts, the lift as a function of the pressure difference; the "          \
+  "flow passes the ports and the lift gap in series. Optional disc "           \
+  "friction (Dahl, Coulomb coefficient mu_f) makes the opening and "           \
+  "closing curves differ; optional disc mass makes the lift "                  \
+  "dynamic. Q > 0 flows from a to b; reverse flow only leaks."
 
 const dm_component_type dm_type_shim_stack = {
     .abi_version = DM_ABI_VERSION,
     .name = "shim_stack",
-    .doc = "Shim disc stack valve from its geometry: the discs (diameter x "
-           "thickness), clamp, port and seat radii and the preload give, by "
-           "annular plate theory and the force method with unilateral disc "
-           "contacts, the lift as a function of the pressure difference; the "
-           "flow passes the ports and the lift gap in series. Optional disc "
-           "friction (Dahl, Coulomb coefficient mu_f) makes the opening and "
-           "closing curves differ; optional disc mass makes the lift "
-           "dynamic. Q > 0 flows from a to b; reverse flow only leaks.",
+    .doc = SHIM_DOC,
     .ports = shim_ports,
     .n_ports = sizeof shim_ports / sizeof shim_ports[0],
     .params = shim_params,
@@ -668,4 +732,174 @@ const dm_component_type dm_type_shim_stack = {
     .n_roots = 1,
     .roots = shim_roots,
     .event = shim_event,
+};
+
+/* ---- shim_stack_thermal: the same with a heat port ---------------------- */
+
+enum { SHIM_HEAT = 2, SHIM_NT = SHIM_N + 1 };
+
+static const dm_port_def shim_thermal_ports[] = {
+    {"a", DM_HYDRAULIC, 0u,
+     "upstream (port) side: the pressure here opens the stack"},
+    {"b", DM_HYDRAULIC, 0u, "downstream side, behind the discs"},
+    DM_THERMAL_HEAT_PORT,
+};
+
+static const dm_param_def shim_thermal_params[] = {SHIM_PARAMS,
+                                                   DM_THERMAL_VISC_PARAMS};
+_Static_assert(sizeof shim_thermal_params / sizeof shim_thermal_params[0] ==
+                   SHIM_NPARAMS + DM_TV_NPARAMS,
+               "shim_stack_thermal parameter table out of step with its enum");
+
+static const dm_output_def shim_thermal_outputs[] = {SHIM_OUTPUTS,
+                                                     DM_THERMAL_VISC_OUTPUTS};
+
+/* The base's view of the thermal type's local unknowns (the heat port
+ * taken out), in caller-owned arrays. */
+static void shim_thermal_view(const dm_eval *ev, double *y, double *yp,
+                              dm_eval *base) {
+  for (int k = 0; k < SHIM_N; k++) {
+    y[k] = ev->y[shim_idx(k, 1)];
+    yp[k] = ev->yp[shim_idx(k, 1)];
+  }
+  base->t = ev->t;
+  base->y = y;
+  base->yp = yp;
+}
+
+static double shim_thermal_mu(const dm_instance *inst, double T,
+                              double *dmu_dT) {
+  return dm_thermal_visc_mu(inst->p + SHIM_NPARAMS, inst->p[SHIM_MU], T,
+                            dmu_dT);
+}
+
+static int shim_thermal_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
+  int rc = dm_thermal_visc_check(inst->p + SHIM_NPARAMS, err);
+  if (rc || (rc = shim_setup_off(inst, b, 1, err)))
+    return rc;
+  /* the gap flow feels T; the heat row is -(p_a - p_b) Q(p_s - p_b, p_e, T) */
+  const int heat[][2] = {{SHIM_PA, SHIM_HEAT},
+                         {SHIM_PB, SHIM_HEAT},
+                         {SHIM_HEAT, SHIM_PA},
+                         {SHIM_HEAT, SHIM_PB},
+                         {SHIM_HEAT, SHIM_HEAT},
+                         {SHIM_HEAT, shim_idx(SHIM_PS, 1)},
+                         {SHIM_HEAT, shim_idx(SHIM_PE, 1)}};
+  return dm_builder_depends_list(b, heat, sizeof heat / sizeof heat[0], err);
+}
+
+static int shim_thermal_init(dm_instance *inst, double t0, double *y,
+                             double *yp, dm_error *err) {
+  double by[SHIM_N], byp[SHIM_N];
+  for (int k = 0; k < SHIM_N; k++) {
+    by[k] = y[shim_idx(k, 1)];
+    byp[k] = yp[shim_idx(k, 1)];
+  }
+  const int rc = shim_init(inst, t0, by, byp, err);
+  for (int k = 0; k < SHIM_N; k++) {
+    y[shim_idx(k, 1)] = by[k];
+    yp[shim_idx(k, 1)] = byp[k];
+  }
+  return rc;
+}
+
+static int shim_thermal_residual(dm_instance *inst, const dm_eval *ev,
+                                 double *F) {
+  double y[SHIM_N], yp[SHIM_N], Fb[SHIM_N];
+  dm_eval be;
+  shim_thermal_view(ev, y, yp, &be);
+  const int rc = shim_residual_mu(
+      inst, &be, shim_thermal_mu(inst, ev->y[SHIM_HEAT], NULL), Fb);
+  for (int k = 0; k < SHIM_N; k++)
+    F[shim_idx(k, 1)] = Fb[k];
+  F[SHIM_HEAT] = -(ev->y[SHIM_PA] - ev->y[SHIM_PB]) * Fb[SHIM_PA];
+  return rc ? rc : (isfinite(F[SHIM_HEAT]) ? 0 : 1);
+}
+
+static int shim_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
+                                 double cj, double *J) {
+  double y[SHIM_N], yp[SHIM_N], Jb[SHIM_N * SHIM_N] = {0};
+  dm_eval be;
+  shim_thermal_view(ev, y, yp, &be);
+  double dmu;
+  const double mu = shim_thermal_mu(inst, ev->y[SHIM_HEAT], &dmu);
+  const int rc = shim_jacobian_mu(inst, &be, cj, mu, Jb);
+  for (int r = 0; r < SHIM_N; r++)
+    for (int c = 0; c < SHIM_N; c++)
+      J[shim_idx(r, 1) * SHIM_NT + shim_idx(c, 1)] = Jb[r * SHIM_N + c];
+  shim_eval e;
+  shim_compute(inst, &be, mu, &e);
+  const shim_data *d = inst->data;
+  const double dQ_dT = e.gmu * dmu;
+  const double dQ_dpe = e.gA * shim_pi * d->D_seat * e.dL;
+  const double dp = ev->y[SHIM_PA] - ev->y[SHIM_PB];
+#define TJ(r, c) J[(r)*SHIM_NT + (c)]
+  TJ(SHIM_PA, SHIM_HEAT) = dQ_dT;
+  TJ(SHIM_PB, SHIM_HEAT) = -dQ_dT;
+  /* F_heat = -dp Q_g(p_s - p_b, p_e, T) */
+  TJ(SHIM_HEAT, SHIM_PA) = -e.Qg;
+  TJ(SHIM_HEAT, SHIM_PB) = e.Qg + dp * e.gg;
+  TJ(SHIM_HEAT, shim_idx(SHIM_PS, 1)) = -dp * e.gg;
+  TJ(SHIM_HEAT, shim_idx(SHIM_PE, 1)) = -dp * dQ_dpe;
+  TJ(SHIM_HEAT, SHIM_HEAT) = -dp * dQ_dT;
+#undef TJ
+  for (int k = 0; k < SHIM_NT * SHIM_NT; k++)
+    if (!isfinite(J[k]))
+      return 1;
+  return rc;
+}
+
+static int shim_thermal_roots(dm_instance *inst, const dm_eval *ev, double *g) {
+  double y[SHIM_N], yp[SHIM_N];
+  dm_eval be;
+  shim_thermal_view(ev, y, yp, &be);
+  return shim_roots(inst, &be, g);
+}
+
+static int shim_thermal_event(dm_instance *inst, const dm_eval *ev,
+                              const int *which, dm_error *err) {
+  double y[SHIM_N], yp[SHIM_N];
+  dm_eval be;
+  shim_thermal_view(ev, y, yp, &be);
+  return shim_event(inst, &be, which, err);
+}
+
+static int shim_thermal_output(dm_instance *inst, const dm_eval *ev,
+                               double *out) {
+  double y[SHIM_N], yp[SHIM_N];
+  dm_eval be;
+  shim_thermal_view(ev, y, yp, &be);
+  const double mu = shim_thermal_mu(inst, ev->y[SHIM_HEAT], NULL);
+  shim_output_mu(inst, &be, mu, out);
+  const size_t nb = sizeof shim_outputs / sizeof shim_outputs[0];
+  out[nb] = ev->y[SHIM_HEAT];
+  out[nb + 1] = mu;
+  out[nb + 2] = out[1] * out[0]; /* dp Q */
+  return 0;
+}
+
+const dm_component_type dm_type_shim_stack_thermal = {
+    .abi_version = DM_ABI_VERSION,
+    .name = "shim_stack_thermal",
+    .doc = "shim_stack with a heat port: the viscosity of the gap flow "
+           "follows the oil temperature at heat (Vogel law, mu at T_ref), "
+           "and the dissipated power dp Q flows into the heat port's "
+           "node. " SHIM_DOC,
+    .ports = shim_thermal_ports,
+    .n_ports = sizeof shim_thermal_ports / sizeof shim_thermal_ports[0],
+    .params = shim_thermal_params,
+    .n_params = sizeof shim_thermal_params / sizeof shim_thermal_params[0],
+    .vars = shim_vars,
+    .n_vars = sizeof shim_vars / sizeof shim_vars[0],
+    .outputs = shim_thermal_outputs,
+    .n_outputs = sizeof shim_thermal_outputs / sizeof shim_thermal_outputs[0],
+    .instance_size = sizeof(shim_data),
+    .setup = shim_thermal_setup,
+    .init = shim_thermal_init,
+    .residual = shim_thermal_residual,
+    .jacobian = shim_thermal_jacobian,
+    .output = shim_thermal_output,
+    .n_roots = 1,
+    .roots = shim_thermal_roots,
+    .event = shim_thermal_event,
 };
