@@ -92,3 +92,6 @@ add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_thermal components/test_thermal.c)
+add_test(NAME thermal_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_thermal.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
