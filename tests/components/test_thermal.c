@@ -255,6 +255,44 @@ static void test_same_at_tref(void) {
              1);
 }
 
+/* The annular gap at 60 C against thesis Eq. 3.16 written out at mu(T):
+ * Poiseuille conductance pi D c^3 / (12 mu L) ~ 1/mu, shear coefficient
+ * mu pi D L / c ~ mu, and the heat port receives G dp^2 + C v^2. */
+static void test_annular(void) {
+  th_one o;
+  if (th_one_load(&o, "annular_leakage_thermal",
+                  "D: 36 mm, c: 20 um, L: 10 mm")) {
+    th_one_free(&o);
+    return;
+  }
+  dm_instance *in = &o.net->inst[0].pub;
+  const double pi = 3.14159265358979323846, D = 36e-3, c = 20e-6, L = 10e-3;
+  const double T = 333.15, mu = th_mu(T), dp = 30e5, v = 0.8;
+  const double y[5] = {31e5, 1e5, 0.0, 0.0, T};
+  const double yp[5] = {0.0, 0.0, v, 0.0, 0.0};
+  const dm_eval ev = {.t = 0.0, .y = y, .yp = yp};
+  double F[5], out[16];
+  CHECK(in->type->residual(in, &ev, F) == 0 &&
+            in->type->output(in, &ev, out) == 0,
+        "annular_leakage_thermal callbacks");
+  const double G = pi * D * c * c * c / (12.0 * mu * L);
+  const double Cs = mu * pi * D * L / c;
+  const double P = G * dp * dp + Cs * v * v;
+  CHECK(fabs(out[1] - G * dp) < 1e-12 * G * dp,
+        "Q_pressure %.12g, Eq. 3.16 at mu(60 C) %.12g", out[1], G * dp);
+  CHECK(fabs(out[5] - (0.5 * pi * D * c * dp - Cs * v)) < 1e-12 * fabs(Cs * v),
+        "F_piston %.12g", out[5]);
+  CHECK(fabs(-F[4] - P) < 1e-12 * P && fabs(out[9] - P) < 1e-12 * P,
+        "heat into the node %.12g and P_heat %.12g, G dp^2 + C v^2 = %.12g",
+        -F[4], out[9], P);
+  CHECK(fabs(out[8] - mu) < 1e-14 * mu, "mu output %.12g", out[8]);
+  printf("annular_leakage_thermal at 60 C (mu %.4g Pa*s): Poiseuille flow, "
+         "shear force and dissipation %.3f W against Eq. 3.16 at mu(T) to "
+         "1e-12\n",
+         mu, P);
+  th_one_free(&o);
+}
+
 /* ---- viscosity at the heat port --------------------------------------- */
 
 static void test_viscosity(void) {
@@ -444,6 +482,7 @@ static void test_drift(void) {
 
 int main(void) {
   test_same_at_tref();
+  test_annular();
   test_viscosity();
   test_energy();
   test_steady();
