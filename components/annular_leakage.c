@@ -291,7 +291,9 @@ static int annular_leakage_thermal_residual(dm_instance *inst,
   F[2] = -f;
   F[3] = f;
   F[ANNULAR_HEAT] = -(k.G * dp * dp + k.C * v * v);
-  return isfinite(Q) && isfinite(f) && isfinite(F[ANNULAR_HEAT]) ? 0 : 1;
+  return isfinite(mu) && isfinite(Q) && isfinite(f) && isfinite(F[ANNULAR_HEAT])
+             ? 0
+             : 1;
 }
 
 static int annular_leakage_thermal_jacobian(dm_instance *inst,
@@ -316,7 +318,9 @@ static int annular_leakage_thermal_jacobian(dm_instance *inst,
     J[3 * ANNULAR_NT + j] = df[j];
     J[ANNULAR_HEAT * ANNULAR_NT + j] = -dP[j];
   }
-  return isfinite(k.G) && isfinite(cj * k.C) && isfinite(dP[4]) ? 0 : 1;
+  return isfinite(mu) && isfinite(k.G) && isfinite(cj * k.C) && isfinite(dP[4])
+             ? 0
+             : 1;
 }
 
 static int annular_leakage_thermal_output(dm_instance *inst, const dm_eval *ev,

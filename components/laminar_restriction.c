@@ -179,7 +179,7 @@ static int laminar_restriction_thermal_residual(dm_instance *inst,
   const double G = laminar_restriction_thermal_G(inst->p, ev->y[2], &dG, &mu);
   const double dp = ev->y[0] - ev->y[1];
   dm_thermal_2port_residual(dp, G * dp, F);
-  return isfinite(F[2]) ? 0 : 1;
+  return isfinite(mu) && isfinite(F[2]) ? 0 : 1;
 }
 
 static int laminar_restriction_thermal_jacobian(dm_instance *inst,
@@ -190,7 +190,7 @@ static int laminar_restriction_thermal_jacobian(dm_instance *inst,
   const double G = laminar_restriction_thermal_G(inst->p, ev->y[2], &dG, &mu);
   const double dp = ev->y[0] - ev->y[1];
   dm_thermal_2port_jacobian(dp, G * dp, G, dG * dp, J);
-  return isfinite(J[6]) && isfinite(J[8]) ? 0 : 1;
+  return isfinite(mu) && isfinite(J[6]) && isfinite(J[8]) ? 0 : 1;
 }
 
 static int laminar_restriction_thermal_output(dm_instance *inst,

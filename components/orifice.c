@@ -196,7 +196,7 @@ static int orifice_thermal_residual(dm_instance *inst, const dm_eval *ev,
   double g, h, mu;
   const double Q = orifice_thermal_law(inst->p, ev, &g, &h, &mu);
   dm_thermal_2port_residual(ev->y[0] - ev->y[1], Q, F);
-  return isfinite(F[2]) ? 0 : 1;
+  return isfinite(mu) && isfinite(F[2]) ? 0 : 1;
 }
 
 static int orifice_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
@@ -205,7 +205,7 @@ static int orifice_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
   (void)cj;
   const double Q = orifice_thermal_law(inst->p, ev, &g, &h, &mu);
   dm_thermal_2port_jacobian(ev->y[0] - ev->y[1], Q, g, h, J);
-  return isfinite(J[6]) && isfinite(J[8]) ? 0 : 1;
+  return isfinite(mu) && isfinite(J[6]) && isfinite(J[8]) ? 0 : 1;
 }
 
 static int orifice_thermal_output(dm_instance *inst, const dm_eval *ev,

@@ -808,8 +808,10 @@ static int shim_thermal_residual(dm_instance *inst, const dm_eval *ev,
   double y[SHIM_N], yp[SHIM_N], Fb[SHIM_N];
   dm_eval be;
   shim_thermal_view(ev, y, yp, &be);
-  const int rc = shim_residual_mu(
-      inst, &be, shim_thermal_mu(inst, ev->y[SHIM_HEAT], NULL), Fb);
+  const double mu = shim_thermal_mu(inst, ev->y[SHIM_HEAT], NULL);
+  if (!isfinite(mu))
+    return 1; /* at or below T_eta: IDA retries with a smaller step */
+  const int rc = shim_residual_mu(inst, &be, mu, Fb);
   for (int k = 0; k < SHIM_N; k++)
     F[shim_idx(k, 1)] = Fb[k];
   F[SHIM_HEAT] = -(ev->y[SHIM_PA] - ev->y[SHIM_PB]) * Fb[SHIM_PA];
@@ -823,6 +825,8 @@ static int shim_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
   shim_thermal_view(ev, y, yp, &be);
   double dmu;
   const double mu = shim_thermal_mu(inst, ev->y[SHIM_HEAT], &dmu);
+  if (!isfinite(mu))
+    return 1;
   const int rc = shim_jacobian_mu(inst, &be, cj, mu, Jb);
   for (int r = 0; r < SHIM_N; r++)
     for (int c = 0; c < SHIM_N; c++)

@@ -228,6 +228,13 @@ static void th_compare(const char *base, const char *params, int close) {
     if (tb->n_vars == 0)
       CHECK(ot[no + 2] >= 0.0, "%s: dissipation %g >= 0", thermal, ot[no + 2]);
   }
+  /* at or below the Vogel temperature the viscosity is infinite: a
+   * recoverable failure (IDA retries with a smaller step), never a
+   * silently blocked flow */
+  yt[heat] = 100.0;
+  const dm_eval ecold = {.t = 0.0, .y = yt, .yp = ypt};
+  CHECK(tt->residual(it, &ecold, Ft) > 0 && tt->jacobian(it, &ecold, 0, Jt) > 0,
+        "%s: T = 100 K < T_eta is refused as recoverable", thermal);
   CHECK(n_bad == 0,
         "%s: %d of %d residual/Jacobian/output values differ "
         "from %s's at T_ref",
