@@ -11,6 +11,7 @@ extern const dm_component_type dm_type_bleed_thermal;
 extern const dm_component_type dm_type_orifice_thermal;
 extern const dm_component_type dm_type_laminar_restriction_thermal;
 extern const dm_component_type dm_type_annular_leakage_thermal;
+extern const dm_component_type dm_type_check_valve_thermal;
 
 /* One type per line, so that adding one is one line. */
 /* clang-format off */
@@ -23,6 +24,7 @@ const dm_component_type *const dm_types_restrictions[] = {
     &dm_type_orifice_thermal,
     &dm_type_laminar_restriction_thermal,
     &dm_type_annular_leakage_thermal,
+    &dm_type_check_valve_thermal,
     NULL,
 };
 /* clang-format on */

@@ -1,8 +1,8 @@
 /* What the thermal variants of the viscous restrictions share
  * (bleed_thermal, orifice_thermal, laminar_restriction_thermal,
- * annular_leakage_thermal, shim_stack_thermal): each is its base type with
- * a port `heat` (thermal domain) after the base's ports and three
- * parameters after the base's parameters, so that a model switches by
+ * annular_leakage_thermal, check_valve_thermal, shim_stack_thermal): each is
+ * its base type with a port `heat` (thermal domain) after the base's ports and
+ * three parameters after the base's parameters, so that a model switches by
  * changing the type name and connecting `heat`.
  *
  * Viscosity: the base's `mu` is the viscosity at T_ref; at the heat

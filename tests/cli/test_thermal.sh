@@ -21,7 +21,7 @@ done
 "$damper" list >"$tmp/l"
 for t in heat_capacity thermal_conductance temperature_source bleed_thermal \
   orifice_thermal laminar_restriction_thermal annular_leakage_thermal \
-  shim_stack_thermal; do
+  shim_stack_thermal check_valve_thermal; do
   expect "list names $t" grep -q "^$t " "$tmp/l"
 done
 

@@ -253,6 +253,10 @@ static void test_same_at_tref(void) {
   th_compare("orifice", "A: 1 mm^2", 1);
   th_compare("laminar_restriction", "d: 1 mm, L: 20 mm", 0);
   th_compare("annular_leakage", "D: 36 mm, c: 20 um, L: 10 mm", 0);
+  th_compare("check_valve", "p_crack: 5 bar, dp_open: 10 bar, A_max: 3 mm^2",
+             0);
+  th_compare("check_valve", "p_crack: 5 bar, dp_open: 10 bar, A_max: 3 mm^2",
+             1);
   th_compare("shim_stack",
              "discs: \"17.6x0.15*3,17.6x0.2\", r_clamp: 6 mm, A_port: 20 mm^2",
              0);
