@@ -75,4 +75,19 @@ expect "the message names T and dTdt" \
 "$damper" run "$src/tests/models/thermal_drift.yaml" --set solver.t_end=5 \
   -o "$tmp/d.csv" >"$tmp/r" 2>&1
 expect "thermal_drift runs" [ $? -eq 0 ] || cat "$tmp/r"
+# the monotube with its valves swapped for the thermal variants (extends):
+# the heat the four parts dissipate is what the oil stores plus what the
+# air takes (trapezoid over 0.1 ms samples: the valves' power is peaky)
+"$damper" run "$src/models/variants/monotube_thermal.yaml" -q \
+  --set solver.dt_out=0.1e-3 -o "$tmp/mt.csv" >"$tmp/r" 2>&1
+expect "monotube_thermal runs" [ $? -eq 0 ] || cat "$tmp/r"
+expect "monotube_thermal: heat balance of the oil" \
+  awk -F, 'NR == 2 { T0 = $7 }
+    NR > 1 { P = $9 + $10 + $11 + $12; L = $13
+      if (NR > 2) { W += 0.5 * ($1 - tp) * (P + Pp); Lo += 0.5 * ($1 - tp) * (L + Lp) }
+      tp = $1; Pp = P; Lp = L; T = $7 }
+    END { E = 800 * (T - T0)
+      printf "monotube_thermal: dissipated %.3f J = stored %.3f J + lost %.3f J (%.1e)\n", W, E, Lo, (E + Lo - W) / W
+      d = E + Lo - W; if (d < 0) d = -d
+      exit !(T > T0 && d < 1e-4 * W) }' "$tmp/mt.csv"
 expect_summary
