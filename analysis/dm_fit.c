@@ -16,7 +16,7 @@
 #define FIT_PENALTY 1e3
 /* Forward-difference step in the normalized coordinate z in [0, 1]: large
  * against the solver's tolerance noise, small against the bounds. */
-#define FIT_DZ 1e-4
+#define FIT_DZ 1e-3
 /* Initial values are kept this far inside the bounds (the change of
  * variable has no finite preimage of a bound). */
 #define FIT_Z_EDGE 1e-3

@@ -107,3 +107,7 @@ add_test(NAME composite
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/composite/test_composite.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_composite unit/test_composite.c)
+dm_test(test_thermal components/test_thermal.c)
+add_test(NAME thermal_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_thermal.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
