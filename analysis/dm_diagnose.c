@@ -91,7 +91,7 @@ static void diag_decide(dm_diagnosis *dg) {
     c->gain = (h0 - h) / h0;
     double d = h0 * h0 - h * h;
     c->wins = dg->baseline_misfits && c->fit.bic < dg->base.bic - 10.0 &&
-              d > 0.5 * (h0 * h0 - s2) && d > scatter * s2;
+              d > 0.25 * (h0 * h0 - s2) && d > scatter * s2;
     if (c->wins && h < best) {
       best = h;
       dg->cause = k;

@@ -8,8 +8,10 @@
  *   h0^2 > s^2 (1 + max(3 sqrt(2 / n_h), 0.1))
  * (more than noise of that many samples scatters, and at least 5 % in
  * RMS above it), and a candidate wins when its BIC is lower by more than
- * 10, it removes at least half of the baseline's excess over noise,
- *   h0^2 - h^2 > 0.5 (h0^2 - s^2),
+ * 10, it removes at least a quarter of the baseline's excess over noise
+ * (part of the excess may be error no candidate can remove, such as the
+ * excitation's reconstruction between samples),
+ *   h0^2 - h^2 > 0.25 (h0^2 - s^2),
  * and that gain exceeds the noise scatter, h0^2 - h^2 > 3 s^2 sqrt(2/n_h).
  * Of the winners the lowest held-out error is the cause; none winning,
  * the cause is `none`. */

@@ -27,6 +27,8 @@ static const char *const effects_thermal_swap[][2] = {
     {"bleed", "bleed_thermal"},
     {"annular_leakage", "annular_leakage_thermal"},
     {"orifice", "orifice_thermal"},
+    {"laminar_restriction", "laminar_restriction_thermal"},
+    {"check_valve", "check_valve_thermal"},
     {"shim_stack", "shim_stack_thermal"}};
 
 typedef struct effects_out {

@@ -14,12 +14,19 @@
 /* Residual of a sample the simulation did not reach: large against any
  * scaled misfit, so that a step into a failing region is rejected. */
 #define FIT_PENALTY 1e3
-/* Forward-difference step in the normalized coordinate z in [0, 1]: large
- * against the solver's tolerance noise, small against the bounds. */
-#define FIT_DZ 1e-3
+/* Finite-difference step in the normalized coordinate z in [0, 1] (see
+ * fit_jac_z). */
+#define FIT_DZ 1e-2
 /* Initial values are kept this far inside the bounds (the change of
  * variable has no finite preimage of a bound). */
 #define FIT_Z_EDGE 1e-3
+/* Convergence (GSL's tests): a step below 1e-6 of the parameter in its
+ * transformed coordinate (a looser test stops the fit on the first short
+ * steps of a shrinking trust region); the gradient and cost tests only
+ * stop an exactly flat problem early. */
+#define FIT_XTOL 1e-6
+#define FIT_GTOL 1e-8
+#define FIT_FTOL 1e-10
 /* A scanned parameter starts from the best of these (and its initial
  * value), in z: a coarse look across the whole range before the local
  * search, against starting in the wrong valley. */
@@ -187,37 +194,60 @@ static int fit_f(const gsl_vector *x, void *user, gsl_vector *fv) {
   fit_ctx *cx = user;
   fit_set_slot(cx, 0, x);
   fit_batch(cx, 0, 1);
-  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, NULL, NULL);
+  double ss;
+  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, &ss, NULL);
+  if (getenv("DM_FIT_TRACE")) {
+    fprintf(stderr, "f: cost %.10g at", ss);
+    for (size_t k = 0; k < cx->n_free; k++)
+      fprintf(stderr, " %.8g", fit_theta(cx, k, cx->zs[0][k]));
+    fputc('\n', stderr);
+  }
   memcpy(cx->last_x, x->data, cx->p * sizeof *x->data);
   memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
   cx->have_last = 1;
   return GSL_SUCCESS;
 }
 
-/* Jacobian in z by forward differences for the free parameters (slot
- * k + 1 holds parameter k moved), exact for the offsets; J is n_res x p. */
+/* Jacobian in z by central differences for the free parameters (slot
+ * k + 1 holds parameter k moved up, slot n_free + k + 1 moved down; one
+ * sided at a bound), exact for the offsets; J is n_res x p. The step is
+ * wide (1 % of the range in z) because a model's response to a parameter
+ * is smooth only down to the solver's noise, which events and discrete
+ * states (sliding directions) keep near 1e-3 of the signal whatever the
+ * tolerance; central differences keep the wide step's bias at second
+ * order. */
 static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
                       double *dz) {
   if (!cx->have_last || memcmp(cx->last_x, x->data, cx->p * sizeof(double))) {
     gsl_vector_view fv = gsl_vector_view_array(cx->last_r, cx->n_res);
     fit_f(x, cx, &fv.vector);
   }
-  for (size_t k = 0; k < cx->n_free; k++) {
+  size_t nf = cx->n_free;
+  double up[64], dn[64];
+  for (size_t k = 0; k < nf; k++) {
     fit_set_slot(cx, k + 1, x);
+    fit_set_slot(cx, nf + k + 1, x);
     double z = cx->zs[k + 1][k];
-    dz[k] = z + FIT_DZ <= 1.0 ? FIT_DZ : -FIT_DZ;
-    cx->zs[k + 1][k] = z + dz[k];
+    up[k] = fmin(z + FIT_DZ, 1.0 - 1e-9) - z;
+    dn[k] = z - fmax(z - FIT_DZ, 1e-9);
+    cx->zs[k + 1][k] = z + up[k];
+    cx->zs[nf + k + 1][k] = z - dn[k];
+    dz[k] = up[k] + dn[k];
   }
-  if (cx->n_free)
-    fit_batch(cx, 1, cx->n_free);
+  if (nf)
+    fit_batch(cx, 1, 2 * nf);
   double *r1 = malloc(cx->n_res * sizeof *r1);
-  for (size_t k = 0; k < cx->n_free; k++) {
-    if (r1)
-      fit_residuals(cx, k + 1, x->data + cx->n_free, 0, r1, NULL, NULL);
+  double *r2 = malloc(cx->n_res * sizeof *r2);
+  for (size_t k = 0; k < nf; k++) {
+    if (r1 && r2) {
+      fit_residuals(cx, k + 1, x->data + nf, 0, r1, NULL, NULL);
+      fit_residuals(cx, nf + k + 1, x->data + nf, 0, r2, NULL, NULL);
+    }
     for (size_t i = 0; i < cx->n_res; i++)
-      gsl_matrix_set(J, i, k, r1 ? (r1[i] - cx->last_r[i]) / dz[k] : 0.0);
+      gsl_matrix_set(J, i, k, r1 && r2 ? (r1[i] - r2[i]) / dz[k] : 0.0);
   }
   free(r1);
+  free(r2);
   /* offsets: residual rows of compared signal c have derivative 1 */
   size_t row = 0;
   for (size_t f = 0; f < cx->pb->n_data; f++) {
@@ -262,8 +292,9 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
                         "%s: %zu free parameters and %zu offsets; at most 60 "
                         "of each can be fitted",
                         pb->model, cx->n_free, cx->n_off);
+  /* the point, its central differences, or a scan */
   cx->n_slots =
-      cx->n_free + 1 > FIT_SCAN_N + 1 ? cx->n_free + 1 : FIT_SCAN_N + 1;
+      2 * cx->n_free + 1 > FIT_SCAN_N + 1 ? 2 * cx->n_free + 1 : FIT_SCAN_N + 1;
   cx->off_of = calloc(cx->nc, sizeof *cx->off_of);
   cx->scale = calloc(cx->nc, sizeof *cx->scale);
   cx->logscale = calloc(cx->n_free + 1, sizeof *cx->logscale);
@@ -427,6 +458,26 @@ static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
   gsl_multifit_nlinear_covar(J, 1e-12, C);
   double dof = (double)cx->n_res - (double)p;
   double s2 = dof > 0 ? ss / dof : NAN;
+  /* A misfit that is not white noise (the model's own error, correlated
+   * from sample to sample) carries less information than its sample
+   * count says: the variance of an estimate grows by the integrated
+   * autocorrelation time of the residuals, tau = 1 + 2 sum_k rho_k,
+   * summed while rho_k stays above 0.05 (up to lag 500). */
+  double r00 = 0, tau = 1;
+  size_t n = cx->n_res;
+  for (size_t i = 0; i < n; i++)
+    r00 += cx->last_r[i] * cx->last_r[i];
+  for (size_t k = 1; k <= 500 && k < n && r00 > 0; k++) {
+    double rk = 0;
+    for (size_t i = 0; i + k < n; i++)
+      rk += cx->last_r[i] * cx->last_r[i + k];
+    rk /= r00;
+    if (rk < 0.05)
+      break;
+    tau += 2 * rk;
+  }
+  s2 *= tau;
+  res->tau = tau;
   /* residuals are scaled: s2 is in scaled units, as J's rows are */
   for (size_t a = 0; a < p; a++) {
     double caa = gsl_matrix_get(C, a, a);
@@ -557,9 +608,11 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
     int info = 0;
     gsl_multifit_nlinear_init(x, &fdf, w);
     int st = gsl_multifit_nlinear_driver(
-        (size_t)(pb->max_iter > 0 ? pb->max_iter : 50), 1e-6, 1e-8, 1e-10, NULL,
-        NULL, &info, w);
+        (size_t)(pb->max_iter > 0 ? pb->max_iter : 50), FIT_XTOL, FIT_GTOL,
+        FIT_FTOL, NULL, NULL, &info, w);
     res->converged = st == GSL_SUCCESS;
+    if (getenv("DM_FIT_TRACE"))
+      fprintf(stderr, "fit %s: status %d info %d\n", pb->model, st, info);
     res->iterations = (int)gsl_multifit_nlinear_niter(w);
     gsl_vector_memcpy(x, gsl_multifit_nlinear_position(w));
     gsl_multifit_nlinear_free(w);

@@ -1,7 +1,7 @@
 /* Least-squares estimation of a model's free parameters on measured data
  * (GSL's trust-region Levenberg-Marquardt, gsl_multifit_nlinear). Every
  * evaluation simulates the model on every data file, driven by the
- * measured excitation; the Jacobian comes from forward differences, one
+ * measured excitation; the Jacobian comes from central differences, two
  * simulation per parameter and file, run in parallel. Each compared
  * signal also gets a sensor offset unless the experiment says otherwise.
  *
@@ -9,7 +9,7 @@
  * parameter, or in its logarithm when the bounds are positive and span
  * two decades or more); standard errors come from the covariance
  * s^2 (J^T J)^-1 in the parameters themselves, with s^2 the residual
- * variance of the fit. */
+ * variance of the fit, widened for residuals correlated in time. */
 #ifndef DM_FIT_H
 #define DM_FIT_H
 
@@ -44,6 +44,9 @@ typedef struct dm_fit_result {
   double rms_train0, rms_holdout0; /* at the initial values */
   double rms_train, rms_holdout;   /* at the fitted values */
   double bic; /* n ln(RSS/n) + k ln n over the training samples */
+  double tau; /* integrated autocorrelation time of the residuals, in
+                 samples (1 for white noise): the standard errors are
+                 widened by sqrt(tau) */
   int iterations, converged;
   long simulations;
   double **pred; /* per file * n_compare + c: the fitted model's output */

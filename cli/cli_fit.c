@@ -166,6 +166,8 @@ void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
   cli_json_num(f, r->rms_holdout);
   fprintf(f, ",\n%s\"bic\": ", ind);
   cli_json_num(f, r->bic);
+  fprintf(f, ",\n%s\"residual_correlation_time\": ", ind);
+  cli_json_num(f, r->tau);
   fprintf(f,
           ",\n%s\"n_train\": %zu,\n%s\"n_holdout\": %zu,\n%s\"iterations\": "
           "%d,\n%s\"converged\": %s,\n%s\"simulations\": %ld",

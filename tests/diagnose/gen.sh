@@ -86,6 +86,26 @@ components:
 EOT
   echo "cavitation cavitation.p_vap $(awk -v p="$pv" 'BEGIN { printf "%.6g", p * 1e5 }')" >"$out/truth.txt"
   ;;
+dyno/thermal)
+  # the oil and tube warm with the damping power; ambient and start at the
+  # restrictions' reference 25 C, so the first instant is the baseline
+  c=$(loglerp 40 150 "$u1")
+  cat >>"$truth" <<EOT
+components:
+  rebound_stack: {type: shim_stack_thermal}
+  compression_stack: {type: shim_stack_thermal}
+  bleed: {type: bleed_thermal}
+  leakage: {type: annular_leakage_thermal}
+  passage: {type: laminar_restriction_thermal}
+  oil_mass: {type: heat_capacity, C: $c J/K, T0: 25 degC}
+  tube_air: {type: thermal_conductance, G: 2 W/K}
+  air: {type: temperature_source, T: 25 degC}
+connections:
+  oil_T: [rebound_stack.heat, compression_stack.heat, bleed.heat, leakage.heat, passage.heat, oil_mass.a, tube_air.a]
+  air_T: [tube_air.b, air.a]
+EOT
+  echo "thermal thermal.C $c" >"$out/truth.txt"
+  ;;
 dyno/compressibility)
   x=$(lerp 0.01 0.04 "$u1")
   cat >>"$truth" <<EOT
