@@ -22,7 +22,7 @@ run: build
 
 test: build
 	@sh scripts/install-deps.sh test
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE bench
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'bench|slow'
 
 bench: build
 	cd $(BUILD) && ctest --output-on-failure -L bench -V
@@ -33,7 +33,8 @@ sanitize: deps
 	cmake -S . -B build-asan -DDM_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
 	  $(CMAKE_FLAGS)
 	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE bench
+	cd build-asan && ctest --output-on-failure -j $(JOBS) \
+	  -LE 'bench|slow|diagnose_dyno'
 
 # libFuzzer targets (tests/fuzz), each run for FUZZ_SECONDS from its seed
 # corpus, in their own clang build tree. New inputs go to

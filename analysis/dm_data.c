@@ -125,3 +125,15 @@ double dm_data_std(const dm_data *d, size_t n, size_t c) {
   double var = cnt > 0 ? s2 / cnt - (s1 / cnt) * (s1 / cnt) : 0.0;
   return var > 0 ? sqrt(var) : 1.0;
 }
+
+double dm_data_spacing(const dm_data *d) {
+  double *dt = malloc((d->n - 1) * sizeof *dt);
+  if (!dt)
+    return (d->t[d->n - 1] - d->t[0]) / (double)(d->n - 1);
+  for (size_t i = 0; i + 1 < d->n; i++)
+    dt[i] = d->t[i + 1] - d->t[i];
+  qsort(dt, d->n - 1, sizeof *dt, data_cmp);
+  double m = dt[(d->n - 1) / 2];
+  free(dt);
+  return m;
+}

@@ -29,6 +29,12 @@ void dm_data_free(dm_data *d);
  * signal is constant): the scale a misfit is measured in. */
 double dm_data_std(const dm_data *d, size_t n, size_t c);
 
+/* The median time step of the file: the solver's output step, so that
+ * its outputs (t0 + k dt, and the last time exactly) fall on the samples
+ * of uniformly sampled data, including a shorter last step; other times
+ * are interpolated. */
+double dm_data_spacing(const dm_data *d);
+
 /* The time derivative of column v (central differences; one-sided at the
  * ends), into out (n values): the velocity of a measured stroke. */
 void dm_data_derivative(const dm_data *d, const double *v, double *out);

@@ -136,8 +136,7 @@ static size_t simexp_sets(const dm_experiment *e, const dm_data *d,
   double t0 = d->t[0], t1 = d->t[d->n - 1];
   snprintf(b, 8192, "solver.t_start=%.17g", t0);
   snprintf(b + 8192, 8192, "solver.t_end=%.17g", t1);
-  snprintf(b + 2 * 8192, 8192, "solver.dt_out=%.17g",
-           (t1 - t0) / (double)(d->n - 1));
+  snprintf(b + 2 * 8192, 8192, "solver.dt_out=%.17g", dm_data_spacing(d));
   all[k++] = b;
   all[k++] = b + 8192;
   all[k++] = b + 2 * 8192;

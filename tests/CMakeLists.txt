@@ -111,3 +111,33 @@ dm_test(test_thermal components/test_thermal.c)
 add_test(NAME thermal_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_thermal.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# damper diagnose: data with one hidden effect (tests/diagnose/gen.sh),
+# one case per effect; the cause named, the gain, the effect's parameter.
+# The dyno cases take about a minute each and are left out of the
+# sanitizer run (label diagnose_dyno); `slow` runs 10 seeds per effect.
+foreach(case disc_friction:1 compressibility:2 none:3)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 effect)
+  list(GET parts 1 seed)
+  add_test(NAME diagnose_bench_${effect}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_case.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${effect} ${seed}
+                   bench)
+  set_tests_properties(diagnose_bench_${effect} PROPERTIES LABELS diagnose)
+endforeach()
+foreach(case seal_friction:3 cavitation:4 thermal:4 none:5)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 effect)
+  list(GET parts 1 seed)
+  add_test(NAME diagnose_dyno_${effect}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_case.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${effect} ${seed}
+                   dyno)
+  set_tests_properties(diagnose_dyno_${effect} PROPERTIES
+                       LABELS "diagnose;diagnose_dyno" TIMEOUT 900)
+endforeach()
+add_test(NAME diagnose_confusion
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 10)
+set_tests_properties(diagnose_confusion PROPERTIES LABELS slow TIMEOUT 36000)

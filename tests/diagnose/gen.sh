@@ -76,8 +76,10 @@ EOT
   echo "seal_friction seal_friction.Fc $fc" >"$out/truth.txt"
   ;;
 dyno/cavitation)
-  # dissolved gas comes out of the oil below its release pressure
-  pv=$(lerp 0.5 1.5 "$u1")
+  # gas dissolved at the 5 bar charge comes out of the oil below its
+  # release pressure (the fastest stroke takes the rebound chamber down to
+  # about 1 bar)
+  pv=$(lerp 1.3 2.5 "$u1")
   cat >>"$truth" <<EOT
 components:
   rebound: {p_vap: $pv bar}

@@ -1,0 +1,47 @@
+#!/bin/sh
+# One hidden-effect case: generate data with gen.sh, hand damper diagnose
+# only the data and the baseline model, and check what it says.
+#   test_case.sh DAMPER ROOT EFFECT SEED [bench|dyno]
+# Asserts: the named cause is the hidden effect (or `none`); for an
+# effect, the held-out error falls, by more than the noise's scatter, and
+# the effect's parameter is within its stated 95 % uncertainty of the
+# truth.
+set -u
+damper=$1 root=$2 effect=$3 seed=$4 kind=${5:-}
+. "$root/tests/lib/expect.sh"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+sh "$root/tests/diagnose/gen.sh" "$damper" "$effect" "$seed" "$out" $kind || exit 1
+read -r t_effect t_param t_value <"$out/truth.txt"
+[ -n "$kind" ] || case $effect in
+  seal_friction | cavitation | thermal) kind=dyno ;;
+  *) kind=bench ;;
+esac
+"$damper" diagnose "$root/examples/diagnose/$kind.yaml" --data "$out/data_1.csv" \
+  --data "$out/data_2.csv" --data "$out/data_3.csv" -o "$out/d" >"$out/log" 2>&1
+rc=$?
+cat "$out/log"
+j="$out/d/diagnosis.json"
+expect "diagnose exits 0" [ "$rc" -eq 0 ]
+cause=$(sed -n 's/^  "cause": "\([a-z_]*\)",$/\1/p' "$j")
+expect "cause '$cause' is the hidden '$t_effect' (seed $seed)" [ "$cause" = "$t_effect" ]
+for f in extended.yaml baseline.yaml report.html candidates; do
+  expect "$f written" [ -e "$out/d/$f" ]
+done
+if [ "$t_effect" != none ]; then
+  gain=$(sed -n 's/^  "gain": {\(.*\)},$/\1/p' "$j")
+  before=$(echo "$gain" | sed 's/.*"holdout_rms_before": \([^,]*\),.*/\1/')
+  after=$(echo "$gain" | sed 's/.*"holdout_rms_after": \([^,]*\),.*/\1/')
+  noise=$(sed -n 's/^  "noise_rms": \([^,]*\),$/\1/p' "$j")
+  expect "held-out error falls ($before -> $after)" \
+    awk -v b="$before" -v a="$after" 'BEGIN { exit !(a < b) }'
+  expect "the gain beats the noise ($noise)" \
+    awk -v b="$before" -v a="$after" -v s="$noise" 'BEGIN { exit !(b * b - a * a > 0.1 * s * s) }'
+  line=$(grep "^  \"effect\": {\"$t_param\"" "$j")
+  value=$(echo "$line" | sed 's/.*"value": \([^,]*\),.*/\1/')
+  unc=$(echo "$line" | sed 's/.*"uncertainty": \([^,]*\),.*/\1/')
+  expect "$t_param = $value +/- $unc recovers the truth $t_value" \
+    awk -v v="$value" -v u="$unc" -v t="$t_value" \
+    'BEGIN { d = v - t; if (d < 0) d = -d; exit !(d <= u) }'
+fi
+expect_summary
