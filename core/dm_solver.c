@@ -11,6 +11,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
+#include <time.h>
 
 #include "dm_dae.h"
 
@@ -25,8 +26,9 @@ typedef struct solver_ctx {
   double *jac_data; /* CSC values; the dense solver copies from here */
   long bad;         /* instance whose callback failed last */
   int bad_rc;
-  double bad_t;      /* when it failed */
-  char ida_msg[512]; /* IDA's own last error message */
+  double bad_t;            /* when it failed */
+  char ida_msg[512];       /* IDA's own last error message */
+  dm_solver_profile *prof; /* NULL unless profiling is on */
 } solver_ctx;
 
 const char *dm_solver_flag_words(int flag) {
@@ -137,6 +139,64 @@ static int solver_roots(realtype t, N_Vector y, N_Vector yp, realtype *g,
                       g);
 }
 
+/* Profiling (dm_solver_set_profiling): timed wrappers installed in place
+ * of the plain callbacks only when it is on. The linear solver's setup and
+ * solve are wrapped in its ops table; they get no user pointer, so the
+ * run's accumulators and the wrapped functions are per thread (a run lives
+ * on one thread; sweeps run one per thread). */
+static int solver_profiling;
+static _Thread_local struct {
+  dm_solver_profile *p;
+  int (*setup)(SUNLinearSolver, SUNMatrix);
+  int (*solve)(SUNLinearSolver, SUNMatrix, N_Vector, N_Vector, realtype);
+} solver_tls;
+
+void dm_solver_set_profiling(int on) { solver_profiling = on != 0; }
+
+static double solver_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int solver_res_prof(realtype t, N_Vector y, N_Vector yp, N_Vector r,
+                           void *user) {
+  solver_ctx *cx = user;
+  double t0 = solver_now();
+  int rc = solver_res(t, y, yp, r, user);
+  cx->prof->res += solver_now() - t0;
+  cx->prof->n_res++;
+  return rc;
+}
+
+static int solver_jac_prof(realtype t, realtype cj, N_Vector y, N_Vector yp,
+                           N_Vector r, SUNMatrix J, void *user, N_Vector t1,
+                           N_Vector t2, N_Vector t3) {
+  solver_ctx *cx = user;
+  double t0 = solver_now();
+  int rc = solver_jac(t, cj, y, yp, r, J, user, t1, t2, t3);
+  cx->prof->jac += solver_now() - t0;
+  cx->prof->n_jac++;
+  return rc;
+}
+
+static int solver_lsetup_prof(SUNLinearSolver S, SUNMatrix A) {
+  double t0 = solver_now();
+  int rc = solver_tls.setup(S, A);
+  solver_tls.p->lsetup += solver_now() - t0;
+  solver_tls.p->n_lsetup++;
+  return rc;
+}
+
+static int solver_lsolve_prof(SUNLinearSolver S, SUNMatrix A, N_Vector x,
+                              N_Vector b, realtype tol) {
+  double t0 = solver_now();
+  int rc = solver_tls.solve(S, A, x, b, tol);
+  solver_tls.p->lsolve += solver_now() - t0;
+  solver_tls.p->n_lsolve++;
+  return rc;
+}
+
 /* Keeps IDA's last error (never warnings) for the failure report; the
  * library itself prints nothing. */
 static void solver_errh(int code, const char *module, const char *fn, char *msg,
@@ -245,8 +305,9 @@ static int solver_fail(solver_ctx *cx, int flag, const char *stage, double t,
 }
 
 static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
-                       dm_error *err) {
+                       dm_solver_profile *prof, dm_error *err) {
   memset(cx, 0, sizeof *cx);
+  cx->prof = prof;
   cx->net = net;
   cx->o = o;
   cx->bad = -1;
@@ -273,7 +334,8 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   if (!cx->ida)
     return dm_error_set(err, DM_ENOMEM, "cannot create IDA");
   IDASetErrHandlerFn(cx->ida, solver_errh, cx);
-  int f = IDAInit(cx->ida, solver_res, o->t0, cx->y, cx->yp);
+  int f = IDAInit(cx->ida, cx->prof ? solver_res_prof : solver_res, o->t0,
+                  cx->y, cx->yp);
   if (f == IDA_SUCCESS)
     f = IDASVtolerances(cx->ida, o->rtol, cx->atol);
   if (f == IDA_SUCCESS)
@@ -298,6 +360,13 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
     if (cx->A)
       cx->LS = SUNLinSol_Dense(cx->y, cx->A, cx->sun);
   }
+  if (cx->LS && cx->prof) {
+    solver_tls.p = cx->prof;
+    solver_tls.setup = cx->LS->ops->setup;
+    solver_tls.solve = cx->LS->ops->solve;
+    cx->LS->ops->setup = solver_lsetup_prof;
+    cx->LS->ops->solve = solver_lsolve_prof;
+  }
   if (!cx->A || !cx->LS)
     return dm_error_set(err, DM_ENOMEM,
                         "cannot allocate the %s linear solver for %zu "
@@ -305,7 +374,7 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
                         o->linsol == DM_LINSOL_KLU ? "KLU" : "dense", net->n);
   f = IDASetLinearSolver(cx->ida, cx->LS, cx->A);
   if (f == IDA_SUCCESS)
-    f = IDASetJacFn(cx->ida, solver_jac);
+    f = IDASetJacFn(cx->ida, cx->prof ? solver_jac_prof : solver_jac);
   if (f == IDA_SUCCESS && net->n_roots > 0)
     f = IDARootInit(cx->ida, (int)net->n_roots, solver_roots);
   if (f != IDA_SUCCESS)
@@ -330,7 +399,7 @@ static int solver_calc_ic(solver_ctx *cx, double t, dm_error *err) {
 int dm_solver_initial(dm_netlist *net, const dm_solver_opts *o, double *y,
                       double *yp, dm_error *err) {
   solver_ctx cx;
-  int rc = solver_open(&cx, net, o, err);
+  int rc = solver_open(&cx, net, o, NULL, err);
   if (!rc)
     rc = solver_calc_ic(&cx, o->t0, err);
   if (!rc) {
@@ -420,8 +489,10 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
                   void *user, dm_solver_stats *st, dm_error *err) {
   memset(st, 0, sizeof *st);
   st->t_reached = o->t0;
+  dm_solver_profile *prof = solver_profiling ? &st->prof : NULL;
+  double wall0 = prof ? solver_now() : 0.0;
   solver_ctx cx;
-  int rc = solver_open(&cx, net, o, err);
+  int rc = solver_open(&cx, net, o, prof, err);
   if (!rc)
     rc = solver_calc_ic(&cx, o->t0, err);
   if (!rc) {
@@ -475,12 +546,19 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
       rc = solver_fail(&cx, f, "integration", tcur, err);
       break;
     }
+    double ts = prof ? solver_now() : 0.0;
     rc = fn(user, tout, N_VGetArrayPointer(cx.y), N_VGetArrayPointer(cx.yp),
             err);
+    if (prof) {
+      prof->sample += solver_now() - ts;
+      prof->n_sample++;
+    }
     st->n_samples += rc == 0;
   }
   if (cx.ida)
     solver_stats(&cx, st);
   solver_free(&cx);
+  if (prof)
+    prof->wall = solver_now() - wall0;
   return rc;
 }

@@ -7,12 +7,29 @@
 #include "dm_model.h"
 #include "dm_netlist.h"
 
+/* Where a run's time goes [s], filled only while profiling is on
+ * (dm_solver_set_profiling): res, jac and the linear solver's setup
+ * (factorization) and solve are timed around IDA's callbacks, sample
+ * around the sample callback; wall is the whole dm_solver_run. The rest,
+ * wall - res - jac - lsetup - lsolve - sample, is the driver's and IDA's
+ * own work (vector operations, error tests, step control, setup). */
+typedef struct dm_solver_profile {
+  double wall, res, jac, lsetup, lsolve, sample;
+  long n_res, n_jac, n_lsetup, n_lsolve, n_sample;
+} dm_solver_profile;
+
 typedef struct dm_solver_stats {
   long steps, res_evals, jac_evals, nonlin_iters, nonlin_fails, err_fails;
   long events;
   double t_reached;
   size_t n_samples;
+  dm_solver_profile prof; /* all zero unless profiling is on */
 } dm_solver_stats;
+
+/* Process-wide switch for the timers of dm_solver_profile, off by default.
+ * Off, no timer is installed: the callbacks IDA calls are the plain ones,
+ * so a run without profiling pays nothing. Set it before starting runs. */
+void dm_solver_set_profiling(int on);
 
 /* Called at t0 (after the consistent initialization) and at each output
  * time; a non-zero return stops the run with that code (err is filled by

@@ -91,3 +91,10 @@ set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# Where the monotube's time goes (residual, Jacobian, KLU, driver + IDA),
+# its real-time factor at 10 Hz and the thesis stencil in-process (make bench).
+add_executable(bench_monotube bench/bench_monotube.c)
+target_link_libraries(bench_monotube PRIVATE damperlab_components m)
+add_test(NAME bench_monotube
+         COMMAND bench_monotube ${CMAKE_SOURCE_DIR}/models/monotube.yaml)
+set_tests_properties(bench_monotube PROPERTIES LABELS bench)
