@@ -48,4 +48,4 @@ connections:
 outputs: [dyno.a.x, dyno.v, dyno.F, rebound.p, comp_p.p, gas.p, floating.a.x,
           rebound_stack.Q, compression_stack.Q, bleed.Q, leakage.Q,
           rebound_stack.lift, compression_stack.lift]
-solver: {t_end: 1.5 s, dt_out: 1 ms, rtol: 1e-6, max_step: 2 ms}
+solver: {t_end: 1.5 s, dt_out: 1 ms, rtol: 1e-6}

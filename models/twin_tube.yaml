@@ -46,4 +46,4 @@ connections:
 outputs: [dyno.a.x, dyno.v, dyno.F, rebound.p, compression.p, reserve.p,
           reserve.V_oil, piston_rebound.Q, piston_intake.Q,
           base_compression.Q, base_replenish.Q]
-solver: {t_end: 2.4 s, dt_out: 1 ms, rtol: 1e-6, max_step: 2 ms}
+solver: {t_end: 2.4 s, dt_out: 1 ms, rtol: 1e-6}
