@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "dm_dae.h"
+#include "dm_nvector.h"
 
 typedef struct solver_ctx {
   dm_netlist *net;
@@ -321,6 +322,10 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   cx->jac_data = calloc(net->nnz ? net->nnz : 1, sizeof *cx->jac_data);
   if (!cx->y || !cx->yp || !cx->atol || !cx->id || !cx->jac_data)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
+  /* IDA's vectors are clones of y and yp: they inherit the optimized
+   * operations (same results, see dm_nvector.h). */
+  dm_nvector_fast_ops(cx->y);
+  dm_nvector_fast_ops(cx->yp);
   double *at = N_VGetArrayPointer(cx->atol), *id = N_VGetArrayPointer(cx->id);
   for (size_t i = 0; i < net->n; i++) {
     at[i] = o->atol * net->nominal[i];
