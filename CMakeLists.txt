@@ -61,6 +61,9 @@ add_library(damperlab STATIC
   core/dm_plugin.c
   core/dm_expr.c
   core/dm_eqtype.c)
+# The vector loops IDA runs every step: vectorized (element-wise, so the
+# results are the same; reductions keep their order without -ffast-math).
+set_source_files_properties(core/dm_nvector.c PROPERTIES COMPILE_OPTIONS -O3)
 target_include_directories(damperlab PUBLIC core
                            PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(damperlab PUBLIC
