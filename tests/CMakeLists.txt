@@ -98,3 +98,7 @@ target_link_libraries(bench_monotube PRIVATE damperlab_components m)
 add_test(NAME bench_monotube
          COMMAND bench_monotube ${CMAKE_SOURCE_DIR}/models/monotube.yaml)
 set_tests_properties(bench_monotube PROPERTIES LABELS bench)
+add_test(NAME bench_instructions
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_instructions.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_instructions PROPERTIES LABELS bench)
