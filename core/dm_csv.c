@@ -15,6 +15,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "dm_numfmt.h"
 #include "dm_units.h"
 
 /* Messages quote at most this much of a cell. */
@@ -589,9 +590,9 @@ int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
       if (strtod(buf, NULL) != v)
         snprintf(buf, sizeof buf, "%.17g", v);
     } else {
-      snprintf(buf, sizeof buf, "%.10g", v);
+      dm_numfmt_g10(buf, sizeof buf, v); /* "%.10g", faster */
     }
-    if (fprintf(w->fp, j ? ",%s" : "%s", buf) < 0)
+    if ((j && fputc(',', w->fp) == EOF) || fputs(buf, w->fp) == EOF)
       return dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
                           strerror(errno));
   }

@@ -8,6 +8,7 @@ endfunction()
 
 dm_test(test_units unit/test_units.c)
 dm_test(test_csv unit/test_csv.c)
+dm_test(test_numfmt unit/test_numfmt.c)
 dm_test(test_engine unit/test_engine.c)
 dm_test(test_closed_form unit/test_closed_form.c)
 dm_test(test_events unit/test_events.c)
