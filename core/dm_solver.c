@@ -30,6 +30,8 @@ typedef struct solver_ctx {
   double bad_t;            /* when it failed */
   char ida_msg[512];       /* IDA's own last error message */
   dm_solver_profile *prof; /* NULL unless profiling is on */
+  N_Vector ewt, ele;       /* profiling: per-step blame */
+  long last_nst;
 } solver_ctx;
 
 const char *dm_solver_flag_words(int flag) {
@@ -154,6 +156,12 @@ static _Thread_local struct {
 
 void dm_solver_set_profiling(int on) { solver_profiling = on != 0; }
 
+void dm_solver_profile_free(dm_solver_profile *p) {
+  free(p->blame);
+  p->blame = NULL;
+  p->n_blame = 0;
+}
+
 static double solver_now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -198,6 +206,38 @@ static int solver_lsolve_prof(SUNLinearSolver S, SUNMatrix A, N_Vector x,
   return rc;
 }
 
+/* Profiling: one more root function, constant (never a root), so that IDA
+ * calls back once after every accepted step, where the step is blamed on
+ * the unknown with the largest weighted local error estimate. Root
+ * checks do not change IDA's steps or outputs. */
+static int solver_roots_prof(realtype t, N_Vector y, N_Vector yp, realtype *g,
+                             void *user) {
+  solver_ctx *cx = user;
+  dm_solver_profile *p = cx->prof;
+  long nst;
+  if (IDAGetNumSteps(cx->ida, &nst) == IDA_SUCCESS) {
+    if (nst < cx->last_nst)
+      cx->last_nst = 0; /* IDA was re-initialized after an event */
+    if (nst > cx->last_nst && p->blame &&
+        IDAGetErrWeights(cx->ida, cx->ewt) == IDA_SUCCESS &&
+        IDAGetEstLocalErrors(cx->ida, cx->ele) == IDA_SUCCESS) {
+      const double *w = N_VGetArrayPointer(cx->ewt);
+      const double *e = N_VGetArrayPointer(cx->ele);
+      size_t worst = 0;
+      double wmax = -1.0;
+      for (size_t i = 0; i < p->n_blame; i++)
+        if (fabs(e[i] * w[i]) > wmax) {
+          wmax = fabs(e[i] * w[i]);
+          worst = i;
+        }
+      p->blame[worst]++;
+    }
+    cx->last_nst = nst;
+  }
+  g[cx->net->n_roots] = 1.0;
+  return cx->net->n_roots ? solver_roots(t, y, yp, g, user) : 0;
+}
+
 /* Keeps IDA's last error (never warnings) for the failure report; the
  * library itself prints nothing. */
 static void solver_errh(int code, const char *module, const char *fn, char *msg,
@@ -222,6 +262,10 @@ static void solver_free(solver_ctx *cx) {
     N_VDestroy(cx->atol);
   if (cx->id)
     N_VDestroy(cx->id);
+  if (cx->ewt)
+    N_VDestroy(cx->ewt);
+  if (cx->ele)
+    N_VDestroy(cx->ele);
   free(cx->jac_data);
   if (cx->sun)
     SUNContext_Free(&cx->sun);
@@ -380,7 +424,13 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   f = IDASetLinearSolver(cx->ida, cx->LS, cx->A);
   if (f == IDA_SUCCESS)
     f = IDASetJacFn(cx->ida, cx->prof ? solver_jac_prof : solver_jac);
-  if (f == IDA_SUCCESS && net->n_roots > 0)
+  if (f == IDA_SUCCESS && cx->prof) {
+    cx->ewt = N_VClone(cx->y);
+    cx->ele = N_VClone(cx->y);
+    if (!cx->ewt || !cx->ele)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    f = IDARootInit(cx->ida, (int)net->n_roots + 1, solver_roots_prof);
+  } else if (f == IDA_SUCCESS && net->n_roots > 0)
     f = IDARootInit(cx->ida, (int)net->n_roots, solver_roots);
   if (f != IDA_SUCCESS)
     return solver_fail(cx, f, "solver setup", o->t0, err);
@@ -424,7 +474,7 @@ static void solver_stats(solver_ctx *cx, dm_solver_stats *st);
 static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
                          dm_error *err) {
   dm_netlist *net = cx->net;
-  int *found = calloc(net->n_roots, sizeof *found);
+  int *found = calloc(net->n_roots + 1, sizeof *found); /* + profiling's */
   if (!found)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   IDAGetRootInfo(cx->ida, found);
@@ -496,6 +546,10 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
   st->t_reached = o->t0;
   dm_solver_profile *prof = solver_profiling ? &st->prof : NULL;
   double wall0 = prof ? solver_now() : 0.0;
+  if (prof) {
+    prof->blame = calloc(net->n ? net->n : 1, sizeof *prof->blame);
+    prof->n_blame = prof->blame ? net->n : 0;
+  }
   solver_ctx cx;
   int rc = solver_open(&cx, net, o, prof, err);
   if (!rc)

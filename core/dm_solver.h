@@ -16,6 +16,12 @@
 typedef struct dm_solver_profile {
   double wall, res, jac, lsetup, lsolve, sample;
   long n_res, n_jac, n_lsetup, n_lsolve, n_sample;
+  /* Per unknown (n_blame = the netlist's n): how many accepted steps it
+   * limited, i.e. had the largest weighted local error estimate after the
+   * step (dm_netlist_unknown_name names it). Allocated by dm_solver_run;
+   * release with dm_solver_profile_free. */
+  long *blame;
+  size_t n_blame;
 } dm_solver_profile;
 
 typedef struct dm_solver_stats {
@@ -30,6 +36,8 @@ typedef struct dm_solver_stats {
  * Off, no timer is installed: the callbacks IDA calls are the plain ones,
  * so a run without profiling pays nothing. Set it before starting runs. */
 void dm_solver_set_profiling(int on);
+/* Frees what a profiled run allocated in p (the blame counts). */
+void dm_solver_profile_free(dm_solver_profile *p);
 
 /* Called at t0 (after the consistent initialization) and at each output
  * time; a non-zero return stops the run with that code (err is filled by

@@ -25,19 +25,36 @@ static double bench_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Per-step blame summed over runs of one model, with the unknowns'
+ * names; and a checksum of every sample, to show that a profiled run
+ * computes what an unprofiled one does. */
+#define BENCH_MAX_UNKNOWNS 256
+typedef struct bench_acc {
+  size_t n, n_samples;
+  long blame[BENCH_MAX_UNKNOWNS];
+  char name[BENCH_MAX_UNKNOWNS][160];
+  unsigned long long sum;
+  const dm_netlist *net;
+} bench_acc;
+
 static int bench_sample(void *u, double t, const double *y, const double *yp,
                         dm_error *e) {
-  (void)u;
   (void)t;
-  (void)y;
   (void)yp;
   (void)e;
+  bench_acc *a = u;
+  for (size_t i = 0; i < a->net->n; i++) {
+    unsigned long long b;
+    memcpy(&b, &y[i], sizeof b);
+    a->sum = a->sum * 1099511628211ull + b;
+  }
+  a->n_samples++;
   return 0;
 }
 
 /* One run of path with the overrides; wall time of the solve only. */
 static int bench_run(const char *path, const char *const *sets, size_t n_sets,
-                     dm_solver_stats *st, double *wall) {
+                     dm_solver_stats *st, double *wall, bench_acc *acc) {
   dm_error err = {0};
   dm_registry *reg = NULL;
   dm_model *m = NULL;
@@ -50,9 +67,18 @@ static int bench_run(const char *path, const char *const *sets, size_t n_sets,
   if (!rc)
     rc = dm_netlist_build(m, &net, &err);
   if (!rc) {
+    acc->net = net;
     double t0 = bench_now();
-    rc = dm_solver_run(net, &m->opts, bench_sample, NULL, st, &err);
+    rc = dm_solver_run(net, &m->opts, bench_sample, acc, st, &err);
     *wall = bench_now() - t0;
+    if (st->prof.blame && net->n <= BENCH_MAX_UNKNOWNS) {
+      acc->n = net->n;
+      for (size_t i = 0; i < net->n; i++) {
+        acc->blame[i] += st->prof.blame[i];
+        dm_netlist_unknown_name(net, i, acc->name[i], sizeof acc->name[i]);
+      }
+    }
+    dm_solver_profile_free(&st->prof);
   }
   if (rc)
     fprintf(stderr, "bench_monotube: %s\n", err.msg);
@@ -108,6 +134,29 @@ static void bench_prof_print(const dm_solver_profile *p, long steps) {
          100.0 * (p->wall - p->lsetup - p->lsolve) / p->wall);
 }
 
+/* The unknowns that limited the most steps. */
+static void bench_blame_print(const bench_acc *a) {
+  long tot = 0;
+  for (size_t i = 0; i < a->n; i++)
+    tot += a->blame[i];
+  printf("  steps limited by (largest weighted local error estimate):\n");
+  int used[BENCH_MAX_UNKNOWNS] = {0};
+  for (int k = 0; k < 6 && tot > 0; k++) {
+    size_t best = 0;
+    long bv = -1;
+    for (size_t i = 0; i < a->n; i++)
+      if (!used[i] && a->blame[i] > bv) {
+        bv = a->blame[i];
+        best = i;
+      }
+    if (bv <= 0)
+      break;
+    used[best] = 1;
+    printf("    %5.1f%%  %s\n", 100.0 * (double)bv / (double)tot,
+           a->name[best]);
+  }
+}
+
 static void bench_print_stats(const dm_solver_stats *st, double cycles) {
   printf("  steps %ld (%.0f per cycle), residuals %ld, Jacobians %ld, "
          "Newton iterations %ld, Newton failures %ld, error-test "
@@ -123,13 +172,16 @@ static int bench_realtime(const char *path, int reps) {
       "solver.t_end=1 s", "solver.dt_out=0.5 ms"};
   double *w = calloc((size_t)reps, sizeof *w);
   dm_solver_stats st = {0};
+  static bench_acc plain, prof;
   if (!w)
     return 1;
-  for (int r = 0; r < reps; r++)
-    if (bench_run(path, sets, 3, &st, &w[r])) {
+  for (int r = 0; r < reps; r++) {
+    memset(&plain, 0, sizeof plain);
+    if (bench_run(path, sets, 3, &st, &w[r], &plain)) {
       free(w);
       return 1;
     }
+  }
   qsort(w, (size_t)reps, sizeof *w, bench_cmp);
   double med = w[reps / 2];
   printf("monotube, 10 Hz, 10 mm stroke, 1 s simulated, %d runs:\n", reps);
@@ -141,19 +193,25 @@ static int bench_realtime(const char *path, int reps) {
   free(w);
   dm_solver_set_profiling(1);
   double wall;
-  int rc = bench_run(path, sets, 3, &st, &wall);
+  int rc = bench_run(path, sets, 3, &st, &wall, &prof);
   dm_solver_set_profiling(0);
   if (rc)
     return 1;
-  printf("  profiled run (wall %.4f s, %.0f%% of the median unprofiled):\n",
-         wall, 100.0 * wall / med);
+  printf("  profiled run (wall %.4f s, %.0f%% of the median unprofiled; its "
+         "%zu samples are %s those of the unprofiled run):\n",
+         wall, 100.0 * wall / med, prof.n_samples,
+         prof.sum == plain.sum && prof.n_samples == plain.n_samples
+             ? "bit for bit"
+             : "NOT");
   bench_prof_print(&st.prof, st.steps);
+  bench_blame_print(&prof);
   return 0;
 }
 
 /* The stencil as damper sweep runs it, on this thread. */
 static int bench_stencil_pass(const char *path, double *wall,
-                              dm_solver_stats *tot, long *smin, long *smax) {
+                              dm_solver_stats *tot, long *smin, long *smax,
+                              bench_acc *acc) {
   static const double v[] = {0.02, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3};
   static const int clicks[] = {0, 1, 3, 5, 10, 15, 20, 40};
   const double A = 0.025;
@@ -173,7 +231,7 @@ static int bench_stencil_pass(const char *path, double *wall,
       const char *sets[] = {drive, tend, dt, bleed};
       dm_solver_stats st = {0};
       double w;
-      if (bench_run(path, sets, 4, &st, &w))
+      if (bench_run(path, sets, 4, &st, &w, acc))
         return 1;
       *wall += w;
       tot->steps += st.steps;
@@ -194,8 +252,9 @@ static int bench_stencil(const char *path, int reps) {
   long smin, smax;
   if (reps > 16)
     reps = 16;
+  static bench_acc acc;
   for (int r = 0; r < reps; r++)
-    if (bench_stencil_pass(path, &w[r], &tot, &smin, &smax))
+    if (bench_stencil_pass(path, &w[r], &tot, &smin, &smax, &acc))
       return 1;
   qsort(w, (size_t)reps, sizeof *w, bench_cmp);
   printf("thesis stencil, 64 runs (8 velocities x 8 bleed clicks, 3 "
@@ -208,13 +267,15 @@ static int bench_stencil(const char *path, int reps) {
          (double)tot.steps / 64, smin, smax, (double)tot.jac_evals / 64,
          (double)tot.res_evals / 64, (double)tot.err_fails / 64,
          (double)tot.nonlin_fails / 64);
+  memset(&acc, 0, sizeof acc);
   dm_solver_set_profiling(1);
-  int rc = bench_stencil_pass(path, &wall, &tot, &smin, &smax);
+  int rc = bench_stencil_pass(path, &wall, &tot, &smin, &smax, &acc);
   dm_solver_set_profiling(0);
   if (rc)
     return 1;
   printf("  profiled pass (wall %.3f s):\n", wall);
   bench_prof_print(&tot.prof, tot.steps);
+  bench_blame_print(&acc);
   return 0;
 }
 
