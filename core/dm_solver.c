@@ -11,8 +11,10 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
+#include <time.h>
 
 #include "dm_dae.h"
+#include "dm_nvector.h"
 
 typedef struct solver_ctx {
   dm_netlist *net;
@@ -25,8 +27,11 @@ typedef struct solver_ctx {
   double *jac_data; /* CSC values; the dense solver copies from here */
   long bad;         /* instance whose callback failed last */
   int bad_rc;
-  double bad_t;      /* when it failed */
-  char ida_msg[512]; /* IDA's own last error message */
+  double bad_t;            /* when it failed */
+  char ida_msg[512];       /* IDA's own last error message */
+  dm_solver_profile *prof; /* NULL unless profiling is on */
+  N_Vector ewt, ele;       /* profiling: per-step blame */
+  long last_nst;
 } solver_ctx;
 
 const char *dm_solver_flag_words(int flag) {
@@ -137,6 +142,102 @@ static int solver_roots(realtype t, N_Vector y, N_Vector yp, realtype *g,
                       g);
 }
 
+/* Profiling (dm_solver_set_profiling): timed wrappers installed in place
+ * of the plain callbacks only when it is on. The linear solver's setup and
+ * solve are wrapped in its ops table; they get no user pointer, so the
+ * run's accumulators and the wrapped functions are per thread (a run lives
+ * on one thread; sweeps run one per thread). */
+static int solver_profiling;
+static _Thread_local struct {
+  dm_solver_profile *p;
+  int (*setup)(SUNLinearSolver, SUNMatrix);
+  int (*solve)(SUNLinearSolver, SUNMatrix, N_Vector, N_Vector, realtype);
+} solver_tls;
+
+void dm_solver_set_profiling(int on) { solver_profiling = on != 0; }
+
+void dm_solver_profile_free(dm_solver_profile *p) {
+  free(p->blame);
+  p->blame = NULL;
+  p->n_blame = 0;
+}
+
+static double solver_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int solver_res_prof(realtype t, N_Vector y, N_Vector yp, N_Vector r,
+                           void *user) {
+  solver_ctx *cx = user;
+  double t0 = solver_now();
+  int rc = solver_res(t, y, yp, r, user);
+  cx->prof->res += solver_now() - t0;
+  cx->prof->n_res++;
+  return rc;
+}
+
+static int solver_jac_prof(realtype t, realtype cj, N_Vector y, N_Vector yp,
+                           N_Vector r, SUNMatrix J, void *user, N_Vector t1,
+                           N_Vector t2, N_Vector t3) {
+  solver_ctx *cx = user;
+  double t0 = solver_now();
+  int rc = solver_jac(t, cj, y, yp, r, J, user, t1, t2, t3);
+  cx->prof->jac += solver_now() - t0;
+  cx->prof->n_jac++;
+  return rc;
+}
+
+static int solver_lsetup_prof(SUNLinearSolver S, SUNMatrix A) {
+  double t0 = solver_now();
+  int rc = solver_tls.setup(S, A);
+  solver_tls.p->lsetup += solver_now() - t0;
+  solver_tls.p->n_lsetup++;
+  return rc;
+}
+
+static int solver_lsolve_prof(SUNLinearSolver S, SUNMatrix A, N_Vector x,
+                              N_Vector b, realtype tol) {
+  double t0 = solver_now();
+  int rc = solver_tls.solve(S, A, x, b, tol);
+  solver_tls.p->lsolve += solver_now() - t0;
+  solver_tls.p->n_lsolve++;
+  return rc;
+}
+
+/* Profiling: one more root function, constant (never a root), so that IDA
+ * calls back once after every accepted step, where the step is blamed on
+ * the unknown with the largest weighted local error estimate. Root
+ * checks do not change IDA's steps or outputs. */
+static int solver_roots_prof(realtype t, N_Vector y, N_Vector yp, realtype *g,
+                             void *user) {
+  solver_ctx *cx = user;
+  dm_solver_profile *p = cx->prof;
+  long nst;
+  if (IDAGetNumSteps(cx->ida, &nst) == IDA_SUCCESS) {
+    if (nst < cx->last_nst)
+      cx->last_nst = 0; /* IDA was re-initialized after an event */
+    if (nst > cx->last_nst && p->blame &&
+        IDAGetErrWeights(cx->ida, cx->ewt) == IDA_SUCCESS &&
+        IDAGetEstLocalErrors(cx->ida, cx->ele) == IDA_SUCCESS) {
+      const double *w = N_VGetArrayPointer(cx->ewt);
+      const double *e = N_VGetArrayPointer(cx->ele);
+      size_t worst = 0;
+      double wmax = -1.0;
+      for (size_t i = 0; i < p->n_blame; i++)
+        if (fabs(e[i] * w[i]) > wmax) {
+          wmax = fabs(e[i] * w[i]);
+          worst = i;
+        }
+      p->blame[worst]++;
+    }
+    cx->last_nst = nst;
+  }
+  g[cx->net->n_roots] = 1.0;
+  return cx->net->n_roots ? solver_roots(t, y, yp, g, user) : 0;
+}
+
 /* Keeps IDA's last error (never warnings) for the failure report; the
  * library itself prints nothing. */
 static void solver_errh(int code, const char *module, const char *fn, char *msg,
@@ -161,6 +262,10 @@ static void solver_free(solver_ctx *cx) {
     N_VDestroy(cx->atol);
   if (cx->id)
     N_VDestroy(cx->id);
+  if (cx->ewt)
+    N_VDestroy(cx->ewt);
+  if (cx->ele)
+    N_VDestroy(cx->ele);
   free(cx->jac_data);
   if (cx->sun)
     SUNContext_Free(&cx->sun);
@@ -245,8 +350,9 @@ static int solver_fail(solver_ctx *cx, int flag, const char *stage, double t,
 }
 
 static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
-                       dm_error *err) {
+                       dm_solver_profile *prof, dm_error *err) {
   memset(cx, 0, sizeof *cx);
+  cx->prof = prof;
   cx->net = net;
   cx->o = o;
   cx->bad = -1;
@@ -260,6 +366,10 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   cx->jac_data = calloc(net->nnz ? net->nnz : 1, sizeof *cx->jac_data);
   if (!cx->y || !cx->yp || !cx->atol || !cx->id || !cx->jac_data)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
+  /* IDA's vectors are clones of y and yp: they inherit the optimized
+   * operations (same results, see dm_nvector.h). */
+  dm_nvector_fast_ops(cx->y);
+  dm_nvector_fast_ops(cx->yp);
   double *at = N_VGetArrayPointer(cx->atol), *id = N_VGetArrayPointer(cx->id);
   for (size_t i = 0; i < net->n; i++) {
     at[i] = o->atol * net->nominal[i];
@@ -273,7 +383,8 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   if (!cx->ida)
     return dm_error_set(err, DM_ENOMEM, "cannot create IDA");
   IDASetErrHandlerFn(cx->ida, solver_errh, cx);
-  int f = IDAInit(cx->ida, solver_res, o->t0, cx->y, cx->yp);
+  int f = IDAInit(cx->ida, cx->prof ? solver_res_prof : solver_res, o->t0,
+                  cx->y, cx->yp);
   if (f == IDA_SUCCESS)
     f = IDASVtolerances(cx->ida, o->rtol, cx->atol);
   if (f == IDA_SUCCESS)
@@ -298,6 +409,13 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
     if (cx->A)
       cx->LS = SUNLinSol_Dense(cx->y, cx->A, cx->sun);
   }
+  if (cx->LS && cx->prof) {
+    solver_tls.p = cx->prof;
+    solver_tls.setup = cx->LS->ops->setup;
+    solver_tls.solve = cx->LS->ops->solve;
+    cx->LS->ops->setup = solver_lsetup_prof;
+    cx->LS->ops->solve = solver_lsolve_prof;
+  }
   if (!cx->A || !cx->LS)
     return dm_error_set(err, DM_ENOMEM,
                         "cannot allocate the %s linear solver for %zu "
@@ -305,8 +423,14 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
                         o->linsol == DM_LINSOL_KLU ? "KLU" : "dense", net->n);
   f = IDASetLinearSolver(cx->ida, cx->LS, cx->A);
   if (f == IDA_SUCCESS)
-    f = IDASetJacFn(cx->ida, solver_jac);
-  if (f == IDA_SUCCESS && net->n_roots > 0)
+    f = IDASetJacFn(cx->ida, cx->prof ? solver_jac_prof : solver_jac);
+  if (f == IDA_SUCCESS && cx->prof) {
+    cx->ewt = N_VClone(cx->y);
+    cx->ele = N_VClone(cx->y);
+    if (!cx->ewt || !cx->ele)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    f = IDARootInit(cx->ida, (int)net->n_roots + 1, solver_roots_prof);
+  } else if (f == IDA_SUCCESS && net->n_roots > 0)
     f = IDARootInit(cx->ida, (int)net->n_roots, solver_roots);
   if (f != IDA_SUCCESS)
     return solver_fail(cx, f, "solver setup", o->t0, err);
@@ -330,7 +454,7 @@ static int solver_calc_ic(solver_ctx *cx, double t, dm_error *err) {
 int dm_solver_initial(dm_netlist *net, const dm_solver_opts *o, double *y,
                       double *yp, dm_error *err) {
   solver_ctx cx;
-  int rc = solver_open(&cx, net, o, err);
+  int rc = solver_open(&cx, net, o, NULL, err);
   if (!rc)
     rc = solver_calc_ic(&cx, o->t0, err);
   if (!rc) {
@@ -350,7 +474,7 @@ static void solver_stats(solver_ctx *cx, dm_solver_stats *st);
 static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
                          dm_error *err) {
   dm_netlist *net = cx->net;
-  int *found = calloc(net->n_roots, sizeof *found);
+  int *found = calloc(net->n_roots + 1, sizeof *found); /* + profiling's */
   if (!found)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   IDAGetRootInfo(cx->ida, found);
@@ -420,8 +544,14 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
                   void *user, dm_solver_stats *st, dm_error *err) {
   memset(st, 0, sizeof *st);
   st->t_reached = o->t0;
+  dm_solver_profile *prof = solver_profiling ? &st->prof : NULL;
+  double wall0 = prof ? solver_now() : 0.0;
+  if (prof) {
+    prof->blame = calloc(net->n ? net->n : 1, sizeof *prof->blame);
+    prof->n_blame = prof->blame ? net->n : 0;
+  }
   solver_ctx cx;
-  int rc = solver_open(&cx, net, o, err);
+  int rc = solver_open(&cx, net, o, prof, err);
   if (!rc)
     rc = solver_calc_ic(&cx, o->t0, err);
   if (!rc) {
@@ -475,12 +605,19 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
       rc = solver_fail(&cx, f, "integration", tcur, err);
       break;
     }
+    double ts = prof ? solver_now() : 0.0;
     rc = fn(user, tout, N_VGetArrayPointer(cx.y), N_VGetArrayPointer(cx.yp),
             err);
+    if (prof) {
+      prof->sample += solver_now() - ts;
+      prof->n_sample++;
+    }
     st->n_samples += rc == 0;
   }
   if (cx.ida)
     solver_stats(&cx, st);
   solver_free(&cx);
+  if (prof)
+    prof->wall = solver_now() - wall0;
   return rc;
 }

@@ -8,6 +8,8 @@ endfunction()
 
 dm_test(test_units unit/test_units.c)
 dm_test(test_csv unit/test_csv.c)
+dm_test(test_numfmt unit/test_numfmt.c)
+dm_test(test_profile unit/test_profile.c)
 dm_test(test_engine unit/test_engine.c)
 dm_test(test_closed_form unit/test_closed_form.c)
 dm_test(test_events unit/test_events.c)
@@ -141,3 +143,14 @@ add_test(NAME diagnose_confusion
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 10)
 set_tests_properties(diagnose_confusion PROPERTIES LABELS slow TIMEOUT 36000)
+# Where the monotube's time goes (residual, Jacobian, KLU, driver + IDA),
+# its real-time factor at 10 Hz and the thesis stencil in-process (make bench).
+add_executable(bench_monotube bench/bench_monotube.c)
+target_link_libraries(bench_monotube PRIVATE damperlab_components m)
+add_test(NAME bench_monotube
+         COMMAND bench_monotube ${CMAKE_SOURCE_DIR}/models/monotube.yaml)
+set_tests_properties(bench_monotube PROPERTIES LABELS bench)
+add_test(NAME bench_instructions
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_instructions.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_instructions PROPERTIES LABELS bench)
