@@ -41,12 +41,12 @@ sanitize: deps
 # Prints the executions and the coverage (cov: edges, ft: features) reached.
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= build-fuzz
-FUZZ_TARGETS ?= model:4096 units:128 csv:2048
+FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096
 fuzz: deps
 	CC=clang cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang \
 	  -DDM_FUZZ=ON $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units \
-	  fuzz_csv
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units fuzz_csv fuzz_expr \
+	  fuzz_set fuzz_eqtype
 	@status=0; for t in $(FUZZ_TARGETS); do \
 	  name=$${t%%:*}; len=$${t#*:}; \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$name $(FUZZ_BUILD)/artifacts/$$name; \

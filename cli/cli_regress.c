@@ -10,7 +10,7 @@
 
 static const char regress_usage[] =
     "usage: damper regress SUITE_DIR [--refs DIR] [--update] [--rtol R]\n"
-    "                      [--atol A] [--junit FILE]\n"
+    "                      [--atol A] [--junit FILE] [--timeout T]\n"
     "\n"
     "Runs every MODEL.yaml in SUITE_DIR and compares each output column\n"
     "with MODEL.ref.csv beside it (or in --refs DIR): a value passes when\n"
@@ -21,7 +21,9 @@ static const char regress_usage[] =
     "worst deviation (as a fraction of the allowed one) and where it is;\n"
     "exits 5 if any model fails or cannot run.\n"
     "  --update      (re)write the references from this run\n"
-    "  --junit FILE  also write a JUnit XML report for CI servers\n";
+    "  --junit FILE  also write a JUnit XML report for CI servers\n"
+    "  --timeout T   bound each model's wall-clock time (e.g. '60 s'), as\n"
+    "                solver.max_wall_time; a model that reaches it fails\n";
 
 typedef struct regress_sim {
   size_t n_cols, n_rows, cap;
@@ -59,7 +61,7 @@ typedef struct regress_result {
 /* Runs one model and compares (or writes) its reference. */
 static void regress_one(const char *dir, const char *refs, const char *file,
                         int update, double rtol, double atol,
-                        regress_result *res) {
+                        const char *timeout, regress_result *res) {
   char path[4096], ref[4096];
   snprintf(path, sizeof path, "%s/%s", dir, file);
   size_t l = strlen(file) - strlen(".yaml");
@@ -73,7 +75,7 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   char **paths = NULL;
   regress_sim s = {0};
   dm_solver_stats st;
-  int rc = cli_load(path, NULL, 0, &reg, &m, &net, &err);
+  int rc = cli_load(path, &timeout, timeout != NULL, &reg, &m, &net, &err);
   if (!rc)
     rc = cli_probes(net, &paths, &s.probes, &s.n_probes, &err);
   if (!rc) {
@@ -171,6 +173,7 @@ int cli_regress(int argc, char **argv) {
   const char *dir = NULL, *junit = NULL, *refs = NULL;
   int update = 0;
   double rtol = 1e-4, atol = 1e-6;
+  char timeout[256] = "";
   for (int i = 1; i < argc; i++) {
     char *end = NULL;
     if (cli_is_help(argv[i])) {
@@ -178,6 +181,8 @@ int cli_regress(int argc, char **argv) {
       return 0;
     } else if (strcmp(argv[i], "--update") == 0) {
       update = 1;
+    } else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc) {
+      snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
     } else if (strcmp(argv[i], "--junit") == 0 && i + 1 < argc) {
       junit = argv[++i];
     } else if (strcmp(argv[i], "--refs") == 0 && i + 1 < argc) {
@@ -232,7 +237,8 @@ int cli_regress(int argc, char **argv) {
     return DM_ENOMEM;
   size_t failed = 0;
   for (size_t i = 0; i < n; i++) {
-    regress_one(dir, refs, files[i], update, rtol, atol, &res[i]);
+    regress_one(dir, refs, files[i], update, rtol, atol,
+                timeout[0] ? timeout : NULL, &res[i]);
     failed += !res[i].ok;
     printf("%-4s %-28s %s\n", res[i].ok ? "ok" : "FAIL", res[i].name,
            res[i].msg);

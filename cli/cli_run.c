@@ -8,7 +8,7 @@
 
 static const char run_usage[] =
     "usage: damper run MODEL.yaml [-o OUT.csv] [--set comp.param=VALUE ...] "
-    "[-q]\n"
+    "[--timeout T] [-q]\n"
     "\n"
     "Simulates the model from solver.t_start to solver.t_end and writes the\n"
     "model's outputs (every node and internal unknown if it lists none) at\n"
@@ -16,6 +16,8 @@ static const char run_usage[] =
     "  -o OUT.csv    output file (default: MODEL's name with .csv, here)\n"
     "  --set A.B=V   override parameter B of component A (or solver.KEY)\n"
     "                with a value such as '35 bar'; may be repeated\n"
+    "  --timeout T   stop after T of wall-clock time (e.g. '10 s'), as\n"
+    "                --set solver.max_wall_time=T; exit code 4\n"
     "  -q            no summary on stdout\n"
     "If the solver fails, the samples computed so far are still written and\n"
     "the exit code is 4; a run that fails before its first sample writes\n"
@@ -64,6 +66,7 @@ int cli_run(int argc, char **argv) {
   const char **sets = calloc((size_t)argc, sizeof *sets);
   size_t n_sets = 0;
   int quiet = 0;
+  char timeout[256];
   if (!sets)
     return DM_ENOMEM;
   for (int i = 1; i < argc; i++) {
@@ -77,6 +80,9 @@ int cli_run(int argc, char **argv) {
       sets[n_sets++] = argv[++i];
     } else if (strncmp(argv[i], "--set=", 6) == 0) {
       sets[n_sets++] = argv[i] + 6;
+    } else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc) {
+      snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
+      sets[n_sets++] = timeout;
     } else if (strcmp(argv[i], "-q") == 0) {
       quiet = 1;
     } else if (argv[i][0] == '-' || model) {

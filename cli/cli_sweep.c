@@ -18,6 +18,7 @@ static const char sweep_usage[] =
     "usage: damper sweep MODEL.yaml [--drive COMP.PARAM] [--force PATH]\n"
     "                    [--velocities LIST] [--stroke A] [--cycles N]\n"
     "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
+    "                    [--timeout T]\n"
     "\n"
     "The dyno program: for every velocity (and every value of --over) the\n"
     "input --drive (default dyno.x) becomes a sine of amplitude --stroke\n"
@@ -29,7 +30,9 @@ static const char sweep_usage[] =
     "DIR/fv.svg and DIR/loops.svg and DIR/report.html. Default\n"
     "velocities: the thesis stencil 20,50,75,100,150,200,250,300 mm/s.\n"
     "Runs in parallel on -j threads (default: all cores); a failing run is\n"
-    "reported and the others go on; Ctrl-C keeps the runs that finished.\n";
+    "reported and the others go on; Ctrl-C keeps the runs that finished.\n"
+    "--timeout T (e.g. '30 s') bounds each run's wall-clock time, as\n"
+    "solver.max_wall_time; a run that reaches it is reported as failed.\n";
 
 typedef struct sweep_run {
   double v, over; /* peak velocity [m/s], --over value (NaN if none) */
@@ -42,6 +45,7 @@ typedef struct sweep_run {
 
 typedef struct sweep_ctx {
   const char *model, *drive, *force, *over_key, *dir;
+  const char *timeout; /* "solver.max_wall_time=T", or NULL */
   double stroke;
   int cycles;
   sweep_run *runs;
@@ -88,12 +92,14 @@ static void sweep_one(sweep_ctx *cx, size_t k) {
            cx->stroke, f);
   snprintf(tend, sizeof tend, "solver.t_end=%.17g", cx->cycles * T);
   snprintf(dt, sizeof dt, "solver.dt_out=%.17g", T / 400);
-  const char *sets[4] = {drive, tend, dt, over};
+  const char *sets[5] = {drive, tend, dt};
   size_t n_sets = 3;
   if (cx->over_key) {
     snprintf(over, sizeof over, "%s=%s", cx->over_key, r->over_text);
-    n_sets = 4;
+    sets[n_sets++] = over;
   }
+  if (cx->timeout)
+    sets[n_sets++] = cx->timeout;
   dm_error err = {0};
   dm_registry *reg;
   dm_model *m;
@@ -356,6 +362,7 @@ int cli_sweep(int argc, char **argv) {
                   .cycles = 3};
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+  char timeout[256];
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (cli_is_help(a)) {
@@ -373,6 +380,9 @@ int cli_sweep(int argc, char **argv) {
       cx.dir = argv[++i];
     } else if (v && strcmp(a, "-j") == 0) {
       jobs = atol(argv[++i]);
+    } else if (v && strcmp(a, "--timeout") == 0) {
+      snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
+      cx.timeout = timeout;
     } else if (v && strcmp(a, "--cycles") == 0) {
       cx.cycles = atoi(argv[++i]);
     } else if (v && strcmp(a, "--stroke") == 0) {

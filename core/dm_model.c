@@ -602,9 +602,9 @@ static int model_solver_error(model_ctx *cx, const dm_ynode *at,
 }
 
 static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
-  static const char *const keys[] = {"t_start",   "t_end",         "dt_out",
-                                     "rtol",      "atol",          "max_step",
-                                     "max_steps", "linear_solver", NULL};
+  static const char *const keys[] = {
+      "t_start",  "t_end",     "dt_out",        "rtol",          "atol",
+      "max_step", "max_steps", "linear_solver", "max_wall_time", NULL};
   dm_solver_opts *o = &cx->m->opts;
   *o = (dm_solver_opts){.t0 = 0.0,
                         .t_end = 1.0,
@@ -637,7 +637,10 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
       (rc = model_solver_value(cx, solver, "atol", "1", &o->atol, err)) ||
       (rc = model_solver_value(cx, solver, "max_step", "s", &o->max_step,
                                err)) ||
-      (rc = model_solver_value(cx, solver, "max_steps", "1", &max_steps, err)))
+      (rc =
+           model_solver_value(cx, solver, "max_steps", "1", &max_steps, err)) ||
+      (rc = model_solver_value(cx, solver, "max_wall_time", "s",
+                               &o->max_wall_time, err)))
     return rc;
     /* Range errors point at the value that is wrong (or the solver block /
      * the file when the value is a default). */
@@ -665,6 +668,9 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
                               ">= 1",
                               0, 0, err);
   o->max_steps = (long)max_steps;
+  if (!(o->max_wall_time >= 0))
+    return model_solver_error(cx, SOLVER_AT("max_wall_time"),
+                              "solver: max_wall_time must be >= 0", 0, 0, err);
   if ((o->t_end - o->t0) / o->dt_out > 1e8)
     return model_solver_error(cx, SOLVER_AT("dt_out"),
                               "solver: more than 1e8 output samples "

@@ -23,6 +23,7 @@ typedef struct dm_solver_opts {
   double max_step;   /* 0: no limit */
   long max_steps;    /* internal steps between two output times */
   dm_linsol linsol;
+  double max_wall_time; /* s of wall-clock time per run; 0: no limit */
 } dm_solver_opts;
 
 typedef struct dm_model_comp {

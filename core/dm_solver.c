@@ -11,6 +11,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
+#include <time.h>
 
 #include "dm_dae.h"
 
@@ -25,9 +26,31 @@ typedef struct solver_ctx {
   double *jac_data; /* CSC values; the dense solver copies from here */
   long bad;         /* instance whose callback failed last */
   int bad_rc;
-  double bad_t;      /* when it failed */
-  char ida_msg[512]; /* IDA's own last error message */
+  double bad_t;          /* when it failed */
+  char ida_msg[512];     /* IDA's own last error message */
+  struct timespec wall0; /* when the run started (max_wall_time) */
+  int timed_out;         /* the residual or Jacobian saw the limit passed */
 } solver_ctx;
+
+static double solver_wall_elapsed(const solver_ctx *cx) {
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return (double)(now.tv_sec - cx->wall0.tv_sec) +
+         1e-9 * (double)(now.tv_nsec - cx->wall0.tv_nsec);
+}
+
+/* The wall-clock bound is checked where IDA spends its time (every residual
+ * and Jacobian call): a step that crawls or a Newton iteration that never
+ * converges still calls them. Once passed, the callbacks fail fatally so
+ * that IDA returns at once, and the run reports the limit, not the flag. */
+static int solver_out_of_time(solver_ctx *cx) {
+  if (cx->timed_out)
+    return 1;
+  if (cx->o->max_wall_time > 0 &&
+      solver_wall_elapsed(cx) > cx->o->max_wall_time)
+    cx->timed_out = 1;
+  return cx->timed_out;
+}
 
 const char *dm_solver_flag_words(int flag) {
   switch (flag) {
@@ -80,6 +103,8 @@ const char *dm_solver_flag_words(int flag) {
 static int solver_res(realtype t, N_Vector y, N_Vector yp, N_Vector r,
                       void *user) {
   solver_ctx *cx = user;
+  if (solver_out_of_time(cx))
+    return -1;
   long bad;
   int rc = dm_dae_residual(cx->net, t, N_VGetArrayPointer(y),
                            N_VGetArrayPointer(yp), N_VGetArrayPointer(r), &bad);
@@ -99,6 +124,8 @@ static int solver_jac(realtype t, realtype cj, N_Vector y, N_Vector yp,
   (void)t2;
   (void)t3;
   solver_ctx *cx = user;
+  if (solver_out_of_time(cx))
+    return -1;
   dm_netlist *net = cx->net;
   int klu = cx->o->linsol == DM_LINSOL_KLU;
   /* KLU: values go straight into the matrix; dense: through jac_data. */
@@ -233,9 +260,60 @@ out:
     N_VDestroy(ele);
 }
 
+/* When IDA was stopped inside a step (the wall-clock limit), its error
+ * estimates are those of the unfinished step, often zero. Names instead the
+ * unknown that moved most over the last step, relative to its tolerance
+ * (|h y'| times IDA's error weight): what keeps the steps small. */
+static void solver_blame_rate(solver_ctx *cx, char *buf, size_t len) {
+  dm_netlist *net = cx->net;
+  realtype h = 0;
+  N_Vector ewt = N_VClone(cx->y);
+  if (ewt && IDAGetLastStep(cx->ida, &h) == IDA_SUCCESS &&
+      IDAGetErrWeights(cx->ida, ewt) == IDA_SUCCESS) {
+    const double *w = N_VGetArrayPointer(ewt), *yp = N_VGetArrayPointer(cx->yp);
+    size_t worst = 0;
+    double vmax = -1;
+    for (size_t i = 0; i < net->n; i++) {
+      double v = fabs(h * yp[i] * w[i]);
+      if (isfinite(v) && v > vmax) {
+        vmax = v;
+        worst = i;
+      }
+    }
+    if (vmax > 0) {
+      char name[256];
+      dm_netlist_unknown_name(net, worst, name, sizeof name);
+      long ci = dm_netlist_unknown_instance(net, worst);
+      int l = snprintf(buf, len,
+                       "; last step %.3g s, the fastest-moving unknown "
+                       "(relative to its tolerance) is the %s",
+                       h, name);
+      if (ci >= 0 && l > 0 && (size_t)l < len)
+        snprintf(buf + l, len - (size_t)l, ", at component '%s' (%s)",
+                 net->inst[ci].pub.name, net->inst[ci].pub.type->name);
+    }
+  }
+  if (ewt)
+    N_VDestroy(ewt);
+}
+
 static int solver_fail(solver_ctx *cx, int flag, const char *stage, double t,
                        dm_error *err) {
   char blame[512];
+  if (cx->timed_out) {
+    /* Not a component's failure: blame the unknown IDA struggled with. */
+    cx->bad = -1;
+    int at_ic = strstr(stage, "initial") != NULL;
+    solver_blame(cx, IDA_TOO_MUCH_WORK, at_ic, t, blame, sizeof blame);
+    if (!blame[0] && !at_ic)
+      solver_blame_rate(cx, blame, sizeof blame);
+    return dm_error_set(err, DM_ESOLVER,
+                        "%s: %s stopped at t = %.9g s of t_end = %.9g s: "
+                        "wall-clock limit solver.max_wall_time = %g s "
+                        "reached after %.3g s%s",
+                        cx->net->model->file, stage, t, cx->o->t_end,
+                        cx->o->max_wall_time, solver_wall_elapsed(cx), blame);
+  }
   solver_blame(cx, flag, strstr(stage, "initial") != NULL, t, blame,
                sizeof blame);
   return dm_error_set(err, DM_ESOLVER, "%s: %s failed at t = %.9g s: %s%s%s%s",
@@ -250,6 +328,7 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
   cx->net = net;
   cx->o = o;
   cx->bad = -1;
+  clock_gettime(CLOCK_MONOTONIC, &cx->wall0);
   sunindextype n = (sunindextype)net->n;
   if (SUNContext_Create(NULL, &cx->sun))
     return dm_error_set(err, DM_ENOMEM, "cannot create a SUNDIALS context");
@@ -478,6 +557,8 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
     rc = fn(user, tout, N_VGetArrayPointer(cx.y), N_VGetArrayPointer(cx.yp),
             err);
     st->n_samples += rc == 0;
+    if (!rc && k < n_out && solver_out_of_time(&cx))
+      rc = solver_fail(&cx, IDA_TOO_MUCH_WORK, "integration", tout, err);
   }
   if (cx.ida)
     solver_stats(&cx, st);

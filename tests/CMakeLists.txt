@@ -68,7 +68,7 @@ add_test(NAME stack_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_stack.sh
 # that once broke something (tests/fuzz/regress), without libFuzzer: this
 # is what guards the fixes in CI. `make fuzz` runs the fuzzers themselves.
 add_library(dm_fuzz_replay_support STATIC fuzz/fuzz_tmp.c fuzz/fuzz_replay.c)
-foreach(target model units csv)
+foreach(target model units csv expr set eqtype)
   add_executable(replay_fuzz_${target} fuzz/fuzz_${target}.c)
   target_link_libraries(replay_fuzz_${target} PRIVATE damperlab_components
                         dm_fuzz_replay_support)
@@ -90,4 +90,16 @@ add_test(NAME bench_stencil
 set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# The wall-clock bound (solver.max_wall_time, --timeout) on run, sweep and
+# regress; unbounded, its crawling runs would take minutes each.
+add_test(NAME timeout_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_timeout.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(timeout_cli PROPERTIES TIMEOUT 60)
+
+# Determinism: byte-identical outputs run after run and at any -j.
+add_test(NAME determinism
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_determinism.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})

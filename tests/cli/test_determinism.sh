@@ -1,0 +1,37 @@
+#!/bin/sh
+# Determinism: the same inputs give byte-identical outputs, run after run
+# and at any number of threads (damper run, sweep with its loops, plots and
+# report, regress --update).
+set -u
+damper=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/../lib/expect.sh"
+
+for m in monotube twin_tube valve_bench; do
+  "$damper" run "$src/models/$m.yaml" -q -o "$tmp/$m.1.csv" >/dev/null 2>&1
+  "$damper" run "$src/models/$m.yaml" -q -o "$tmp/$m.2.csv" >/dev/null 2>&1
+  expect "run $m twice: same bytes" cmp -s "$tmp/$m.1.csv" "$tmp/$m.2.csv"
+done
+
+# a nonlinear sweep (6 runs) on 1, 2 and 3 threads: every file the same
+for j in 1 2 3; do
+  mkdir -p "$tmp/sw$j"
+  "$damper" sweep "$src/models/monotube.yaml" --velocities "50,150,300 mm/s" \
+    --over bleed.clicks=0,40 -j $j -o "$tmp/sw$j" >"$tmp/sw$j.out" 2>&1
+  expect "sweep -j $j exits 0" [ $? -eq 0 ]
+done
+expect "sweep writes the 6 loops" [ -s "$tmp/sw1/loop_6.csv" ]
+expect "sweep -j1 and -j2: the same files, byte for byte" \
+  diff -r "$tmp/sw1" "$tmp/sw2"
+expect "sweep -j1 and -j3: the same files, byte for byte" \
+  diff -r "$tmp/sw1" "$tmp/sw3"
+
+# regress --update writes the same references twice
+mkdir -p "$tmp/r1" "$tmp/r2"
+"$damper" regress "$src/models" --refs "$tmp/r1" --update >/dev/null 2>&1
+expect "regress --update exits 0" [ $? -eq 0 ]
+"$damper" regress "$src/models" --refs "$tmp/r2" --update >/dev/null 2>&1
+expect "regress --update: the same references" diff -r "$tmp/r1" "$tmp/r2"
+expect_summary
