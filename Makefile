@@ -6,7 +6,7 @@ CMAKE_FLAGS += -DDM_WERROR=ON
 endif
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build run test bench sanitize fuzz format clean
+.PHONY: all deps build run test bench sanitize valgrind fuzz format clean
 
 all: build
 
@@ -34,6 +34,14 @@ sanitize: deps
 	  $(CMAKE_FLAGS)
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE bench
+
+# The CLI end to end under valgrind memcheck (tests/valgrind), in its own
+# build tree (a plain optimized build with debug info).
+valgrind: deps
+	@sh scripts/install-deps.sh valgrind
+	cmake -S . -B build-valgrind -DDM_VALGRIND=ON $(CMAKE_FLAGS)
+	cmake --build build-valgrind -j $(JOBS)
+	cd build-valgrind && ctest --output-on-failure -L valgrind
 
 # libFuzzer targets (tests/fuzz), each run for FUZZ_SECONDS from its seed
 # corpus, in their own clang build tree. New inputs go to
@@ -73,4 +81,4 @@ format:
 	  tests/*/*.[ch]
 
 clean:
-	rm -rf $(BUILD) build-asan $(FUZZ_BUILD)
+	rm -rf $(BUILD) build-asan build-valgrind $(FUZZ_BUILD)

@@ -387,6 +387,9 @@ static int model_components(model_ctx *cx, const dm_ynode *comps,
     return rc;
   if (comps->n == 0)
     return dm_yaml_error(err, comps, "the model has no components");
+  if (comps->n > DM_MODEL_MAX_COMPONENTS)
+    return dm_yaml_error(err, comps, "%zu components: at most %d are allowed",
+                         comps->n, DM_MODEL_MAX_COMPONENTS);
   dm_model *m = cx->m;
   m->comps = calloc(comps->n, sizeof *m->comps);
   if (!m->comps)
@@ -509,6 +512,9 @@ static int model_connections(model_ctx *cx, const dm_ynode *con,
                          "key 'connections' must be a mapping of "
                          "node names to port lists, or a list of "
                          "port lists");
+  if (con->n > DM_MODEL_MAX_COMPONENTS)
+    return dm_yaml_error(err, con, "%zu nodes: at most %d are allowed", con->n,
+                         DM_MODEL_MAX_COMPONENTS);
   m->nodes = calloc(con->n ? con->n : 1, sizeof *m->nodes);
   if (!m->nodes)
     return dm_error_set(err, DM_ENOMEM, "out of memory");

@@ -12,6 +12,10 @@
 /* Component and node names are at most this long (paths and messages are
  * built from them). */
 #define DM_MODEL_MAX_NAME 128
+/* At most this many components, and nodes in `connections` (far beyond a
+ * damper; a bound so that a generated or hostile file fails with a message
+ * rather than exhausting memory in the netlist and the solver). */
+#define DM_MODEL_MAX_COMPONENTS 100000
 /* A model may extend another, which may extend another: this many deep. */
 #define DM_MODEL_MAX_EXTENDS 8
 

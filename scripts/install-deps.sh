@@ -1,11 +1,15 @@
 #!/bin/sh
 # Installs the Debian packages damperlab builds with, if any are missing;
 # with the argument "test", also those the test suite uses (headless
-# Chromium, to load the HTML reports as a person would).
+# Chromium, to load the HTML reports as a person would); with "valgrind",
+# valgrind (make valgrind).
 set -eu
 pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev"
 if [ "${1:-}" = "test" ]; then
   pkgs="$pkgs chromium"
+fi
+if [ "${1:-}" = "valgrind" ]; then
+  pkgs="$pkgs valgrind"
 fi
 missing=""
 for p in $pkgs; do

@@ -20,6 +20,9 @@ add_test(NAME cli_end_to_end
 add_test(NAME bad_input
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/run.sh
                  $<TARGET_FILE:damper> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+add_test(NAME bad_input_limits
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/limits.sh
+                 $<TARGET_FILE:damper>)
 
 # Benchmarks: run on demand (make bench), never in the default suite.
 add_executable(bench_chain bench/bench_chain.c)
@@ -103,3 +106,14 @@ set_tests_properties(timeout_cli PROPERTIES TIMEOUT 60)
 add_test(NAME determinism
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_determinism.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# valgrind memcheck over the CLI end to end (about a minute or more, so not
+# in the default suite: `make valgrind` builds build-valgrind with
+# DM_VALGRIND=ON and runs ctest -L valgrind). Not with the sanitizers.
+if(DM_VALGRIND)
+  find_program(DM_VALGRIND_EXE valgrind REQUIRED)
+  add_test(NAME valgrind_cli
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind/test_valgrind.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
+endif()

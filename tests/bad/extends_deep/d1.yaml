@@ -1,0 +1,2 @@
+extends: d2.yaml
+name: d1

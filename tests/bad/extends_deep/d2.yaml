@@ -1,0 +1,2 @@
+extends: d3.yaml
+name: d2

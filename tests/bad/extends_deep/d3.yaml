@@ -1,0 +1,2 @@
+extends: d4.yaml
+name: d3

@@ -1,0 +1,2 @@
+extends: d5.yaml
+name: d4

@@ -1,0 +1,2 @@
+extends: d6.yaml
+name: d5

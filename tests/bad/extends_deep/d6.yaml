@@ -1,0 +1,2 @@
+extends: d7.yaml
+name: d6

@@ -1,0 +1,2 @@
+extends: d8.yaml
+name: d7

@@ -1,0 +1,2 @@
+extends: d9.yaml
+name: d8

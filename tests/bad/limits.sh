@@ -1,0 +1,39 @@
+#!/bin/sh
+# The input bounds that need big files, generated here rather than kept in
+# the tree: a model with more components than DM_MODEL_MAX_COMPONENTS
+# (100000), one with more nodes, and a file over the 64 MiB limit (sparse).
+# Each must fail at once with its message and exit 2.
+set -u
+damper=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/../lib/expect.sh"
+cd "$tmp" || exit 1
+
+awk 'BEGIN { print "name: many"; print "components:";
+  for (i = 0; i <= 100000; i++) printf "  c%d: {type: fixed}\n", i }' >many.yaml
+"$damper" check many.yaml >/dev/null 2>err
+expect "100001 components exit 2" [ $? -eq 2 ]
+expect "100001 components: message" [ "$(head -n 1 err)" = "damper: many.yaml:3:3: 100001 components: at most 100000 are allowed" ] ||
+  head -n 1 err
+awk 'BEGIN { print "name: nodes"; print "components: {c: {type: fixed}}";
+  print "connections:";
+  for (i = 0; i <= 100000; i++) printf "  n%d: [c.a]\n", i }' >nodes.yaml
+"$damper" check nodes.yaml >/dev/null 2>err
+expect "100001 nodes exit 2" [ $? -eq 2 ]
+expect "100001 nodes: message" [ "$(head -n 1 err)" = "damper: nodes.yaml:4:3: 100001 nodes: at most 100000 are allowed" ] ||
+  head -n 1 err
+# exactly at the limit is accepted as far as the count goes (then fails on
+# what the components are: 100000 fixed points are unconnected)
+awk 'BEGIN { print "name: many"; print "components:";
+  for (i = 1; i <= 100000; i++) printf "  c%d: {type: fixed}\n", i }' >limit.yaml
+"$damper" check limit.yaml >/dev/null 2>err
+expect "100000 components: past the count" [ -z "$(grep 'at most' err)" ]
+
+printf 'name: big\n' >big.yaml
+truncate -s 65M big.yaml
+"$damper" check big.yaml >/dev/null 2>err
+expect "a 65 MiB file exits 2" [ $? -eq 2 ]
+expect "a 65 MiB file: message" grep -q "^damper: big.yaml: .*64 MiB" err ||
+  head -n 1 err
+expect_summary
