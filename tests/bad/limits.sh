@@ -1,8 +1,9 @@
 #!/bin/sh
 # The input bounds that need big files, generated here rather than kept in
 # the tree: a model with more components than DM_MODEL_MAX_COMPONENTS
-# (100000), one with more nodes, and a file over the 64 MiB limit (sparse).
-# Each must fail at once with its message and exit 2.
+# (100000), one with more nodes, a file over the 64 MiB limit (sparse), and
+# files that are not regular files. Each must fail at once with its message
+# and exit 2 (6 for a file that cannot be read as one).
 set -u
 damper=$1
 tmp=$(mktemp -d)
@@ -36,4 +37,11 @@ truncate -s 65M big.yaml
 expect "a 65 MiB file exits 2" [ $? -eq 2 ]
 expect "a 65 MiB file: message" grep -q "^damper: big.yaml: .*64 MiB" err ||
   head -n 1 err
+# not regular files: refused before reading (exit 6, a file error)
+"$damper" check /dev/zero >/dev/null 2>err
+expect "/dev/zero exits 6" [ $? -eq 6 ]
+expect "/dev/zero: message" [ "$(head -n 1 err)" = "damper: /dev/zero: not a regular file" ]
+"$damper" check "$tmp" >/dev/null 2>err
+expect "a directory exits 6" [ $? -eq 6 ]
+expect "a directory: message" [ "$(head -n 1 err)" = "damper: $tmp: not a regular file" ]
 expect_summary
