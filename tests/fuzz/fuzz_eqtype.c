@@ -3,7 +3,8 @@
  * its netlist builds, the initial values, the residual, the Jacobian and
  * the outputs are evaluated at t_start, and each instance's analytic
  * Jacobian is compared with differences (dm_dae_check_instance), as
- * `damper check` does. Seeds are models with `types:`. Plugins are skipped
+ * `damper check` does; an equation type whose residual responds outside its
+ * declared pattern aborts. Seeds are models with `types:`. Plugins are skipped
  * (see fuzz_model.c). */
 #include <stdint.h>
 #include <stdlib.h>
@@ -21,6 +22,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static dm_registry *reg;
 static const char *model_path;
 
+static int fuzz_is_eqtype(const dm_model *m, const dm_component_type *t) {
+  for (size_t k = 0; k < m->n_types; k++)
+    if (m->types[k] == t)
+      return 1;
+  return 0;
+}
+
 static void fuzz_eval(dm_netlist *net, const dm_model *m) {
   size_t n = net->n;
   double *y = calloc(n ? n : 1, sizeof *y);
@@ -33,8 +41,12 @@ static void fuzz_eval(dm_netlist *net, const dm_model *m) {
     dm_dae_residual(net, m->opts.t0, y, yp, F, &bad);
     dm_dae_jacobian(net, m->opts.t0, y, yp, 10.0, J, &bad);
     for (size_t i = 0; i < net->n_inst; i++) {
-      dm_jac_report rep;
-      dm_dae_check_instance(net, i, m->opts.t0, y, yp, 10.0, &rep);
+      dm_jac_report rep = {0};
+      int rc = dm_dae_check_instance(net, i, m->opts.t0, y, yp, 10.0, &rep);
+      /* An equation type declares its pattern from what its expressions
+       * read, so no residual may respond outside it. */
+      if (rc == 0 && rep.outside && fuzz_is_eqtype(m, net->inst[i].pub.type))
+        abort();
     }
     for (size_t i = 0; i < m->n_outputs; i++) {
       dm_probe pr;
