@@ -6,7 +6,7 @@ CMAKE_FLAGS += -DDM_WERROR=ON
 endif
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build run test bench sanitize fuzz format clean
+.PHONY: all deps build run test bench sanitize valgrind fuzz format clean
 
 all: build
 
@@ -36,18 +36,26 @@ sanitize: deps
 	cd build-asan && ctest --output-on-failure -j $(JOBS) \
 	  -LE 'bench|slow|diagnose_dyno'
 
+# The CLI end to end under valgrind memcheck (tests/valgrind), in its own
+# build tree (a plain optimized build with debug info).
+valgrind: deps
+	@sh scripts/install-deps.sh valgrind
+	cmake -S . -B build-valgrind -DDM_VALGRIND=ON $(CMAKE_FLAGS)
+	cmake --build build-valgrind -j $(JOBS)
+	cd build-valgrind && ctest --output-on-failure -L valgrind
+
 # libFuzzer targets (tests/fuzz), each run for FUZZ_SECONDS from its seed
 # corpus, in their own clang build tree. New inputs go to
 # build-fuzz/corpus/<target>, crashes to build-fuzz/artifacts/<target>/.
 # Prints the executions and the coverage (cov: edges, ft: features) reached.
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= build-fuzz
-FUZZ_TARGETS ?= model:4096 units:128 csv:2048
+FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096
 fuzz: deps
 	CC=clang cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang \
 	  -DDM_FUZZ=ON $(CMAKE_FLAGS)
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units \
-	  fuzz_csv
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units fuzz_csv fuzz_expr \
+	  fuzz_set fuzz_eqtype
 	@status=0; for t in $(FUZZ_TARGETS); do \
 	  name=$${t%%:*}; len=$${t#*:}; \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$name $(FUZZ_BUILD)/artifacts/$$name; \
@@ -74,4 +82,4 @@ format:
 	  tests/*/*.[ch]
 
 clean:
-	rm -rf $(BUILD) build-asan $(FUZZ_BUILD)
+	rm -rf $(BUILD) build-asan build-valgrind $(FUZZ_BUILD)

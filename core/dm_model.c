@@ -390,6 +390,9 @@ static int model_components(model_ctx *cx, const dm_ynode *comps,
     return rc;
   if (comps->n == 0)
     return dm_yaml_error(err, comps, "the model has no components");
+  if (comps->n > DM_MODEL_MAX_COMPONENTS)
+    return dm_yaml_error(err, comps, "%zu components: at most %d are allowed",
+                         comps->n, DM_MODEL_MAX_COMPONENTS);
   dm_model *m = cx->m;
   m->comps = calloc(comps->n, sizeof *m->comps);
   if (!m->comps)
@@ -509,6 +512,9 @@ static int model_connections(model_ctx *cx, const dm_ynode *con,
                          "key 'connections' must be a mapping of "
                          "node names to port lists, or a list of "
                          "port lists");
+  if (con->n > DM_MODEL_MAX_COMPONENTS)
+    return dm_yaml_error(err, con, "%zu nodes: at most %d are allowed", con->n,
+                         DM_MODEL_MAX_COMPONENTS);
   m->nodes = calloc(con->n ? con->n : 1, sizeof *m->nodes);
   if (!m->nodes)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
@@ -603,9 +609,9 @@ static int model_solver_error(model_ctx *cx, const dm_ynode *at,
 }
 
 static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
-  static const char *const keys[] = {"t_start",   "t_end",         "dt_out",
-                                     "rtol",      "atol",          "max_step",
-                                     "max_steps", "linear_solver", NULL};
+  static const char *const keys[] = {
+      "t_start",  "t_end",     "dt_out",        "rtol",          "atol",
+      "max_step", "max_steps", "linear_solver", "max_wall_time", NULL};
   dm_solver_opts *o = &cx->m->opts;
   *o = (dm_solver_opts){.t0 = 0.0,
                         .t_end = 1.0,
@@ -638,7 +644,10 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
       (rc = model_solver_value(cx, solver, "atol", "1", &o->atol, err)) ||
       (rc = model_solver_value(cx, solver, "max_step", "s", &o->max_step,
                                err)) ||
-      (rc = model_solver_value(cx, solver, "max_steps", "1", &max_steps, err)))
+      (rc =
+           model_solver_value(cx, solver, "max_steps", "1", &max_steps, err)) ||
+      (rc = model_solver_value(cx, solver, "max_wall_time", "s",
+                               &o->max_wall_time, err)))
     return rc;
     /* Range errors point at the value that is wrong (or the solver block /
      * the file when the value is a default). */
@@ -666,6 +675,9 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
                               ">= 1",
                               0, 0, err);
   o->max_steps = (long)max_steps;
+  if (!(o->max_wall_time >= 0))
+    return model_solver_error(cx, SOLVER_AT("max_wall_time"),
+                              "solver: max_wall_time must be >= 0", 0, 0, err);
   if ((o->t_end - o->t0) / o->dt_out > 1e8)
     return model_solver_error(cx, SOLVER_AT("dt_out"),
                               "solver: more than 1e8 output samples "

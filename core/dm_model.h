@@ -12,6 +12,10 @@
 /* Component and node names are at most this long (paths and messages are
  * built from them). */
 #define DM_MODEL_MAX_NAME 128
+/* At most this many components, and nodes in `connections` (far beyond a
+ * damper; a bound so that a generated or hostile file fails with a message
+ * rather than exhausting memory in the netlist and the solver). */
+#define DM_MODEL_MAX_COMPONENTS 100000
 /* A model may extend another, which may extend another: this many deep. */
 #define DM_MODEL_MAX_EXTENDS 8
 
@@ -23,6 +27,7 @@ typedef struct dm_solver_opts {
   double max_step;   /* 0: no limit */
   long max_steps;    /* internal steps between two output times */
   dm_linsol linsol;
+  double max_wall_time; /* s of wall-clock time per run; 0: no limit */
 } dm_solver_opts;
 
 typedef struct dm_model_comp {

@@ -23,6 +23,9 @@ add_test(NAME cli_end_to_end
 add_test(NAME bad_input
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/run.sh
                  $<TARGET_FILE:damper> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+add_test(NAME bad_input_limits
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/limits.sh
+                 $<TARGET_FILE:damper>)
 
 # Benchmarks: run on demand (make bench), never in the default suite.
 add_executable(bench_chain bench/bench_chain.c)
@@ -71,7 +74,7 @@ add_test(NAME stack_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_stack.sh
 # that once broke something (tests/fuzz/regress), without libFuzzer: this
 # is what guards the fixes in CI. `make fuzz` runs the fuzzers themselves.
 add_library(dm_fuzz_replay_support STATIC fuzz/fuzz_tmp.c fuzz/fuzz_replay.c)
-foreach(target model units csv)
+foreach(target model units csv expr set eqtype)
   add_executable(replay_fuzz_${target} fuzz/fuzz_${target}.c)
   target_link_libraries(replay_fuzz_${target} PRIVATE damperlab_components
                         dm_fuzz_replay_support)
@@ -154,3 +157,25 @@ add_test(NAME bench_instructions
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_instructions.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bench_instructions PROPERTIES LABELS bench)
+# The wall-clock bound (solver.max_wall_time, --timeout) on run, sweep and
+# regress; unbounded, its crawling runs would take minutes each.
+add_test(NAME timeout_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_timeout.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(timeout_cli PROPERTIES TIMEOUT 60)
+
+# Determinism: byte-identical outputs run after run and at any -j.
+add_test(NAME determinism
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_determinism.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
+# valgrind memcheck over the CLI end to end (about a minute or more, so not
+# in the default suite: `make valgrind` builds build-valgrind with
+# DM_VALGRIND=ON and runs ctest -L valgrind). Not with the sanitizers.
+if(DM_VALGRIND)
+  find_program(DM_VALGRIND_EXE valgrind REQUIRED)
+  add_test(NAME valgrind_cli
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/valgrind/test_valgrind.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
+endif()
