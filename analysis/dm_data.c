@@ -16,7 +16,8 @@ static int data_column(const dm_csv *csv, const char *name, const char *unit,
     return dm_error_prefix(err, "%s: ", role);
   if (!(*out = malloc(csv->n_rows * sizeof **out)))
     return dm_error_set(err, DM_ENOMEM, "out of memory");
-  return dm_csv_column_si(csv, col, unit, *out, err);
+  rc = dm_csv_column_si(csv, col, unit, *out, err);
+  return rc ? dm_error_prefix(err, "%s: ", role) : DM_OK;
 }
 
 int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,

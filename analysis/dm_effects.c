@@ -199,8 +199,11 @@ static int effect_cavitation(effects_out *o, const dm_model *m,
                              const dm_study *s, char *why, size_t wl, char *ep,
                              size_t el) {
   static const char *const types[] = {"piston_chamber"};
-  if (!effects_free_tied(o, m, s, types, 1, "p_vap", "cavitation.p_vap", 50e3,
-                         1e3, 5e5)) {
+  /* the oil law needs the release pressure below the reference pressure
+   * of its free air */
+  double p_ref = effects_value(m, "piston_chamber", "p_ref", 101325.0);
+  if (!effects_free_tied(o, m, s, types, 1, "p_vap", "cavitation.p_vap",
+                         0.3 * p_ref, 1e3, 0.99 * p_ref)) {
     snprintf(why, wl, "no oil chamber whose cavitation pressure is free");
     return 0;
   }

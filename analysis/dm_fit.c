@@ -194,14 +194,7 @@ static int fit_f(const gsl_vector *x, void *user, gsl_vector *fv) {
   fit_ctx *cx = user;
   fit_set_slot(cx, 0, x);
   fit_batch(cx, 0, 1);
-  double ss;
-  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, &ss, NULL);
-  if (getenv("DM_FIT_TRACE")) {
-    fprintf(stderr, "f: cost %.10g at", ss);
-    for (size_t k = 0; k < cx->n_free; k++)
-      fprintf(stderr, " %.8g", fit_theta(cx, k, cx->zs[0][k]));
-    fputc('\n', stderr);
-  }
+  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, NULL, NULL);
   memcpy(cx->last_x, x->data, cx->p * sizeof *x->data);
   memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
   cx->have_last = 1;
@@ -611,8 +604,6 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
         (size_t)(pb->max_iter > 0 ? pb->max_iter : 50), FIT_XTOL, FIT_GTOL,
         FIT_FTOL, NULL, NULL, &info, w);
     res->converged = st == GSL_SUCCESS;
-    if (getenv("DM_FIT_TRACE"))
-      fprintf(stderr, "fit %s: status %d info %d\n", pb->model, st, info);
     res->iterations = (int)gsl_multifit_nlinear_niter(w);
     gsl_vector_memcpy(x, gsl_multifit_nlinear_position(w));
     gsl_multifit_nlinear_free(w);

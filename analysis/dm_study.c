@@ -83,14 +83,13 @@ void dm_study_holdout_none(dm_study *s) {
 }
 
 void dm_study_holdout_auto(dm_study *s) {
-  dm_study_holdout_none(s);
-  if (s->n_data >= 2) {
-    for (size_t i = 1; i < s->n_data; i += 3)
-      memset(s->train[i], 0, s->data[i].n);
-    return;
+  /* the last third in time of every file: each test condition (rate,
+   * amplitude, velocity) is in both parts, and what is held out is
+   * predicted forward in time (later cycles: drift) */
+  for (size_t f = 0; f < s->n_data; f++) {
+    const dm_data *d = &s->data[f];
+    double t_split = d->t[0] + (2.0 / 3.0) * (d->t[d->n - 1] - d->t[0]);
+    for (size_t k = 0; k < d->n; k++)
+      s->train[f][k] = d->t[k] < t_split;
   }
-  const dm_data *d = &s->data[0];
-  double t_split = d->t[0] + (2.0 / 3.0) * (d->t[d->n - 1] - d->t[0]);
-  for (size_t k = 0; k < d->n; k++)
-    s->train[0][k] = d->t[k] < t_split;
 }

@@ -21,9 +21,8 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
                   dm_error *err);
 void dm_study_free(dm_study *s);
 
-/* Which samples are held out: with three or more files every third file
- * from the second on (interpolation in rate or amplitude), with two the
- * second, with one file its last third in time (later cycles). */
+/* Which samples are held out: the last third in time of every file
+ * (later cycles of every test condition). */
 void dm_study_holdout_auto(dm_study *s);
 /* Every sample trains (a plain fit). */
 void dm_study_holdout_none(dm_study *s);

@@ -179,3 +179,9 @@ if(DM_VALGRIND)
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
 endif()
+# damper fit: a linear regression in closed form, and bad data/sections.
+add_test(NAME fit_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_fit.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+dm_test(test_analysis analysis/test_analysis.c)
+target_link_libraries(test_analysis PRIVATE damperlab_analysis)

@@ -1,5 +1,5 @@
 # Baseline for diagnosis on the dyno: the monotube of models/monotube.yaml
-# charged to 5 bar, with a laminar bleed passage through the piston (a
+# charged to 4 bar, with a laminar bleed passage through the piston (a
 # long 1.6 mm hole, in parallel with the needle bleed) whose flow depends
 # on the oil's viscosity. The data's stroke drives the rod; the measured force
 # is compared with the dyno's. A fit adjusts the bleed orifice; the charge
@@ -10,10 +10,10 @@
 extends: ../../models/monotube.yaml
 name: monotube_baseline
 components:
-  rebound: {p0: 5 bar}
-  comp_p: {p0: 5 bar}
-  comp_f: {p0: 5 bar}
-  gas: {p0: 5 bar}
+  rebound: {p0: 4 bar}
+  comp_p: {p0: 4 bar}
+  comp_f: {p0: 4 bar}
+  gas: {p0: 4 bar}
   passage: {type: laminar_restriction, d: 1.6 mm, L: 25 mm}
 connections:
   R: [rebound.a, rebound_stack.a, compression_stack.b, bleed.a, leakage.a, passage.a]

@@ -76,10 +76,10 @@ EOT
   echo "seal_friction seal_friction.Fc $fc" >"$out/truth.txt"
   ;;
 dyno/cavitation)
-  # gas dissolved at the 5 bar charge comes out of the oil below its
-  # release pressure (the fastest stroke takes the rebound chamber down to
-  # about 1 bar)
-  pv=$(lerp 1.3 2.5 "$u1")
+  # gas dissolved in the oil comes out below its release pressure (the
+  # fastest stroke takes the baseline's rebound chamber down to 0.2 bar;
+  # the oil law keeps it below the 1 atm reference of its free air)
+  pv=$(lerp 0.5 0.95 "$u1")
   cat >>"$truth" <<EOT
 components:
   rebound: {p_vap: $pv bar}

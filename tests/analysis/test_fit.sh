@@ -1,0 +1,89 @@
+#!/bin/sh
+# damper fit against a closed form, and its errors on bad data and bad
+# experiment/fit sections: test_fit.sh DAMPER SRC
+set -u
+damper=$1 src=$2
+. "$src/tests/lib/expect.sh"
+here="$src/tests/analysis"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cp "$here/laminar_fit.yaml" "$tmp/m.yaml"
+cd "$tmp" || exit 1
+
+# data: a sine flow (0.2 l/s peak... in l/min), dp = k mu Q + noise + offset
+# with k = 128 L / (pi d^4); the regression of dp on k Q gives mu and the
+# offset in closed form (ordinary least squares).
+awk 'BEGIN { srand(11); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
+  print "time,Q [l/min],dp [bar]"
+  for (i = 0; i <= 1000; i++) {
+    t = i / 1000; q = 2e-6 * sin(2 * pi * 3 * t) + 1e-6
+    u = rand(); v = rand(); n = sqrt(-2 * log(1 - u)) * cos(2 * pi * v)
+    printf "%.3f,%.10g,%.10g\n", t, q * 60000, (k * 0.031 * q + 2e4 * n + 5e3) / 1e5 } }' >data.csv
+"$damper" fit m.yaml --data data.csv -o out >fit.log 2>&1
+expect "fit exits 0" [ $? -eq 0 ] || cat fit.log
+# the closed form from the data as written (units back to SI)
+ols=$(awk -F, 'NR > 1 { pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
+  x = k * $2 / 60000; y = $3 * 1e5; n++; sx += x; sy += y; sxx += x * x; sxy += x * y; yy[n] = y; xx[n] = x }
+  END { a = (n * sxy - sx * sy) / (n * sxx - sx * sx); b = (sy - a * sx) / n
+        for (i = 1; i <= n; i++) { r = yy[i] - a * xx[i] - b; rss += r * r }
+        s2 = rss / (n - 2); se = sqrt(s2 / (sxx - sx * sx / n))
+        printf "%.12g %.12g %.12g", a, se, b }' data.csv)
+set -- $ols
+mu=$(sed -n 's/.*"params": {"tube.mu": \([^,]*\),.*/\1/p' out/fit.json)
+se=$(sed -n 's/.*"stderr": {"tube.mu": \([^,]*\),.*/\1/p' out/fit.json)
+off=$(sed -n 's/.*"offset(tube.dp)": \([^}]*\)}.*/\1/p' out/fit.json | head -1)
+expect "mu $mu equals the regression's $1 (to 1 % of its standard error)" \
+  awk -v a="$mu" -v b="$1" -v s="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 0.01 * s) }'
+expect "standard error $se equals the regression's $2 (to 2 %)" \
+  awk -v a="$se" -v b="$2" 'BEGIN { d = a / b - 1; if (d < 0) d = -d; exit !(d < 0.02) }'
+expect "the sensor offset $off equals the regression's intercept $3 (to 1 Pa)" \
+  awk -v a="$off" -v b="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 1) }'
+expect "the truth 0.031 is within 3 standard errors" \
+  awk -v a="$mu" -v s="$se" 'BEGIN { d = a - 0.031; if (d < 0) d = -d; exit !(d < 3 * s) }'
+expect "fitted.yaml runs" "$damper" run out/fitted.yaml -q -o f.csv
+expect "fitted.yaml holds the value" grep -q "mu: $(echo "$mu" | cut -c1-6)" out/fitted.yaml
+
+# bad input: exact first line of stderr and exit code
+check() {
+  d=$1 code=$2 msg=$3
+  shift 3
+  "$@" >/dev/null 2>err.txt
+  rc=$?
+  expect "$d: exit $code (got $rc)" [ "$rc" -eq "$code" ]
+  expect "$d: message" [ "$(head -1 err.txt)" = "$msg" ] || { echo "  got: $(head -1 err.txt)"; echo "  expected: $msg"; }
+}
+check "no --data" 1 "damper: no data: give --data FILE.csv" "$damper" fit m.yaml
+sed 's/Q \[l\/min\]/flow [l\/min]/' data.csv >nocol.csv
+check "missing column" 2 "damper: drive pump.Q: nocol.csv: no column 'Q'; columns are: time, flow, dp" \
+  "$damper" fit m.yaml --data nocol.csv
+sed '5s/.*/0.003,abc,1/' data.csv >nan.csv
+check "non-numeric cell" 2 "damper: nan.csv:5: column 2 ('Q'): 'abc' is not a number" \
+  "$damper" fit m.yaml --data nan.csv
+sed '6s/^0.004/0.001/' data.csv >time.csv
+check "time not increasing" 2 "damper: time.csv:6: column 1 ('time'): not increasing (0.001 after 0.003)" \
+  "$damper" fit m.yaml --data time.csv
+head -5 data.csv >short.csv
+check "too few samples" 2 "damper: short.csv: 4 data rows, a fit needs at least 10" \
+  "$damper" fit m.yaml --data short.csv
+sed '1s/dp \[bar\]/dp [mm]/' data.csv >unit.csv
+check "wrong unit" 2 "damper: compare tube.dp: unit.csv: column 'dp' has unit 'mm', expected a pressure [Pa]" \
+  "$damper" fit m.yaml --data unit.csv
+check "missing file" 6 "damper: none.csv: cannot open: No such file or directory" \
+  "$damper" fit m.yaml --data none.csv
+sed '/^experiment:/,/^  compare/d' m.yaml >noexp.yaml
+check "no experiment section" 2 "damper: noexp.yaml: the model has no 'experiment' section (which data columns drive which inputs and are compared with which outputs; see docs/yaml.md)" \
+  "$damper" fit noexp.yaml --data data.csv
+sed 's/  tube.mu: {initial: 0.02 Pa\*s/  tube.mu: {initial: 0.5 Pa*s/' m.yaml >init.yaml
+check "initial outside the bounds" 2 "damper: init.yaml:16:12: fit 'tube.mu': initial 0.5 is outside [min, max] = [0.001, 0.2] Pa*s" \
+  "$damper" fit init.yaml --data data.csv
+sed 's/  tube.mu: {/  tube.muu: {/' m.yaml >param.yaml
+check "unknown parameter" 2 "damper: param.yaml:16:3: fit 'tube.muu': type 'laminar_restriction' has no parameter 'muu' (see 'damper list laminar_restriction')" \
+  "$damper" fit param.yaml --data data.csv
+sed 's/drive: {pump.Q: Q}/drive: {tube.d: Q}/' m.yaml >drive.yaml
+check "drive not a signal" 2 "damper: drive.yaml:13:11: drive 'tube.d': not a signal parameter (an input can drive only a parameter that is a function of time)" \
+  "$damper" fit drive.yaml --data data.csv
+sed 's/compare: {tube.dp: dp}/compare: {tube.dq: dp}/' m.yaml >out.yaml
+"$damper" fit out.yaml --data data.csv >/dev/null 2>err.txt
+expect "unknown output: exit 2" [ $? -eq 2 ]
+expect "unknown output: names it" grep -q "tube.dq" err.txt
+expect_summary
