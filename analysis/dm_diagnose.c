@@ -99,6 +99,39 @@ static void diag_decide(dm_diagnosis *dg) {
   }
 }
 
+/* The cause's model on every sample, starting at its held-out fit. */
+static void diag_refit_all(dm_diagnosis *dg, const dm_diagnose_opts *o,
+                           const char *const *data, size_t n_data) {
+  dm_candidate *c = &dg->cand[dg->cause];
+  dm_error err = {0};
+  dm_study s;
+  int rc = dm_study_load(c->path, data, n_data, o->sets, o->n_sets, &s, &err);
+  if (!rc) {
+    for (size_t k = 0; k < s.e.n_free && k < c->fit.n_par; k++) {
+      dm_fit_param *f = &s.e.free[k];
+      f->initial = fmin(fmax(c->fit.value[k], f->min), f->max);
+    }
+    dm_fit_problem pb = {.model = s.model,
+                         .e = &s.e,
+                         .data = s.data,
+                         .n_data = s.n_data,
+                         .train = s.train,
+                         .sets = o->sets,
+                         .n_sets = o->n_sets,
+                         .threads = o->threads,
+                         .max_iter = o->max_iter};
+    rc = dm_fit_run(&pb, &dg->final, &err);
+    if (!rc) {
+      dg->final_e = s.e;
+      memset(&s.e, 0, sizeof s.e);
+      dg->final_ok = 1;
+    }
+    dm_study_free(&s);
+  }
+  if (rc)
+    snprintf(dg->final_msg, sizeof dg->final_msg, "%s", err.msg);
+}
+
 int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     const dm_diagnose_opts *o, dm_diagnosis *dg,
                     dm_error *err) {
@@ -175,6 +208,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     pthread_join(th[i], NULL);
   pthread_mutex_destroy(&cx.lock);
   diag_decide(dg);
+  if (dg->cause)
+    diag_refit_all(dg, o, data, n_data);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   dg->seconds = (double)(t1.tv_sec - t0.tv_sec) +
                 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
@@ -189,6 +224,9 @@ void dm_diagnose_free(dm_diagnosis *dg) {
     dm_experiment_free(&dg->cand[k].e);
   }
   dm_fit_result_free(&dg->base, np);
+  if (dg->final_ok)
+    dm_fit_result_free(&dg->final, np);
+  dm_experiment_free(&dg->final_e);
   dm_study_free(&dg->s);
   memset(dg, 0, sizeof *dg);
 }

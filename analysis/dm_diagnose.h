@@ -14,7 +14,8 @@
  *   h0^2 - h^2 > 0.25 (h0^2 - s^2),
  * and that gain exceeds the noise scatter, h0^2 - h^2 > 3 s^2 sqrt(2/n_h).
  * Of the winners the lowest held-out error is the cause; none winning,
- * the cause is `none`. */
+ * the cause is `none`. The cause's model is then refitted on all the
+ * data for its parameters. */
 #ifndef DM_DIAGNOSE_H
 #define DM_DIAGNOSE_H
 
@@ -35,7 +36,16 @@ typedef struct dm_diagnosis {
   dm_fit_result base;
   dm_candidate cand[DM_EFFECT_COUNT]; /* [0] is `none`: the baseline */
   size_t cause;                       /* index into dm_effects */
-  double noise_rms;                   /* in the unit of the RMS errors */
+  /* The cause's model refitted on all the data, from where its held-out
+   * fit ended: the effect's parameters reported and extended.yaml come
+   * from it (the held-out fit judged the model; this one estimates it
+   * with every sample). final_ok 0: the cause is none, or the refit
+   * failed (final_msg) and the held-out fit stands. */
+  dm_fit_result final;
+  dm_experiment final_e;
+  int final_ok;
+  char final_msg[2048];
+  double noise_rms; /* in the unit of the RMS errors */
   int baseline_misfits;
   double seconds;
 } dm_diagnosis;

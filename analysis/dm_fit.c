@@ -50,6 +50,8 @@ typedef struct fit_ctx {
   /* the last f evaluation, reused by df at the same point */
   double *last_x, *last_r;
   int have_last;
+  /* per free parameter: the cost's noise seen by the last Jacobian */
+  double cost_noise[64];
   /* batch work queue */
   pthread_mutex_t lock;
   size_t first, next, n_tasks;
@@ -236,8 +238,24 @@ static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
       fit_residuals(cx, k + 1, x->data + nf, 0, r1, NULL, NULL);
       fit_residuals(cx, nf + k + 1, x->data + nf, 0, r2, NULL, NULL);
     }
-    for (size_t i = 0; i < cx->n_res; i++)
-      gsl_matrix_set(J, i, k, r1 && r2 ? (r1[i] - r2[i]) / dz[k] : 0.0);
+    double s0 = 0, sp = 0, sm = 0, jj = 0;
+    for (size_t i = 0; i < cx->n_res; i++) {
+      double jik = r1 && r2 ? (r1[i] - r2[i]) / dz[k] : 0.0;
+      gsl_matrix_set(J, i, k, jik);
+      if (r1 && r2) {
+        s0 += cx->last_r[i] * cx->last_r[i];
+        sp += r1[i] * r1[i];
+        sm += r2[i] * r2[i];
+        jj += jik * jik;
+      }
+    }
+    /* The cost S = sum r^2 at z - h, z, z + h against its Gauss-Newton
+     * curvature 2 h^2 sum J^2: what is left is the cost's own noise (three
+     * noisy values in the second difference). */
+    cx->cost_noise[k] =
+        fabs(up[k] - dn[k]) < 1e-12
+            ? fabs(sp + sm - 2 * s0 - 2 * up[k] * up[k] * jj) / sqrt(6.0)
+            : 0.0;
   }
   free(r1);
   free(r2);
@@ -399,11 +417,13 @@ static int fit_result_alloc(dm_fit_result *res, size_t p, size_t n_pred) {
   res->initial = calloc(p + 1, sizeof *res->initial);
   res->value = calloc(p + 1, sizeof *res->value);
   res->stderr_ = calloc(p + 1, sizeof *res->stderr_);
+  res->stderr_num = calloc(p + 1, sizeof *res->stderr_num);
   res->corr = calloc(p * p + 1, sizeof *res->corr);
   res->at_bound = calloc(p + 1, sizeof *res->at_bound);
   res->pred = calloc(n_pred + 1, sizeof *res->pred);
   return res->names && res->units && res->initial && res->value &&
-         res->stderr_ && res->corr && res->at_bound && res->pred;
+         res->stderr_ && res->stderr_num && res->corr && res->at_bound &&
+         res->pred;
 }
 
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
@@ -416,6 +436,7 @@ void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
   free(res->initial);
   free(res->value);
   free(res->stderr_);
+  free(res->stderr_num);
   free(res->corr);
   free(res->at_bound);
   free(res->pred);
@@ -475,6 +496,18 @@ static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
   for (size_t a = 0; a < p; a++) {
     double caa = gsl_matrix_get(C, a, a);
     res->stderr_[a] = fabs(d[a]) * sqrt(s2 * caa);
+    if (a < cx->n_free) {
+      /* A cost that is smooth only to within eps lets the fit place its
+       * minimum only to within dz = sqrt(eps / sum J^2) (where the
+       * quadratic rise equals the noise): the numerical part of the
+       * uncertainty, added in quadrature. */
+      double jj = 0;
+      for (size_t i = 0; i < cx->n_res; i++)
+        jj += gsl_matrix_get(J, i, a) * gsl_matrix_get(J, i, a);
+      double num = jj > 0 ? fabs(d[a]) * sqrt(cx->cost_noise[a] / jj) : 0.0;
+      res->stderr_num[a] = num;
+      res->stderr_[a] = sqrt(res->stderr_[a] * res->stderr_[a] + num * num);
+    }
     for (size_t b = 0; b < p; b++) {
       double cbb = gsl_matrix_get(C, b, b);
       res->corr[a * p + b] =

@@ -9,7 +9,9 @@
  * parameter, or in its logarithm when the bounds are positive and span
  * two decades or more); standard errors come from the covariance
  * s^2 (J^T J)^-1 in the parameters themselves, with s^2 the residual
- * variance of the fit, widened for residuals correlated in time. */
+ * variance of the fit, widened for residuals correlated in time, and
+ * combined with the numerical uncertainty of locating the minimum of a
+ * cost that is smooth only to the solver's noise. */
 #ifndef DM_FIT_H
 #define DM_FIT_H
 
@@ -36,8 +38,13 @@ typedef struct dm_fit_result {
   size_t n_par; /* free parameters, then offsets */
   char **names;
   const char **units;
-  double *initial, *value, *stderr_, *corr; /* corr: n_par x n_par */
-  int *at_bound;                            /* value within 0.1 % of a bound */
+  double *initial, *value, *corr; /* corr: n_par x n_par */
+  /* standard errors: the statistical part (residual variance and
+   * correlation time) and the numerical part (how well a cost that is
+   * smooth only to the solver's noise locates its minimum), combined in
+   * quadrature in stderr_; stderr_num alone */
+  double *stderr_, *stderr_num;
+  int *at_bound; /* value within 0.1 % of a bound */
   size_t n_train, n_holdout;
   /* RMS of (model - data) in the compared signal's unit (with several
    * compared signals: each divided by its measured standard deviation) */

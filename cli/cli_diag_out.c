@@ -130,7 +130,14 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
           dg->baseline_misfits ? "true" : "false");
   fputs(",\n  \"baseline\": {\n", f);
   diag_json_fit(f, &dg->base);
-  fputs("\n  },\n  \"candidates\": [", f);
+  fputs("\n  },\n  \"extended_all_data\": ", f);
+  if (dg->final_ok) {
+    fputs("{\n", f);
+    diag_json_fit(f, &dg->final);
+    fputs("\n  }", f);
+  } else
+    fputs("null", f);
+  fputs(",\n  \"candidates\": [", f);
   int first = 1;
   for (size_t k = 0; k < DM_EFFECT_COUNT; k++) {
     const dm_candidate *c = &dg->cand[k];
@@ -172,19 +179,20 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
   cli_json_num(f, dg->cause ? cc->gain : 0.0);
   fputs("},\n  \"effect\": {", f);
   first = 1;
-  for (size_t k = 0; dg->cause && k < cc->fit.n_par; k++)
-    if (dm_diagnose_is_effect_param(cc->effect_params, cc->fit.names[k])) {
+  const dm_fit_result *fr = dg->final_ok ? &dg->final : &cc->fit;
+  for (size_t k = 0; dg->cause && k < fr->n_par; k++)
+    if (dm_diagnose_is_effect_param(cc->effect_params, fr->names[k])) {
       fprintf(f, "%s", first ? "" : ", ");
-      cli_json_str(f, cc->fit.names[k]);
+      cli_json_str(f, fr->names[k]);
       fputs(": {\"value\": ", f);
-      cli_json_num(f, cc->fit.value[k]);
+      cli_json_num(f, fr->value[k]);
       fputs(", \"stderr\": ", f);
-      cli_json_num(f, cc->fit.stderr_[k]);
+      cli_json_num(f, fr->stderr_[k]);
       fputs(", \"uncertainty\": ", f);
-      cli_json_num(f, 1.96 * cc->fit.stderr_[k]);
+      cli_json_num(f, 1.96 * fr->stderr_[k]);
       fputs(", \"unit\": ", f);
-      cli_json_str(f, cc->fit.units[k]);
-      fputs("}", f);
+      cli_json_str(f, fr->units[k]);
+      fprintf(f, ", \"all_data\": %s}", dg->final_ok ? "true" : "false");
       first = 0;
     }
   fputs("},\n  \"files\": [", f);

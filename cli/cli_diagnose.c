@@ -60,12 +60,16 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
   if (dg->cause) {
     printf("  held-out RMS error %.4g -> %.4g %s (%.1f %% lower)\n",
            dg->base.rms_holdout, c->fit.rms_holdout, u, 100.0 * c->gain);
-    for (size_t k = 0; k < c->fit.n_par; k++)
-      if (dm_diagnose_is_effect_param(c->effect_params, c->fit.names[k]))
-        printf("  %s = %.5g +/- %.2g%s%s (95 %%)\n", c->fit.names[k],
-               c->fit.value[k], 1.96 * c->fit.stderr_[k],
-               strcmp(c->fit.units[k], "1") ? " " : "",
-               strcmp(c->fit.units[k], "1") ? c->fit.units[k] : "");
+    const dm_fit_result *fr = dg->final_ok ? &dg->final : &c->fit;
+    for (size_t k = 0; k < fr->n_par; k++)
+      if (dm_diagnose_is_effect_param(c->effect_params, fr->names[k]))
+        printf("  %s = %.5g +/- %.2g%s%s (95 %%; refitted on all the "
+               "data)\n",
+               fr->names[k], fr->value[k], 1.96 * fr->stderr_[k],
+               strcmp(fr->units[k], "1") ? " " : "",
+               strcmp(fr->units[k], "1") ? fr->units[k] : "");
+    if (!dg->final_ok)
+      printf("  (the refit on all the data failed: %s)\n", dg->final_msg);
   } else
     printf("  the baseline's held-out error %.4g %s is %s\n",
            dg->base.rms_holdout, u,
@@ -130,7 +134,9 @@ int cli_diagnose(int argc, char **argv) {
              dm_effects[dg.cause].id);
     snprintf(path, sizeof path, "%s/extended.yaml", dir);
     rc = dg.cause
-             ? dm_fit_write_yaml(path, c->path, &c->e, &c->fit, note, &err)
+             ? dm_fit_write_yaml(path, c->path,
+                                 dg.final_ok ? &dg.final_e : &c->e,
+                                 dg.final_ok ? &dg.final : &c->fit, note, &err)
              : dm_fit_write_yaml(path, dg.s.model, &dg.s.e, &dg.base,
                                  "no cause found: the fitted baseline", &err);
   }

@@ -132,6 +132,13 @@ void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
     fputs(": ", f);
     cli_json_num(f, r->stderr_[k]);
   }
+  fprintf(f, "},\n%s\"stderr_numerical\": {", ind);
+  for (size_t k = 0; k < r->n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    cli_json_num(f, r->stderr_num[k]);
+  }
   fprintf(f, "},\n%s\"units\": {", ind);
   for (size_t k = 0; k < r->n_par; k++) {
     fprintf(f, "%s", k ? ", " : "");
