@@ -117,36 +117,32 @@ void cli_fit_print(FILE *o, const dm_fit_result *r) {
             r->at_bound[k] ? "  (at a bound)" : "");
 }
 
+/* "key": {"name": value, ...} over the fitted parameters. */
+static void fit_json_map(FILE *f, const dm_fit_result *r, const char *key,
+                         const double *num, const char *const *str) {
+  fprintf(f, "\"%s\": {", key);
+  for (size_t k = 0; k < r->n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    if (num)
+      cli_json_num(f, num[k]);
+    else
+      cli_json_str(f, str[k]);
+  }
+  fputc('}', f);
+}
+
 void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
-  fprintf(f, "%s\"params\": {", ind);
-  for (size_t k = 0; k < r->n_par; k++) {
-    fprintf(f, "%s", k ? ", " : "");
-    cli_json_str(f, r->names[k]);
-    fputs(": ", f);
-    cli_json_num(f, r->value[k]);
-  }
-  fprintf(f, "},\n%s\"stderr\": {", ind);
-  for (size_t k = 0; k < r->n_par; k++) {
-    fprintf(f, "%s", k ? ", " : "");
-    cli_json_str(f, r->names[k]);
-    fputs(": ", f);
-    cli_json_num(f, r->stderr_[k]);
-  }
-  fprintf(f, "},\n%s\"stderr_numerical\": {", ind);
-  for (size_t k = 0; k < r->n_par; k++) {
-    fprintf(f, "%s", k ? ", " : "");
-    cli_json_str(f, r->names[k]);
-    fputs(": ", f);
-    cli_json_num(f, r->stderr_num[k]);
-  }
-  fprintf(f, "},\n%s\"units\": {", ind);
-  for (size_t k = 0; k < r->n_par; k++) {
-    fprintf(f, "%s", k ? ", " : "");
-    cli_json_str(f, r->names[k]);
-    fputs(": ", f);
-    cli_json_str(f, r->units[k]);
-  }
-  fprintf(f, "},\n%s\"at_bound\": [", ind);
+  fputs(ind, f);
+  fit_json_map(f, r, "params", r->value, NULL);
+  fprintf(f, ",\n%s", ind);
+  fit_json_map(f, r, "stderr", r->stderr_, NULL);
+  fprintf(f, ",\n%s", ind);
+  fit_json_map(f, r, "stderr_numerical", r->stderr_num, NULL);
+  fprintf(f, ",\n%s", ind);
+  fit_json_map(f, r, "units", NULL, r->units);
+  fprintf(f, ",\n%s\"at_bound\": [", ind);
   int first = 1;
   for (size_t k = 0; k < r->n_par; k++)
     if (r->at_bound[k]) {
