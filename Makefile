@@ -19,6 +19,7 @@ build: deps
 
 run: build
 	./$(BUILD)/damper run models/monotube.yaml -o $(BUILD)/monotube.csv
+	./$(BUILD)/damper sweep models/monotube.yaml -o $(BUILD)/monotube-sweep
 
 test: build
 	@sh scripts/install-deps.sh test

@@ -324,6 +324,9 @@ int cli_sweep(int argc, char **argv) {
     fputs(sweep_usage, stderr);
     return DM_EUSAGE;
   }
+  dm_error derr = {0};
+  if (cli_mkdir(cx.dir, &derr))
+    return cli_fail(&derr);
   double *vels;
   size_t n_vel;
   if (cli_number_list("sweep", vel, "m/s", &vels, &n_vel))
