@@ -273,16 +273,9 @@ static int bench_plot_loops(const bench_ctx *cx) {
   }
   char path[4096];
   snprintf(path, sizeof path, "%s/dpq.svg", cx->dir);
-  FILE *f = rc ? NULL : fopen(path, "w");
-  if (!rc && !f)
-    rc = DM_EIO;
-  if (f) {
-    if (svg_plot(f, "dp-Q loops (solid: rising flow, dashed: falling)",
-                 "flow [l/min]", "pressure drop [bar]", sr, ns, 720, 480))
-      rc = DM_EIO;
-    if (fclose(f))
-      rc = DM_EIO;
-  }
+  if (!rc)
+    rc = svg_plot_file(path, "dp-Q loops (solid: rising flow, dashed: falling)",
+                       "flow [l/min]", "pressure drop [bar]", sr, ns, 720, 480);
   free(x);
   free(y);
   free(sr);
@@ -318,16 +311,9 @@ static int bench_plot_h(const bench_ctx *cx, size_t n_over, size_t n_q) {
   char path[4096], xl[200];
   snprintf(path, sizeof path, "%s/h.svg", cx->dir);
   snprintf(xl, sizeof xl, "%s (as written)", cx->over_key);
-  FILE *f = rc ? NULL : fopen(path, "w");
-  if (!rc && !f)
-    rc = DM_EIO;
-  if (f) {
-    if (svg_plot(f, "Hysteresis width H (paper Eq. 5)", xl, "H [%]", sr, ns,
-                 720, 400))
-      rc = DM_EIO;
-    if (fclose(f))
-      rc = DM_EIO;
-  }
+  if (!rc)
+    rc = svg_plot_file(path, "Hysteresis width H (paper Eq. 5)", xl, "H [%]",
+                       sr, ns, 720, 400);
   free(x);
   free(y);
   free(sr);
@@ -342,8 +328,9 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
   if (rc)
     return rc;
   const char *svgs[] = {"dpq.svg", "h.svg"};
-  FILE *f =
-      svg_report_open(cx->dir, "bench", cx->model, svgs, cx->over_key ? 2 : 1);
+  dm_file *h;
+  FILE *f = svg_report_open(cx->dir, "bench", cx->model, svgs,
+                            cx->over_key ? 2 : 1, &h);
   if (!f)
     return DM_EIO;
   fprintf(f,
@@ -382,7 +369,7 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
     }
   }
   fputs("</table>\n", f);
-  return svg_report_close(f);
+  return svg_report_close(h, f);
 }
 
 static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,

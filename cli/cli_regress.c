@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "dm_csv.h"
+#include "dm_file.h"
 #include "dm_solver.h"
 
 static const char regress_usage[] =
@@ -246,8 +247,10 @@ int cli_regress(int argc, char **argv) {
   printf("%zu passed, %zu failed\n", n - failed, failed);
   int rc = failed ? DM_ECHECK : 0;
   if (junit) {
-    FILE *f = fopen(junit, "w");
-    if (!f) {
+    dm_file *h;
+    FILE *f;
+    dm_error ferr;
+    if (dm_file_open(&h, &f, junit, &ferr)) {
       fprintf(stderr, "damper: %s: cannot write the JUnit report\n", junit);
       rc = DM_EIO;
     } else {
@@ -269,7 +272,7 @@ int cli_regress(int argc, char **argv) {
         fputs("\"/>\n  </testcase>\n", f);
       }
       fputs("</testsuite>\n", f);
-      if (fclose(f) != 0)
+      if (dm_file_commit(h, &ferr))
         rc = DM_EIO;
     }
   }

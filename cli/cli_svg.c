@@ -101,12 +101,28 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   return ferror(f) ? -1 : 0;
 }
 
+int svg_plot_file(const char *path, const char *title, const char *xlabel,
+                  const char *ylabel, const svg_series *s, size_t n_series,
+                  int width, int height) {
+  dm_file *h;
+  FILE *f;
+  dm_error err;
+  if (dm_file_open(&h, &f, path, &err))
+    return DM_EIO;
+  if (svg_plot(f, title, xlabel, ylabel, s, n_series, width, height)) {
+    dm_file_abort(h);
+    return DM_EIO;
+  }
+  return dm_file_commit(h, &err) ? DM_EIO : 0;
+}
+
 FILE *svg_report_open(const char *dir, const char *command, const char *subject,
-                      const char *const *svgs, size_t n) {
+                      const char *const *svgs, size_t n, dm_file **h) {
   char path[4096];
   snprintf(path, sizeof path, "%s/report.html", dir);
-  FILE *f = fopen(path, "w");
-  if (!f)
+  FILE *f;
+  dm_error err;
+  if (dm_file_open(h, &f, path, &err))
     return NULL;
   fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>damper ",
         f);
@@ -133,8 +149,8 @@ FILE *svg_report_open(const char *dir, const char *command, const char *subject,
   return f;
 }
 
-int svg_report_close(FILE *f) {
+int svg_report_close(dm_file *h, FILE *f) {
   fputs("</body></html>\n", f);
-  int bad = ferror(f);
-  return fclose(f) || bad ? DM_EIO : 0;
+  dm_error err;
+  return dm_file_commit(h, &err) ? DM_EIO : 0;
 }

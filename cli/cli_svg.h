@@ -6,6 +6,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "dm_file.h"
+
 typedef struct svg_series {
   const double *x, *y;
   size_t n;
@@ -20,13 +22,20 @@ typedef struct svg_series {
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height);
 
+/* svg_plot into a file of its own, written atomically: 0 or DM_EIO. */
+int svg_plot_file(const char *path, const char *title, const char *xlabel,
+                  const char *ylabel, const svg_series *s, size_t n_series,
+                  int width, int height);
+
 /* DIR/report.html begun: a self-contained page titled "damper COMMAND:
  * SUBJECT" with the plots DIR/svgs[0..n-1] inline (a missing one is left
- * out). The caller adds its table and ends with svg_report_close. NULL if
- * it cannot be written. */
+ * out), written to a temporary file (*h) renamed into place by
+ * svg_report_close, so that an interrupted run leaves no half page. The
+ * caller adds its table and ends with svg_report_close. NULL if it cannot
+ * be written. */
 FILE *svg_report_open(const char *dir, const char *command, const char *subject,
-                      const char *const *svgs, size_t n);
-/* Ends the page and closes it: 0, or DM_EIO. */
-int svg_report_close(FILE *f);
+                      const char *const *svgs, size_t n, dm_file **h);
+/* Ends the page and renames it into place: 0, or DM_EIO. */
+int svg_report_close(dm_file *h, FILE *f);
 
 #endif

@@ -186,17 +186,10 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     ns++;
   }
   snprintf(path, sizeof path, "%s/fv.svg", cx->dir);
-  FILE *f = fopen(path, "w");
-  int rc = f ? 0 : DM_EIO;
-  if (f) {
-    rc = svg_plot(f, "Force-velocity (peak force per stroke velocity)",
-                  "velocity [m/s] (compression < 0 < rebound)", "force [N]", sr,
-                  ns, 720, 440)
-             ? DM_EIO
-             : 0;
-    if (fclose(f))
-      rc = DM_EIO;
-  }
+  int rc =
+      svg_plot_file(path, "Force-velocity (peak force per stroke velocity)",
+                    "velocity [m/s] (compression < 0 < rebound)", "force [N]",
+                    sr, ns, 720, 440);
   /* loops of the first --over value, read back from the loop files */
   dm_csv loops[64];
   size_t nl = 0;
@@ -224,15 +217,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     nl++;
   }
   snprintf(path, sizeof path, "%s/loops.svg", cx->dir);
-  if (!rc && (f = fopen(path, "w"))) {
-    if (svg_plot(f, "Force-displacement loops (last cycle)", "displacement [m]",
-                 "force [N]", sr, nl, 720, 440))
-      rc = DM_EIO;
-    if (fclose(f))
-      rc = DM_EIO;
-  } else if (!rc) {
-    rc = DM_EIO;
-  }
+  if (!rc)
+    rc = svg_plot_file(path, "Force-displacement loops (last cycle)",
+                       "displacement [m]", "force [N]", sr, nl, 720, 440);
   for (size_t i = 0; i < nl; i++) {
     free((double *)sr[i].x);
     free((double *)sr[i].y);
@@ -246,7 +233,8 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     return rc;
   /* One self-contained page: both SVGs inline, then the table. */
   const char *svgs[] = {"fv.svg", "loops.svg"};
-  f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 2);
+  dm_file *h;
+  FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 2, &h);
   if (!f)
     return DM_EIO;
   fprintf(f,
@@ -270,7 +258,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
               k + 1, r->over_text, r->v, r->f_reb, r->f_comp, r->steps);
   }
   fputs("</table>\n", f);
-  return svg_report_close(f);
+  return svg_report_close(h, f);
 }
 
 int cli_sweep(int argc, char **argv) {

@@ -1,5 +1,5 @@
 /* Benchmark: a chain of N chamber-orifice stages fed by a flow source and
- * drained to a tank, N = 10 ... 100000 with KLU, and KLU against IDA's
+ * drained to a tank, N = 10 ... 30000 with KLU, and KLU against IDA's
  * dense solver up to N = 500 in the same run. Each case runs in its own
  * child process so that its peak memory (ru_maxrss) is its own.
  *   bench_chain [N_MAX] [DENSE_MAX] */
@@ -120,7 +120,8 @@ static int bench_case(long n, const char *linsol, bench_result *r,
 }
 
 int main(int argc, char **argv) {
-  long n_max = argc > 1 ? atol(argv[1]) : 100000;
+  /* 100000 stages would be 200002 components, over the loader's bound */
+  long n_max = argc > 1 ? atol(argv[1]) : 30000;
   long dense_max = argc > 2 ? atol(argv[2]) : 500;
   static const long sizes[] = {10,   30,   100,   300,   500,
                                1000, 3000, 10000, 30000, 100000};
