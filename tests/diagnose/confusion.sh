@@ -4,7 +4,8 @@
 # CASES are kind:effect pairs (default: every effect on the bench and on
 # the dyno that the generator has). Prints one row per hidden effect
 # (counts of each named cause) and how often the effect's parameter was
-# within its stated uncertainty; fails when fewer than 80 % of the cases
+# within its stated uncertainty (seeds 100 + FIRST .. 100 + N, FIRST from
+# the environment, default 1); fails when fewer than 80 % of the cases
 # name the right cause or more than 10 % of the `none` cases name one.
 set -u
 damper=$1 root=$2 n=${3:-10}
@@ -16,7 +17,7 @@ trap 'rm -rf "$tmp"' EXIT
 : >"$tmp/results"
 for c in $cases; do
   kind=${c%%:*} effect=${c#*:}
-  s=1
+  s=${FIRST:-1}
   while [ "$s" -le "$n" ]; do
     d="$tmp/$kind-$effect-$s"
     sh "$root/tests/diagnose/gen.sh" "$damper" "$effect" "$((100 + s))" "$d" "$kind" >/dev/null 2>&1
