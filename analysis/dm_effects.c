@@ -225,7 +225,10 @@ static int effect_thermal(effects_out *o, const dm_registry *reg,
   for (size_t ci = 0; ci < m->n_comps; ci++)
     for (size_t k = 0;
          k < sizeof effects_thermal_swap / sizeof effects_thermal_swap[0]; k++)
+      /* a part inside a composite (its name has a dot) cannot be
+       * retyped from outside the composite: left as it is */
       if (effects_is(m, ci, effects_thermal_swap[k][0]) &&
+          !strchr(m->comps[ci].name, '.') &&
           dm_registry_find(reg, effects_thermal_swap[k][1])) {
         effects_add(o->comps, sizeof o->comps, &o->nc, "  %s: {type: %s}\n",
                     m->comps[ci].name, effects_thermal_swap[k][1]);

@@ -149,9 +149,10 @@ static void fit_batch(fit_ctx *cx, size_t first, size_t n) {
     pthread_join(th[i], NULL);
 }
 
-/* Residuals of slot s with offsets q (x after the free parameters):
- * all samples when `all`, else only the training ones. Returns the
- * count; sums the squared SI misfit of train/holdout if asked. */
+/* Residuals (scaled by each signal's measured standard deviation) of slot
+ * s with offsets q (x after the free parameters): all samples when `all`,
+ * else only the training ones. Returns the count; sums their squares
+ * over the training and the held-out samples if asked. */
 static size_t fit_residuals(const fit_ctx *cx, size_t s, const double *q,
                             int all, double *r, double *ss_train,
                             double *ss_hold) {
@@ -198,7 +199,8 @@ static int fit_f(const gsl_vector *x, void *user, gsl_vector *fv) {
   fit_batch(cx, 0, 1);
   fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, NULL, NULL);
   memcpy(cx->last_x, x->data, cx->p * sizeof *x->data);
-  memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
+  if (fv->data != cx->last_r)
+    memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
   cx->have_last = 1;
   return GSL_SUCCESS;
 }
