@@ -1,5 +1,5 @@
 #!/bin/sh
-# The sweep and bench reports as a person sees them: headless Chromium
+# The sweep, bench and diagnose reports as a person sees them: headless Chromium
 # loads each report.html with no script errors, and the plots are in its
 # DOM with their series.
 set -u
@@ -41,5 +41,25 @@ if [ -n "$chromium" ]; then
   expect "bench: the falling branches dashed" [ "$(grep -o 'stroke-dasharray' "$tmp/bdom.html" | wc -l)" -eq 2 ]
   expect "bench: the table is there" grep -q "opening pressure" "$tmp/bdom.html"
   expect "bench: no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/bchromium.log")" -eq 0 ]
+fi
+# diagnose: a bench case with hidden disc friction (tests/diagnose/gen.sh)
+sh "$src/tests/diagnose/gen.sh" "$damper" disc_friction 1 "$tmp/gen" bench
+"$damper" diagnose "$src/examples/diagnose/bench.yaml" --data "$tmp/gen/data_1.csv" \
+  --data "$tmp/gen/data_2.csv" --data "$tmp/gen/data_3.csv" -o "$tmp/diag" -q
+expect "diagnose writes the report" [ -s "$tmp/diag/report.html" ]
+if [ -n "$chromium" ]; then
+  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu \
+    --disable-quic --no-first-run --disable-background-networking \
+    --disable-component-update --disable-sync --user-data-dir="$tmp/profile" \
+    --enable-logging=stderr --dump-dom "file://$tmp/diag/report.html" \
+    >"$tmp/ddom.html" 2>"$tmp/dchromium.log"
+  expect "chromium loads the diagnosis report" [ $? -eq 0 ]
+  # two plots per file (signal over the flow, residuals over time)
+  expect "diagnose: 6 plots in the DOM" [ "$(grep -c '<svg' "$tmp/ddom.html")" -eq 6 ]
+  # data, baseline, extended; two residuals: per file
+  expect "diagnose: 15 series" [ "$(grep -o '<polyline class="series"' "$tmp/ddom.html" | wc -l)" -eq 15 ]
+  expect "diagnose: the cause is named" grep -q 'id="cause">Cause: <b>disc_friction</b>' "$tmp/ddom.html"
+  expect "diagnose: the candidates table" grep -q 'id="candidates"' "$tmp/ddom.html"
+  expect "diagnose: no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/dchromium.log")" -eq 0 ]
 fi
 expect_summary
