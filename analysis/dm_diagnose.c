@@ -143,10 +143,6 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     return rc;
   dm_study_holdout_auto(&dg->s);
   dm_study *s = &dg->s;
-  int holdout = 0;
-  for (size_t f = 0; f < s->n_data; f++)
-    for (size_t i = 0; i < s->data[f].n; i++)
-      holdout |= !s->train[f][i];
   dm_fit_problem pb = {.model = s->model,
                        .e = &s->e,
                        .data = s->data,
@@ -194,7 +190,6 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     dm_diagnose_free(dg);
     return rc;
   }
-  (void)holdout;
   diag_ctx cx = {.dg = dg, .o = o, .data = data, .n_data = n_data};
   pthread_mutex_init(&cx.lock, NULL);
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
