@@ -69,6 +69,7 @@ add_library(damperlab STATIC
   core/dm_expr.c
   core/dm_eqtype.c
   core/dm_file.c
+  core/dm_record.c
   core/dm_hyst.c)
 # The vector loops IDA runs every step: vectorized (element-wise, so the
 # results are the same; reductions keep their order without -ffast-math).

@@ -7,6 +7,7 @@
 
 #include "dm_builtin.h"
 #include "dm_probe.h"
+#include "dm_record.h"
 #include "dm_solver.h"
 
 int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
@@ -46,60 +47,28 @@ static void simexp_quote(char *buf, size_t len, const char *s) {
   buf[k] = '\0';
 }
 
-typedef struct simexp_rec {
-  dm_netlist *net;
-  const dm_probe *pr;
-  size_t n_pr, n, cap;
-  double *t, *v; /* n samples x n_pr */
-} simexp_rec;
-
-static int simexp_sample(void *user, double t, const double *y,
-                         const double *yp, dm_error *err) {
-  simexp_rec *r = user;
-  if (r->n == r->cap) {
-    size_t cap = r->cap ? 2 * r->cap : 1024;
-    double *nt = realloc(r->t, cap * sizeof *nt);
-    if (nt)
-      r->t = nt;
-    double *nv = realloc(r->v, cap * r->n_pr * sizeof *nv);
-    if (!nt || !nv)
-      return dm_error_set(err, DM_ENOMEM, "out of memory");
-    r->v = nv;
-    r->cap = cap;
-  }
-  r->t[r->n] = t;
-  if (dm_probe_eval(r->net, r->pr, r->n_pr, t, y, yp, r->v + r->n * r->n_pr))
-    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
-  r->n++;
-  return DM_OK;
-}
-
 /* Linear interpolation of the recorded samples at the data's times; only
  * the data times the run reached are filled. */
-static size_t simexp_resample(const simexp_rec *r, const dm_data *d,
+static size_t simexp_resample(const dm_record *r, const dm_data *d,
                               double **pred) {
   size_t k = 0, filled = 0;
   if (!r->n)
     return 0;
-  double t_last = r->t[r->n - 1];
+  double t_first = dm_record_row(r, 0)[0];
+  double t_last = dm_record_row(r, r->n - 1)[0];
   for (size_t i = 0; i < d->n; i++) {
     double t = d->t[i];
     /* the last output time may differ from the data's by rounding */
-    if (t > t_last + 1e-9 * (fabs(t_last) + (t_last - r->t[0])))
+    if (t > t_last + 1e-9 * (fabs(t_last) + (t_last - t_first)))
       break;
-    while (k + 2 < r->n && r->t[k + 1] <= t)
+    while (k + 2 < r->n && dm_record_row(r, k + 1)[0] <= t)
       k++;
-    for (size_t c = 0; c < r->n_pr; c++) {
-      double v0 = r->v[k * r->n_pr + c];
-      if (r->n == 1) {
-        pred[c][i] = v0;
-        continue;
-      }
-      double v1 = r->v[(k + 1) * r->n_pr + c];
-      double w = (t - r->t[k]) / (r->t[k + 1] - r->t[k]);
-      w = w < 0 ? 0 : (w > 1 ? 1 : w);
-      pred[c][i] = v0 + w * (v1 - v0);
-    }
+    const double *a = dm_record_row(r, k);
+    const double *b = r->n > 1 ? dm_record_row(r, k + 1) : a;
+    double w = r->n > 1 ? (t - a[0]) / (b[0] - a[0]) : 0.0;
+    w = w < 0 ? 0 : (w > 1 ? 1 : w);
+    for (size_t c = 0; c < r->n_probes; c++)
+      pred[c][i] = a[1 + c] + w * (b[1 + c] - a[1 + c]);
     filled = i + 1;
   }
   return filled;
@@ -162,7 +131,7 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
   dm_registry *reg;
   dm_model *m;
   dm_netlist *net;
-  simexp_rec r = {.pr = pr, .n_pr = e->n_compare};
+  dm_record r = {.probes = pr, .n_probes = e->n_compare};
   int rc = dm_simexp_load(model, all, k, &reg, &m, &net, err);
   for (size_t c = 0; !rc && c < e->n_compare; c++)
     rc = dm_probe_resolve(net, e->compare[c].output, e->compare[c].where,
@@ -170,18 +139,17 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
   if (!rc) {
     r.net = net;
     dm_solver_stats st = {0};
-    rc = dm_solver_run(net, &m->opts, simexp_sample, &r, &st, err);
+    rc = dm_solver_run(net, &m->opts, dm_record_sample, &r, &st, err);
     out->steps = st.steps;
     out->n_valid = simexp_resample(&r, d, out->pred);
     if (!rc && out->n_valid < d->n)
       rc = dm_error_set(err, DM_EINTERNAL,
                         "the run ended at t = %g s before the data's last "
                         "time %g s",
-                        r.n ? r.t[r.n - 1] : t0, t1);
+                        r.n ? dm_record_row(&r, r.n - 1)[0] : t0, t1);
   }
   dm_simexp_unload(reg, m, net);
-  free(r.t);
-  free(r.v);
+  dm_record_free(&r);
   free(all);
   free(bufs);
   free(pr);

@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "dm_csv.h"
 #include "dm_file.h"
+#include "dm_record.h"
 #include "dm_solver.h"
 
 static const char regress_usage[] =
@@ -25,33 +26,6 @@ static const char regress_usage[] =
     "  --junit FILE  also write a JUnit XML report for CI servers\n"
     "  --timeout T   bound each model's wall-clock time (e.g. '60 s'), as\n"
     "                solver.max_wall_time; a model that reaches it fails\n";
-
-typedef struct regress_sim {
-  size_t n_cols, n_rows, cap;
-  double *data; /* row-major, n_cols per row, time first */
-  dm_netlist *net;
-  dm_probe *probes;
-  size_t n_probes;
-} regress_sim;
-
-static int regress_sample(void *user, double t, const double *y,
-                          const double *yp, dm_error *err) {
-  regress_sim *s = user;
-  if (s->n_rows == s->cap) {
-    size_t cap = s->cap ? 2 * s->cap : 256;
-    double *d = realloc(s->data, cap * s->n_cols * sizeof *d);
-    if (!d)
-      return dm_error_set(err, DM_ENOMEM, "out of memory");
-    s->data = d;
-    s->cap = cap;
-  }
-  double *row = s->data + s->n_rows * s->n_cols;
-  row[0] = t;
-  if (dm_probe_eval(s->net, s->probes, s->n_probes, t, y, yp, row + 1))
-    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
-  s->n_rows++;
-  return 0;
-}
 
 typedef struct regress_result {
   char name[256];
@@ -74,32 +48,34 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   dm_model *m;
   dm_netlist *net;
   char **paths = NULL;
-  regress_sim s = {0};
+  dm_probe *probes = NULL;
+  size_t n_probes = 0;
+  dm_record s = {0};
   dm_solver_stats st;
   int rc = cli_load(path, &timeout, timeout != NULL, &reg, &m, &net, &err);
   if (!rc)
-    rc = cli_probes(net, &paths, &s.probes, &s.n_probes, &err);
+    rc = cli_probes(net, &paths, &probes, &n_probes, &err);
+  size_t n_cols = n_probes + 1;
   if (!rc) {
-    s.net = net;
-    s.n_cols = s.n_probes + 1;
-    rc = dm_solver_run(net, &m->opts, regress_sample, &s, &st, &err);
+    s = (dm_record){.net = net, .probes = probes, .n_probes = n_probes};
+    rc = dm_solver_run(net, &m->opts, dm_record_sample, &s, &st, &err);
   }
   if (rc) {
     snprintf(res->msg, sizeof res->msg, "cannot run: %s", err.msg);
     goto done;
   }
   if (update) {
-    const char **cols = calloc(s.n_cols, sizeof *cols);
+    const char **cols = calloc(n_cols, sizeof *cols);
     dm_csv_writer *w = NULL;
     rc = cols ? 0 : DM_ENOMEM;
     if (!rc) {
       cols[0] = "time";
-      for (size_t j = 1; j < s.n_cols; j++)
+      for (size_t j = 1; j < n_cols; j++)
         cols[j] = paths[j - 1];
-      rc = dm_csv_writer_open(&w, ref, s.n_cols, cols, &err);
+      rc = dm_csv_writer_open(&w, ref, n_cols, cols, &err);
     }
-    for (size_t i = 0; !rc && i < s.n_rows; i++)
-      rc = dm_csv_writer_row(w, s.data + i * s.n_cols, &err);
+    for (size_t i = 0; !rc && i < s.n; i++)
+      rc = dm_csv_writer_row(w, dm_record_row(&s, i), &err);
     if (w && rc)
       dm_csv_writer_abort(w);
     else if (w)
@@ -116,16 +92,16 @@ static void regress_one(const char *dir, const char *refs, const char *file,
              err.msg);
     goto done;
   }
-  if (csv.n_cols != s.n_cols || csv.n_rows != s.n_rows) {
+  if (csv.n_cols != n_cols || csv.n_rows != s.n) {
     snprintf(res->msg, sizeof res->msg,
-             "shape differs: %zu rows x %zu columns, reference %zu x %zu",
-             s.n_rows, s.n_cols, csv.n_rows, csv.n_cols);
+             "shape differs: %zu rows x %zu columns, reference %zu x %zu", s.n,
+             n_cols, csv.n_rows, csv.n_cols);
     dm_csv_free(&csv);
     goto done;
   }
   double worst = 0;
   size_t wcol = 0, wrow = 0;
-  for (size_t j = 0; j < s.n_cols && !res->msg[0]; j++) {
+  for (size_t j = 0; j < n_cols && !res->msg[0]; j++) {
     const char *want = j ? paths[j - 1] : "time";
     if (strcmp(csv.names[j], want) != 0) {
       snprintf(res->msg, sizeof res->msg,
@@ -138,7 +114,7 @@ static void regress_one(const char *dir, const char *refs, const char *file,
       scale = fmax(scale, fabs(csv.data[i * csv.n_cols + j]));
     for (size_t i = 0; i < csv.n_rows; i++) {
       double r = csv.data[i * csv.n_cols + j];
-      double v = s.data[i * s.n_cols + j];
+      double v = dm_record_row(&s, i)[j];
       double allowed = rtol * fabs(r) + atol * scale;
       double e = fabs(v - r) / (allowed > 0 ? allowed : 1e-300);
       if (j == 0 && v != r)
@@ -152,17 +128,17 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   }
   if (!res->msg[0]) {
     double r = csv.data[wrow * csv.n_cols + wcol];
-    double v = s.data[wrow * s.n_cols + wcol];
+    double v = dm_record_row(&s, wrow)[wcol];
     res->ok = worst <= 1.0;
     snprintf(res->msg, sizeof res->msg,
              "worst %.3g of the tolerance: '%s' at t = %.9g s: %.10g vs "
              "reference %.10g",
-             worst, csv.names[wcol], s.data[wrow * s.n_cols], v, r);
+             worst, csv.names[wcol], dm_record_row(&s, wrow)[0], v, r);
   }
   dm_csv_free(&csv);
 done:
-  cli_free_probes(paths, s.probes, s.n_probes);
-  free(s.data);
+  cli_free_probes(paths, probes, n_probes);
+  dm_record_free(&s);
   cli_unload(reg, m, net);
 }
 
