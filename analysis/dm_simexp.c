@@ -15,13 +15,14 @@ int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
                    dm_error *err) {
   *reg = NULL;
   *m = NULL;
-  *net = NULL;
+  if (net)
+    *net = NULL;
   int rc = dm_registry_new(reg, err);
   if (!rc)
     rc = dm_builtin_register(*reg, err);
   if (!rc)
     rc = dm_model_load(model, *reg, sets, n_sets, m, err);
-  if (!rc)
+  if (!rc && net)
     rc = dm_netlist_build(*m, net, err);
   return rc;
 }

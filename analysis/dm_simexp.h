@@ -28,7 +28,8 @@ int dm_simexp_initial(const char *model, const dm_experiment *e,
                       const char *node, double *value, dm_error *err);
 
 /* Loads a model with the built-in types (and the plugins it lists) and
- * builds its netlist. */
+ * builds its netlist (net NULL: the model only). Free all three with
+ * dm_simexp_unload, even on error. */
 int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
                    dm_registry **reg, dm_model **m, dm_netlist **net,
                    dm_error *err);

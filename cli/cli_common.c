@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "dm_builtin.h"
+#include "dm_simexp.h"
 #include "dm_units.h"
 
 int cli_registry(dm_registry **reg, dm_error *err) {
@@ -15,21 +16,11 @@ int cli_registry(dm_registry **reg, dm_error *err) {
 
 int cli_load(const char *path, const char *const *sets, size_t n_sets,
              dm_registry **reg, dm_model **m, dm_netlist **net, dm_error *err) {
-  *reg = NULL;
-  *m = NULL;
-  *net = NULL;
-  int rc = cli_registry(reg, err);
-  if (!rc)
-    rc = dm_model_load(path, *reg, sets, n_sets, m, err);
-  if (!rc && net)
-    rc = dm_netlist_build(*m, net, err);
-  return rc;
+  return dm_simexp_load(path, sets, n_sets, reg, m, net, err);
 }
 
 void cli_unload(dm_registry *reg, dm_model *m, dm_netlist *net) {
-  dm_netlist_free(net);
-  dm_model_free(m);
-  dm_registry_free(reg);
+  dm_simexp_unload(reg, m, net);
 }
 
 int cli_fail(const dm_error *err) {

@@ -68,6 +68,8 @@ dm_test(test_plate components/test_plate.c)
 dm_test(test_stack components/test_stack.c)
 dm_test(test_shim_stack components/test_shim_stack.c)
 dm_test(test_stack_cli components/test_stack_cli.c ../cli/cli_stack.c ../cli/cli_common.c)
+# cli_common loads models through the analysis library
+target_link_libraries(test_stack_cli PRIVATE damperlab_analysis)
 add_test(NAME stack_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_stack.sh $<TARGET_FILE:damper>)
 
 # The fuzz targets' entry points over their seed corpora and the inputs
