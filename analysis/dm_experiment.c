@@ -7,14 +7,6 @@
 
 #include "dm_probe.h"
 
-static char *exp_strdup(const char *s) {
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (d)
-    memcpy(d, s, n);
-  return d;
-}
-
 /* "comp.param" -> the component and the parameter's definition. */
 static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
                      const char *what, const dm_param_def **def,
@@ -65,8 +57,8 @@ static int exp_parse_drive(const dm_model *m, const dm_ynode *map,
     if ((rc = dm_yaml_expect(v, DM_Y_SCALAR, "a drive's column", err)))
       return rc;
     dm_exp_drive *d = &e->drive[e->n_drive++];
-    d->param = exp_strdup(k->str);
-    d->column = exp_strdup(v->str);
+    d->param = strdup(k->str);
+    d->column = strdup(v->str);
     d->unit = def->unit;
     d->where = k;
     if (!d->param || !d->column)
@@ -116,8 +108,8 @@ static int exp_parse_compare(const dm_netlist *net, const dm_ynode *map,
     }
     if ((rc = dm_yaml_expect(col, DM_Y_SCALAR, "a compared column", err)))
       return rc;
-    c->output = exp_strdup(k->str);
-    c->column = exp_strdup(col->str);
+    c->output = strdup(k->str);
+    c->column = strdup(col->str);
     if (!c->output || !c->column)
       return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
@@ -142,7 +134,7 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
   if ((rc = dm_yaml_expect(v, DM_Y_MAP, "a fit parameter", err)) ||
       (rc = dm_yaml_check_keys(v, keys, "a fit parameter", err)))
     return rc;
-  f->name = exp_strdup(k->str);
+  f->name = strdup(k->str);
   f->where = k;
   if (!f->name)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
@@ -181,7 +173,7 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
                              f->name, items[i]->str);
     if (!first)
       first = def;
-    if (!(f->targets[i] = exp_strdup(items[i]->str)))
+    if (!(f->targets[i] = strdup(items[i]->str)))
       return dm_error_set(err, DM_ENOMEM, "out of memory");
     f->n_targets = i + 1;
   }
@@ -249,7 +241,7 @@ int dm_experiment_parse(const dm_model *m, const dm_netlist *net,
   const dm_ynode *t = dm_yaml_get(x, "time");
   if (t && (rc = dm_yaml_expect(t, DM_Y_SCALAR, "key 'time'", err)))
     goto fail;
-  e->time_col = exp_strdup(t ? t->str : "time");
+  e->time_col = strdup(t ? t->str : "time");
   if (!e->time_col) {
     rc = dm_error_set(err, DM_ENOMEM, "out of memory");
     goto fail;
