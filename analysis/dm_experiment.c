@@ -92,7 +92,8 @@ static int exp_parse_compare(const dm_netlist *net, const dm_ynode *map,
     c->where = k;
     const dm_ynode *col = v;
     if (v->kind == DM_Y_MAP) {
-      static const char *const keys[] = {"column", "offset", NULL};
+      static const char *const keys[] = {"column", "offset", "offset_max",
+                                         NULL};
       if ((rc = dm_yaml_check_keys(v, keys, "a compared output", err)))
         return rc;
       col = dm_yaml_get(v, "column");
@@ -104,6 +105,19 @@ static int exp_parse_compare(const dm_netlist *net, const dm_ynode *map,
             (strcmp(off->str, "true") && strcmp(off->str, "false")))
           return dm_yaml_error(err, off, "'offset' must be true or false");
         c->offset = strcmp(off->str, "true") == 0;
+      }
+      const dm_ynode *om = dm_yaml_get(v, "offset_max");
+      if (om) {
+        char what[300];
+        snprintf(what, sizeof what, "'offset_max' of compare '%s'", k->str);
+        if ((rc = dm_yaml_quantity(om, pr.unit, what, &c->offset_max, err)))
+          return rc;
+        if (!(c->offset_max > 0) || !isfinite(c->offset_max))
+          return dm_yaml_error(err, om, "'offset_max' must be positive");
+        if (!c->offset)
+          return dm_yaml_error(err, om,
+                               "'offset_max' with 'offset: false': no offset "
+                               "is fitted");
       }
     }
     if ((rc = dm_yaml_expect(col, DM_Y_SCALAR, "a compared column", err)))

@@ -6,7 +6,8 @@
  *     time: time                 # the data's time column (default "time")
  *     drive: {pump.Q: Q}         # signal parameter <- column
  *     compare: {valve.dp: dp}    # output path <- column; or
- *                                # {column: dp, offset: false}
+ *                                # {column: dp, offset: false}, or
+ *                                # {column: dp, offset_max: 0.5 bar}
  *   fit:
  *     valve.Cd: {initial: 0.7, min: 0.3, max: 1}
  *     p_release: {targets: [a.p_vap, b.p_vap], initial: 50 kPa,
@@ -21,6 +22,7 @@
 #include "dm_netlist.h"
 
 #define DM_EXP_MAX_TARGETS 16
+#define DM_EXP_OFFSET_FRACTION 0.02
 
 typedef enum dm_exp_kind {
   DM_EXP_OTHER = 0,
@@ -39,6 +41,11 @@ typedef struct dm_exp_compare {
   char *output; /* output path */
   char *column;
   int offset; /* fit a sensor offset */
+  /* its bound |offset| <= offset_max (SI; 0: the default, a fraction
+   * DM_EXP_OFFSET_FRACTION of the signal's measured range): a sensor's zero
+   * error, never large enough to stand in for an opening pressure or a
+   * gas force */
+  double offset_max;
   const char *unit;
   const dm_ynode *where;
 } dm_exp_compare;

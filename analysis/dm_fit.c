@@ -38,6 +38,9 @@ typedef struct fit_ctx {
   size_t nc, n_free, n_off, p, n_res;
   long *off_of; /* per compared signal: its offset's index among x, or -1 */
   double *scale;
+  /* per offset: its bound in scaled units; the fit's coordinate u gives
+   * the offset B tanh(u) */
+  double *off_bound;
   int *logscale;
   /* predictions: per batch slot, per file * nc + c, d->n values */
   size_t n_slots;
@@ -79,6 +82,18 @@ static double fit_z_of(const fit_ctx *cx, size_t k, double theta) {
                  ? (log(theta) - log(f->min)) / (log(f->max) - log(f->min))
                  : (theta - f->min) / (f->max - f->min);
   return fmin(fmax(z, FIT_Z_EDGE), 1.0 - FIT_Z_EDGE);
+}
+
+/* The scaled offsets q of the fit's coordinates xo (after the free
+ * parameters in x). */
+static void fit_q_of_x(const fit_ctx *cx, const double *xo, double *q) {
+  for (size_t o = 0; o < cx->n_off; o++)
+    q[o] = cx->off_bound[o] * tanh(xo[o]);
+}
+
+static double fit_u_of_q(const fit_ctx *cx, size_t o, double q) {
+  double t = q / cx->off_bound[o];
+  return atanh(fmin(fmax(t, -0.99), 0.99));
 }
 
 /* One simulation: slot s, file f. */
@@ -197,7 +212,9 @@ static int fit_f(const gsl_vector *x, void *user, gsl_vector *fv) {
   fit_ctx *cx = user;
   fit_set_slot(cx, 0, x);
   fit_batch(cx, 0, 1);
-  fit_residuals(cx, 0, x->data + cx->n_free, 0, fv->data, NULL, NULL);
+  double q[64];
+  fit_q_of_x(cx, x->data + cx->n_free, q);
+  fit_residuals(cx, 0, q, 0, fv->data, NULL, NULL);
   memcpy(cx->last_x, x->data, cx->p * sizeof *x->data);
   if (fv->data != cx->last_r)
     memcpy(cx->last_r, fv->data, cx->n_res * sizeof *fv->data);
@@ -235,10 +252,12 @@ static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
     fit_batch(cx, 1, 2 * nf);
   double *r1 = malloc(cx->n_res * sizeof *r1);
   double *r2 = malloc(cx->n_res * sizeof *r2);
+  double q[64];
+  fit_q_of_x(cx, x->data + nf, q);
   for (size_t k = 0; k < nf; k++) {
     if (r1 && r2) {
-      fit_residuals(cx, k + 1, x->data + nf, 0, r1, NULL, NULL);
-      fit_residuals(cx, nf + k + 1, x->data + nf, 0, r2, NULL, NULL);
+      fit_residuals(cx, k + 1, q, 0, r1, NULL, NULL);
+      fit_residuals(cx, nf + k + 1, q, 0, r2, NULL, NULL);
     }
     double s0 = 0, sp = 0, sm = 0, jj = 0;
     for (size_t i = 0; i < cx->n_res; i++) {
@@ -261,7 +280,13 @@ static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
   }
   free(r1);
   free(r2);
-  /* offsets: residual rows of compared signal c have derivative 1 */
+  /* offsets: residual rows of compared signal c have derivative
+   * dq/du = B (1 - tanh^2 u) */
+  double dq[64];
+  for (size_t o = 0; o < cx->n_off; o++) {
+    double t = tanh(x->data[nf + o]);
+    dq[o] = cx->off_bound[o] * (1.0 - t * t);
+  }
   size_t row = 0;
   for (size_t f = 0; f < cx->pb->n_data; f++) {
     const dm_data *d = &cx->pb->data[f];
@@ -271,7 +296,7 @@ static void fit_jac_z(fit_ctx *cx, const gsl_vector *x, gsl_matrix *J,
           continue;
         for (size_t o = 0; o < cx->n_off; o++)
           gsl_matrix_set(J, row, cx->n_free + o,
-                         cx->off_of[c] == (long)o ? 1.0 : 0.0);
+                         cx->off_of[c] == (long)o ? dq[o] : 0.0);
         row++;
       }
   }
@@ -310,6 +335,7 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
       2 * cx->n_free + 1 > FIT_SCAN_N + 1 ? 2 * cx->n_free + 1 : FIT_SCAN_N + 1;
   cx->off_of = calloc(cx->nc, sizeof *cx->off_of);
   cx->scale = calloc(cx->nc, sizeof *cx->scale);
+  cx->off_bound = calloc(cx->nc + 1, sizeof *cx->off_bound);
   cx->logscale = calloc(cx->n_free + 1, sizeof *cx->logscale);
   cx->pred = calloc(cx->n_slots, sizeof *cx->pred);
   cx->valid = calloc(cx->n_slots, sizeof *cx->valid);
@@ -317,8 +343,9 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
   cx->rcs = calloc(cx->n_slots * pb->n_data, sizeof *cx->rcs);
   cx->errs = calloc(cx->n_slots * pb->n_data, sizeof *cx->errs);
   cx->last_x = calloc(cx->p + 1, sizeof *cx->last_x);
-  if (!cx->off_of || !cx->scale || !cx->logscale || !cx->pred || !cx->valid ||
-      !cx->zs || !cx->rcs || !cx->errs || !cx->last_x)
+  if (!cx->off_of || !cx->scale || !cx->off_bound || !cx->logscale ||
+      !cx->pred || !cx->valid || !cx->zs || !cx->rcs || !cx->errs ||
+      !cx->last_x)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   long o = 0;
   for (size_t c = 0; c < cx->nc; c++)
@@ -344,8 +371,24 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
         return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
   /* each compared signal is weighed by its measured standard deviation */
-  for (size_t c = 0; c < cx->nc; c++)
+  for (size_t c = 0; c < cx->nc; c++) {
     cx->scale[c] = dm_data_std(pb->data, pb->n_data, c);
+    if (cx->off_of[c] < 0)
+      continue;
+    double b = e->compare[c].offset_max;
+    if (!(b > 0)) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (size_t f = 0; f < pb->n_data; f++)
+        for (size_t i = 0; i < pb->data[f].n; i++) {
+          lo = fmin(lo, pb->data[f].meas[c][i]);
+          hi = fmax(hi, pb->data[f].meas[c][i]);
+        }
+      b = DM_EXP_OFFSET_FRACTION * (hi - lo);
+      if (!(b > 0))
+        b = cx->scale[c];
+    }
+    cx->off_bound[cx->off_of[c]] = b / cx->scale[c];
+  }
   return DM_OK;
 }
 
@@ -368,6 +411,7 @@ static void fit_free_ctx(fit_ctx *cx) {
   free(cx->last_r);
   free(cx->off_of);
   free(cx->scale);
+  free(cx->off_bound);
   free(cx->logscale);
   pthread_mutex_destroy(&cx->lock);
 }
@@ -407,7 +451,8 @@ static void fit_best_offsets(const fit_ctx *cx, size_t slot, double *q) {
                cx->scale[c];
           n++;
         }
-    q[cx->off_of[c]] = n ? s / (double)n : 0.0;
+    double b = 0.99 * cx->off_bound[cx->off_of[c]];
+    q[cx->off_of[c]] = n ? fmin(fmax(s / (double)n, -b), b) : 0.0;
   }
 }
 
@@ -422,10 +467,12 @@ static int fit_result_alloc(dm_fit_result *res, size_t p, size_t n_pred) {
   res->stderr_num = calloc(p + 1, sizeof *res->stderr_num);
   res->corr = calloc(p * p + 1, sizeof *res->corr);
   res->at_bound = calloc(p + 1, sizeof *res->at_bound);
+  res->lo = calloc(p + 1, sizeof *res->lo);
+  res->hi = calloc(p + 1, sizeof *res->hi);
   res->pred = calloc(n_pred + 1, sizeof *res->pred);
   return res->names && res->units && res->initial && res->value &&
          res->stderr_ && res->stderr_num && res->corr && res->at_bound &&
-         res->pred;
+         res->lo && res->hi && res->pred;
 }
 
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
@@ -441,6 +488,8 @@ void dm_fit_result_free(dm_fit_result *res, size_t n_pred) {
   free(res->stderr_num);
   free(res->corr);
   free(res->at_bound);
+  free(res->lo);
+  free(res->hi);
   free(res->pred);
   memset(res, 0, sizeof *res);
 }
@@ -466,10 +515,11 @@ static void fit_covariance(fit_ctx *cx, const gsl_vector *x, double ss,
       d[k] = fit_dtheta_dz(cx, k, fit_sigmoid(gsl_vector_get(x, k)));
       continue;
     }
-    size_t c = 0;
-    while (c < cx->nc && cx->off_of[c] != (long)(k - cx->n_free))
+    size_t c = 0, o = k - cx->n_free;
+    while (c < cx->nc && cx->off_of[c] != (long)o)
       c++;
-    d[k] = cx->scale[c];
+    double t = tanh(gsl_vector_get(x, k));
+    d[k] = cx->scale[c] * cx->off_bound[o] * (1.0 - t * t);
   }
   gsl_multifit_nlinear_covar(J, 1e-12, C);
   double dof = (double)cx->n_res - (double)p;
@@ -578,6 +628,87 @@ static int fit_scan(fit_ctx *cx, double *q) {
   return 0;
 }
 
+/* splitmix64: a fixed, portable stream for the Latin hypercube (the same
+ * fit gives the same answer on every machine) */
+static double fit_rand(unsigned long long *st) {
+  unsigned long long z = (*st += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return (double)(z >> 11) * 0x1.0p-53;
+}
+
+/* The global look of dm_fit_problem.starts: a Latin hypercube in z over
+ * [0.02, 0.98] per free parameter, simulated in batches of the spare
+ * slots; slot 0 ends at the best point (of the look and the initial one)
+ * with its offsets in q. Returns 1 when no point simulates. */
+static int fit_multistart(fit_ctx *cx, double *q, dm_fit_result *res) {
+  size_t n = (size_t)cx->pb->starts, nf = cx->n_free, per = cx->n_slots - 1;
+  int ok0 = 1;
+  for (size_t f = 0; f < cx->pb->n_data; f++)
+    ok0 &= cx->rcs[f] == 0;
+  double c0 = ok0 ? fit_slot_cost(cx, 0, q) : HUGE_VAL, best = c0;
+  double *z = malloc(n * nf * sizeof *z), zbest[64];
+  size_t *perm = malloc(n * sizeof *perm);
+  if (!z || !perm) {
+    free(z);
+    free(perm);
+    return !ok0;
+  }
+  unsigned long long st = 0x5eedULL + 131ULL * n + nf;
+  for (size_t k = 0; k < nf; k++) {
+    for (size_t i = 0; i < n; i++)
+      perm[i] = i;
+    for (size_t i = n; i > 1; i--) {
+      size_t j = (size_t)(fit_rand(&st) * (double)i);
+      size_t t = perm[i - 1];
+      perm[i - 1] = perm[j < i ? j : i - 1];
+      perm[j < i ? j : i - 1] = t;
+    }
+    for (size_t i = 0; i < n; i++)
+      z[i * nf + k] =
+          0.02 + 0.96 * ((double)perm[i] + fit_rand(&st)) / (double)n;
+  }
+  memcpy(zbest, cx->zs[0], nf * sizeof *zbest);
+  int moved = 0;
+  double qq[64];
+  for (size_t b = 0; b < n; b += per) {
+    size_t m = n - b < per ? n - b : per;
+    for (size_t i = 0; i < m; i++)
+      memcpy(cx->zs[i + 1], z + (b + i) * nf, nf * sizeof **cx->zs);
+    fit_batch(cx, 1, m);
+    for (size_t i = 0; i < m; i++) {
+      int ok = 1;
+      for (size_t f = 0; f < cx->pb->n_data; f++)
+        ok &= cx->rcs[(i + 1) * cx->pb->n_data + f] == 0;
+      double c = ok ? fit_slot_cost(cx, i + 1, qq) : HUGE_VAL;
+      if (c < best) {
+        best = c;
+        memcpy(zbest, cx->zs[i + 1], nf * sizeof *zbest);
+        moved = 1;
+      }
+    }
+  }
+  free(z);
+  free(perm);
+  res->starts_tried = (int)n;
+  res->start_cost_spread = isfinite(c0) && c0 > 0 ? best / c0 : 0.0;
+  if (!moved)
+    return !ok0;
+  memcpy(cx->zs[0], zbest, nf * sizeof *zbest);
+  fit_batch(cx, 0, 1);
+  fit_best_offsets(cx, 0, q);
+  for (size_t f = 0; f < cx->pb->n_data; f++)
+    if (cx->rcs[f])
+      return 1;
+  return 0;
+}
+
+int dm_fit_default_starts(size_t n_free) {
+  size_t n = 4 * n_free + 4;
+  return n_free ? (int)(n < 40 ? n : 40) : 0;
+}
+
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_ctx cx = {0};
   int rc = fit_alloc(&cx, pb, err);
@@ -599,7 +730,8 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   }
   /* the initial point must run, or a scan must find one that does */
   fit_batch(&cx, 0, 1);
-  if ((rc = fit_first_error(&cx, 0, err)) && !pb->scan)
+  if ((rc = fit_first_error(&cx, 0, err)) && !pb->scan &&
+      !(pb->starts > 0 && cx.n_free))
     goto done;
   rc = DM_OK;
   {
@@ -607,16 +739,22 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
     fit_rms(&cx, q0, &res->rms_train0, &res->rms_holdout0, NULL);
   }
   fit_best_offsets(&cx, 0, q);
-  if (pb->scan && fit_scan(&cx, q)) {
+  if (!pb->predict && pb->starts > 0 && cx.n_free &&
+      fit_multistart(&cx, q, res)) {
+    rc = fit_first_error(&cx, 0, err);
+    goto done;
+  }
+  if (!pb->predict && pb->scan && fit_scan(&cx, q)) {
     rc = fit_first_error(&cx, 0, err);
     goto done;
   }
   for (size_t k = 0; k < cx.n_free; k++)
     gsl_vector_set(x, k, log(cx.zs[0][k] / (1.0 - cx.zs[0][k])));
   for (size_t o = 0; o < cx.n_off; o++)
-    gsl_vector_set(x, cx.n_free + o, q[o]);
+    gsl_vector_set(x, cx.n_free + o, fit_u_of_q(&cx, o, q[o]));
   res->converged = 1;
-  if (cx.p) {
+  /* predicting: the offsets alone, the best ones at the initial point */
+  if (cx.p && !pb->predict) {
     gsl_multifit_nlinear_fdf fdf = {
         .f = fit_f, .df = fit_df, .n = cx.n_res, .p = cx.p, .params = &cx};
     gsl_multifit_nlinear_parameters par =
@@ -648,8 +786,9 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_batch(&cx, 0, 1);
   if ((rc = fit_first_error(&cx, 0, err)))
     goto done;
-  double ss;
-  fit_rms(&cx, x->data + cx.n_free, &res->rms_train, &res->rms_holdout, &ss);
+  double ss, qf[64];
+  fit_q_of_x(&cx, x->data + cx.n_free, qf);
+  fit_rms(&cx, qf, &res->rms_train, &res->rms_holdout, &ss);
   {
     size_t n = cx.n_res;
     res->n_train = n;
@@ -668,16 +807,22 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
       res->units[k] = fp->unit;
       res->initial[k] = fp->initial;
       res->value[k] = fit_theta(&cx, k, z);
-      res->at_bound[k] =
-          fabs(res->value[k] - fp->min) < 1e-3 * (fp->max - fp->min) ||
-          fabs(res->value[k] - fp->max) < 1e-3 * (fp->max - fp->min);
+      res->lo[k] = fp->min;
+      res->hi[k] = fp->max;
+      /* in the fit's own coordinate: 3.9e3 in [1e3, 1e7] is far from
+       * its lower bound on a logarithmic scale */
+      res->at_bound[k] = z < 3e-3 ? -1 : z > 1.0 - 3e-3 ? 1 : 0;
     } else {
-      size_t c = 0;
-      while (c < cx.nc && cx.off_of[c] != (long)(k - cx.n_free))
+      size_t c = 0, o = k - cx.n_free;
+      while (c < cx.nc && cx.off_of[c] != (long)o)
         c++;
       snprintf(nm, sizeof nm, "offset(%s)", pb->e->compare[c].output);
       res->units[k] = pb->e->compare[c].unit;
-      res->value[k] = gsl_vector_get(x, k) * cx.scale[c];
+      res->value[k] = qf[o] * cx.scale[c];
+      res->hi[k] = cx.off_bound[o] * cx.scale[c];
+      res->lo[k] = -res->hi[k];
+      double t = tanh(gsl_vector_get(x, k));
+      res->at_bound[k] = t < -0.99 ? -1 : t > 0.99 ? 1 : 0;
     }
     if (!(res->names[k] = strdup(nm))) {
       rc = dm_error_set(err, DM_ENOMEM, "out of memory");
@@ -692,10 +837,7 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
       rc = dm_error_set(err, DM_ENOMEM, "out of memory");
       goto done;
     }
-    double off =
-        cx.off_of[c] >= 0
-            ? gsl_vector_get(x, cx.n_free + (size_t)cx.off_of[c]) * cx.scale[c]
-            : 0.0;
+    double off = cx.off_of[c] >= 0 ? qf[cx.off_of[c]] * cx.scale[c] : 0.0;
     for (size_t i = 0; i < n; i++)
       res->pred[j][i] = i < cx.valid[0][f] ? cx.pred[0][j][i] + off : NAN;
   }

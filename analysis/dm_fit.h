@@ -32,6 +32,15 @@ typedef struct dm_fit_problem {
   /* per free parameter: 1 = scan its range coarsely before the local
    * search (NULL: none) */
   const unsigned char *scan;
+  /* a global look before the local search: this many points of a Latin
+   * hypercube over the free parameters' ranges (in the coordinates the
+   * fit uses: logarithmic for wide positive ranges), simulated in
+   * parallel; the local search starts from the best of them and the
+   * initial values (0: from the initial values only) */
+  int starts;
+  /* 1: no search at all; the model at its initial values (the offsets
+   * alone are fitted), to predict a file with an already fitted model */
+  int predict;
 } dm_fit_problem;
 
 typedef struct dm_fit_result {
@@ -44,7 +53,11 @@ typedef struct dm_fit_result {
    * smooth only to the solver's noise locates its minimum), combined in
    * quadrature in stderr_; stderr_num alone */
   double *stderr_, *stderr_num;
-  int *at_bound; /* value within 0.1 % of a bound */
+  /* -1 / +1: the value sits on its lower / upper bound (within 0.3 % of
+   * the range in the fit's coordinate, logarithmic where the fit is; for
+   * an offset, at 99 % of its bound), else 0 */
+  int *at_bound;
+  double *lo, *hi; /* the bounds (SI) */
   size_t n_train, n_holdout;
   /* RMS of (model - data) in the compared signal's unit (with several
    * compared signals: each divided by its measured standard deviation) */
@@ -56,6 +69,8 @@ typedef struct dm_fit_result {
                  widened by sqrt(tau) */
   int iterations, converged;
   long simulations;
+  int starts_tried;         /* points of the global look (0: none) */
+  double start_cost_spread; /* best / initial cost of the look (<= 1) */
   double **pred; /* per file * n_compare + c: the fitted model's output */
 } dm_fit_result;
 
@@ -64,6 +79,8 @@ typedef struct dm_fit_result {
  * the step be rejected. */
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err);
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred);
+/* The global look's size for n free parameters: 4 n + 4, at most 40. */
+int dm_fit_default_starts(size_t n_free);
 
 /* Writes the fitted model as YAML: a file that `extends` the model and
  * sets every fitted parameter's targets to its value (SI); the sensor

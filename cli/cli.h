@@ -49,6 +49,8 @@ typedef struct cli_fit_args {
   const char **data, **sets;
   size_t n_data, n_sets;
   int threads, max_iter, holdout, quiet;
+  int starts;  /* -1: the command's default */
+  int predict; /* --max-iter 0 */
 } cli_fit_args;
 /* Returns 0, a DM_E* code (message printed), or -1 after --help. */
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a);

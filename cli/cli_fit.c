@@ -9,12 +9,13 @@
 #include "cli.h"
 #include "dm_file.h"
 #include "dm_fit.h"
+#include "dm_ident.h"
 #include "dm_study.h"
 
 static const char fit_usage[] =
     "usage: damper fit MODEL.yaml --data A.csv [--data B.csv ...] [-o DIR]\n"
     "                  [--set comp.param=VALUE ...] [--holdout auto|none]\n"
-    "                  [-j N] [--max-iter N] [-q]\n"
+    "                  [-j N] [--max-iter N] [--starts N] [-q]\n"
     "\n"
     "Fits the parameters under the model's `fit:` section (initial value\n"
     "and bounds each) and a sensor offset per compared signal, to the data\n"
@@ -25,11 +26,16 @@ static const char fit_usage[] =
     "(the model with the fitted values; DIR defaults to 'fit').\n"
     "--holdout auto keeps some data out of the fit and reports the error\n"
     "on it (see docs/diagnose.md); -j: simulations in parallel (default:\n"
-    "all cores).\n";
+    "all cores). --starts N: a global look at N points of a Latin\n"
+    "hypercube over the free parameters before the local search (default:\n"
+    "4 per free parameter plus 4, at most 40; 0: from the initial values\n"
+    "only). --max-iter 0 fits nothing but the sensor offsets: the model as\n"
+    "it is, applied to other data (a prediction).\n";
 
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
   memset(a, 0, sizeof *a);
   a->dir = NULL;
+  a->starts = -1;
   a->threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
   if (a->threads < 1)
     a->threads = 1;
@@ -62,12 +68,21 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
     } else if (strcmp(s, "--max-iter") == 0 && more) {
       char *end;
       long j = strtol(argv[++i], &end, 10);
-      if (*end || j < 1 || j > 10000) {
-        fprintf(stderr, "damper: --max-iter '%s': expected 1 to 10000\n",
+      if (*end || j < 0 || j > 10000 || !*argv[i]) {
+        fprintf(stderr, "damper: --max-iter '%s': expected 0 to 10000\n",
                 argv[i]);
         return DM_EUSAGE;
       }
       a->max_iter = (int)j;
+      a->predict = j == 0;
+    } else if (strcmp(s, "--starts") == 0 && more) {
+      char *end;
+      long j = strtol(argv[++i], &end, 10);
+      if (*end || j < 0 || j > 1000 || !*argv[i]) {
+        fprintf(stderr, "damper: --starts '%s': expected 0 to 1000\n", argv[i]);
+        return DM_EUSAGE;
+      }
+      a->starts = (int)j;
     } else if (strcmp(s, "--holdout") == 0 && more) {
       const char *h = argv[++i];
       if (strcmp(h, "auto") && strcmp(h, "none")) {
@@ -111,10 +126,21 @@ int cli_mkdir(const char *dir, dm_error *err) {
 void cli_fit_print(FILE *o, const dm_fit_result *r) {
   fprintf(o, "  %-28s %14s %12s %12s  %s\n", "parameter", "value", "stderr",
           "initial", "unit");
-  for (size_t k = 0; k < r->n_par; k++)
-    fprintf(o, "  %-28s %14.6g %12.3g %12.6g  %s%s\n", r->names[k], r->value[k],
-            r->stderr_[k], r->initial[k], r->units[k],
-            r->at_bound[k] ? "  (at a bound)" : "");
+  for (size_t k = 0; k < r->n_par; k++) {
+    /* a value on its bound has no interval: the data push it further */
+    if (r->at_bound[k])
+      fprintf(o, "  %-28s %14.6g %12s %12.6g  %s  (on its %s bound)\n",
+              r->names[k], r->value[k], "-", r->initial[k], r->units[k],
+              r->at_bound[k] < 0 ? "lower" : "upper");
+    else
+      fprintf(o, "  %-28s %14.6g %12.3g %12.6g  %s\n", r->names[k], r->value[k],
+              r->stderr_[k], r->initial[k], r->units[k]);
+  }
+  dm_ident id;
+  char words[4096];
+  dm_ident_analyze(r, &id);
+  dm_ident_words(r, &id, words, sizeof words);
+  fprintf(o, "  identifiability: %s\n", words);
 }
 
 /* "key": {"name": value, ...} over the fitted parameters. */
@@ -142,6 +168,10 @@ void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
   fit_json_map(f, r, "stderr_numerical", r->stderr_num, NULL);
   fprintf(f, ",\n%s", ind);
   fit_json_map(f, r, "units", NULL, r->units);
+  fprintf(f, ",\n%s", ind);
+  fit_json_map(f, r, "lower_bound", r->lo, NULL);
+  fprintf(f, ",\n%s", ind);
+  fit_json_map(f, r, "upper_bound", r->hi, NULL);
   fprintf(f, ",\n%s\"at_bound\": [", ind);
   int first = 1;
   for (size_t k = 0; k < r->n_par; k++)
@@ -150,7 +180,32 @@ void cli_fit_json(FILE *f, const dm_fit_result *r, const char *ind) {
       cli_json_str(f, r->names[k]);
       first = 0;
     }
-  fprintf(f, "],\n%s\"correlation\": [", ind);
+  dm_ident id;
+  char words[4096];
+  dm_ident_analyze(r, &id);
+  dm_ident_words(r, &id, words, sizeof words);
+  fprintf(f, "],\n%s\"identifiability\": {\"state\": {", ind);
+  for (size_t k = 0; k < id.n_par; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    cli_json_str(f, r->names[k]);
+    fputs(": ", f);
+    cli_json_str(f, dm_ident_state_name(id.state[k]));
+  }
+  fputs("}, \"tradeoffs\": [", f);
+  for (size_t i = 0; i < id.n_pairs; i++) {
+    fprintf(f, "%s[", i ? ", " : "");
+    cli_json_str(f, r->names[id.pair[i][0]]);
+    fputs(", ", f);
+    cli_json_str(f, r->names[id.pair[i][1]]);
+    fputs(", ", f);
+    cli_json_num(f, id.pair_r[i]);
+    fputc(']', f);
+  }
+  fputs("], \"words\": ", f);
+  cli_json_str(f, words);
+  fputc('}', f);
+  fprintf(f, ",\n%s\"starts\": %d", ind, r->starts_tried);
+  fprintf(f, ",\n%s\"correlation\": [", ind);
   for (size_t a = 0; a < r->n_par; a++) {
     fprintf(f, "%s[", a ? ", " : "");
     for (size_t b = 0; b < r->n_par; b++) {
@@ -218,15 +273,18 @@ int cli_fit(int argc, char **argv) {
   }
   if (a.holdout)
     dm_study_holdout_auto(&s);
-  dm_fit_problem pb = {.model = s.model,
-                       .e = &s.e,
-                       .data = s.data,
-                       .n_data = s.n_data,
-                       .train = s.train,
-                       .sets = a.sets,
-                       .n_sets = a.n_sets,
-                       .threads = a.threads,
-                       .max_iter = a.max_iter};
+  dm_fit_problem pb = {
+      .model = s.model,
+      .e = &s.e,
+      .data = s.data,
+      .n_data = s.n_data,
+      .train = s.train,
+      .sets = a.sets,
+      .n_sets = a.n_sets,
+      .threads = a.threads,
+      .max_iter = a.max_iter,
+      .predict = a.predict,
+      .starts = a.starts >= 0 ? a.starts : dm_fit_default_starts(s.e.n_free)};
   if (!(rc = cli_mkdir(dir, &err)))
     rc = dm_fit_run(&pb, &r, &err);
   if (rc) {
@@ -246,8 +304,13 @@ int cli_fit(int argc, char **argv) {
     if (r.n_holdout)
       printf(", %.4g -> %.4g on held-out data", r.rms_holdout0, r.rms_holdout);
     printf("\n  noise (estimated from the data): %.4g %s\n", s.noise[0], u);
-    printf("  %d iterations, %ld simulations%s\n", r.iterations, r.simulations,
-           r.converged ? "" : ", NOT converged (see the iteration limit)");
+    if (a.predict)
+      printf("  a prediction: the model as given, only the sensor offsets "
+             "fitted\n");
+    else
+      printf("  %d iterations, %ld simulations%s\n", r.iterations,
+             r.simulations,
+             r.converged ? "" : ", NOT converged (see the iteration limit)");
   }
   snprintf(path, sizeof path, "%s/fit.json", dir);
   rc = fit_write_json(path, &s, &r, &err);

@@ -11,7 +11,7 @@ connections:
   out: [tube.b, tank.a]
 experiment:
   drive: {pump.Q: Q}
-  compare: {tube.dp: dp}
+  compare: {tube.dp: {column: dp, offset_max: 0.2 bar}}
 fit:
   tube.mu: {initial: 0.02 Pa*s, min: 0.001 Pa*s, max: 0.2 Pa*s}
 outputs: [pump.Q, tube.dp]

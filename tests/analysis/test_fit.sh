@@ -40,6 +40,24 @@ expect "the sensor offset $off equals the regression's intercept $3 (to 1 Pa)" \
   awk -v a="$off" -v b="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 1) }'
 expect "the truth 0.031 is within 3 standard errors" \
   awk -v a="$mu" -v s="$se" 'BEGIN { d = a - 0.031; if (d < 0) d = -d; exit !(d < 3 * s) }'
+# m.yaml bounds the offset at 0.2 bar; the default bound (2 % of the range, about 2 kPa) cannot take the
+# 5 kPa of the data: the offset is reported on its bound, without an
+# interval, and the identifiability report says why
+sed 's/compare: {tube.dp: {column: dp, offset_max: 0.2 bar}}/compare: {tube.dp: dp}/' m.yaml >bound.yaml
+"$damper" fit bound.yaml --data data.csv -o outb >fitb.log 2>&1
+expect "a bounded offset fit exits 0" [ $? -eq 0 ]
+expect "the offset is on its upper bound" grep -q "^  offset(tube.dp) .* -  .*(on its upper bound)$" fitb.log
+expect "the report names it" grep -q "offset(tube.dp) sits on its upper bound" fitb.log
+expect "fit.json lists it at its bound" grep -q '"at_bound": \["offset(tube.dp)"\]' outb/fit.json
+bnd=$(sed -n 's/.*"upper_bound": {"tube.mu": [^,]*, "offset(tube.dp)": \([^}]*\)}.*/\1/p' outb/fit.json)
+expect "the bound $bnd is 2 % of the measured range" \
+  awk -F, -v b="$bnd" 'NR > 1 { y = $3 * 1e5; if (NR == 2 || y < lo) lo = y; if (NR == 2 || y > hi) hi = y }
+    END { d = b / (0.02 * (hi - lo)) - 1; if (d < 0) d = -d; exit !(d < 1e-9) }' data.csv
+# --max-iter 0: a prediction, the parameters as given
+"$damper" fit m.yaml --data data.csv --max-iter 0 -o outp >fitp.log 2>&1
+expect "a prediction exits 0" [ $? -eq 0 ]
+expect "a prediction says so" grep -q "a prediction: the model as given" fitp.log
+expect "a prediction keeps mu" grep -q '"params": {"tube.mu": 0.02,' outp/fit.json
 expect "fitted.yaml runs" "$damper" run out/fitted.yaml -q -o f.csv
 expect "fitted.yaml holds the value" grep -q "mu: $(echo "$mu" | cut -c1-6)" out/fitted.yaml
 
@@ -82,7 +100,7 @@ check "unknown parameter" 2 "damper: param.yaml:16:3: fit 'tube.muu': type 'lami
 sed 's/drive: {pump.Q: Q}/drive: {tube.d: Q}/' m.yaml >drive.yaml
 check "drive not a signal" 2 "damper: drive.yaml:13:11: drive 'tube.d': not a signal parameter (an input can drive only a parameter that is a function of time)" \
   "$damper" fit drive.yaml --data data.csv
-sed 's/compare: {tube.dp: dp}/compare: {tube.dq: dp}/' m.yaml >out.yaml
+sed 's/compare: {tube.dp: {column: dp, offset_max: 0.2 bar}}/compare: {tube.dq: dp}/' m.yaml >out.yaml
 "$damper" fit out.yaml --data data.csv >/dev/null 2>err.txt
 expect "unknown output: exit 2" [ $? -eq 2 ]
 expect "unknown output: names it" grep -q "tube.dq" err.txt
