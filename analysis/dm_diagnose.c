@@ -18,8 +18,27 @@ int dm_diagnose_is_effect_param(const char *list, const char *name) {
   return 0;
 }
 
+const dm_candidate *dm_diagnose_extended(const dm_diagnosis *dg) {
+  if (!dg->cause)
+    return NULL;
+  return dg->cause2 ? &dg->second[dg->cause2] : &dg->cand[dg->cause];
+}
+
+const dm_fit_result *dm_diagnose_extended_fit(const dm_diagnosis *dg) {
+  const dm_candidate *c = dm_diagnose_extended(dg);
+  return c ? &c->fit : &dg->base;
+}
+
+int dm_diagnose_is_cause_param(const dm_diagnosis *dg, const char *name) {
+  return dg->cause &&
+         (dm_diagnose_is_effect_param(dg->cand[dg->cause].effect_params,
+                                      name) ||
+          (dg->cause2 && dm_diagnose_is_effect_param(
+                             dg->second[dg->cause2].effect_params, name)));
+}
+
 typedef struct diag_ctx {
-  dm_diagnosis *dg;
+  dm_candidate *cand; /* the round's candidates, [0] unused */
   const dm_diagnose_opts *o;
   const char *const *data;
   size_t n_data;
@@ -27,9 +46,8 @@ typedef struct diag_ctx {
   size_t next;
 } diag_ctx;
 
-/* Fits candidate k (its model file is written) on one thread. */
-static void diag_fit_one(diag_ctx *cx, size_t k) {
-  dm_candidate *c = &cx->dg->cand[k];
+/* Fits candidate c (its model file is written) on one thread. */
+static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
   dm_error err = {0};
   dm_study s;
   int rc = dm_study_load(c->path, cx->data, cx->n_data, cx->o->sets,
@@ -71,38 +89,65 @@ static void *diag_worker(void *arg) {
     pthread_mutex_unlock(&cx->lock);
     if (k >= DM_EFFECT_COUNT)
       return NULL;
-    if (k > 0 && cx->dg->cand[k].applicable)
-      diag_fit_one(cx, k);
+    if (k > 0 && cx->cand[k].applicable)
+      diag_fit_one(cx, &cx->cand[k]);
   }
 }
 
-static void diag_decide(dm_diagnosis *dg) {
-  double s2 = dg->noise_rms * dg->noise_rms;
-  double h0 = dg->base.rms_holdout, n_h = (double)dg->base.n_holdout;
+/* Fits the applicable candidates of a round, in parallel. */
+static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
+                           const char *const *data, size_t n_data) {
+  diag_ctx cx = {.cand = cand, .o = o, .data = data, .n_data = n_data};
+  pthread_mutex_init(&cx.lock, NULL);
+  int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
+  pthread_t th[8];
+  int started = 0;
+  for (int i = 1; i < nt; i++)
+    if (pthread_create(&th[started], NULL, diag_worker, &cx) == 0)
+      started++;
+  diag_worker(&cx);
+  for (int i = 0; i < started; i++)
+    pthread_join(th[i], NULL);
+  pthread_mutex_destroy(&cx.lock);
+}
+
+/* The rule of dm_diagnose.h for the candidates of a round against the
+ * model they extend (ref): the index of the winner with the lowest
+ * held-out error, 0 for none. */
+static size_t diag_judge(dm_candidate *cand, const dm_fit_result *ref,
+                         double noise, int misfits) {
+  double s2 = noise * noise;
+  double h0 = ref->rms_holdout, n_h = (double)ref->n_holdout;
   double scatter = 3.0 * sqrt(2.0 / fmax(n_h, 1.0));
-  dg->baseline_misfits = h0 * h0 > s2 * (1.0 + fmax(scatter, 0.1));
-  dg->cause = 0;
+  size_t pick = 0;
   double best = HUGE_VAL;
   for (size_t k = 1; k < DM_EFFECT_COUNT; k++) {
-    dm_candidate *c = &dg->cand[k];
+    dm_candidate *c = &cand[k];
     if (!c->fitted)
       continue;
     double h = c->fit.rms_holdout;
     c->gain = (h0 - h) / h0;
     double d = h0 * h0 - h * h;
-    c->wins = dg->baseline_misfits && c->fit.bic < dg->base.bic - 10.0 &&
+    c->wins = misfits && isfinite(h) && c->fit.bic < ref->bic - 10.0 &&
               d > 0.25 * (h0 * h0 - s2) && d > scatter * s2;
     if (c->wins && h < best) {
       best = h;
-      dg->cause = k;
+      pick = k;
     }
   }
+  return pick;
 }
 
-/* The cause's model on every sample, starting at its held-out fit. */
-static void diag_refit_all(dm_diagnosis *dg, const dm_diagnose_opts *o,
-                           const char *const *data, size_t n_data) {
-  dm_candidate *c = &dg->cand[dg->cause];
+static int diag_misfits(const dm_fit_result *r, double noise) {
+  double s2 = noise * noise, h0 = r->rms_holdout;
+  double scatter = 3.0 * sqrt(2.0 / fmax((double)r->n_holdout, 1.0));
+  return h0 * h0 > s2 * (1.0 + fmax(scatter, 0.1));
+}
+
+/* The final model on every sample, starting at its held-out fit. */
+static void diag_refit_all(dm_diagnosis *dg, const dm_candidate *c,
+                           const dm_diagnose_opts *o, const char *const *data,
+                           size_t n_data) {
   dm_error err = {0};
   dm_study s;
   int rc = dm_study_load(c->path, data, n_data, o->sets, o->n_sets, &s, &err);
@@ -132,6 +177,68 @@ static void diag_refit_all(dm_diagnosis *dg, const dm_diagnose_opts *o,
     snprintf(dg->final_msg, sizeof dg->final_msg, "%s", err.msg);
 }
 
+/* Writes the candidates of a round: each effect applied to the model of
+ * study s (fitted as base), into DIR/candidates/PREFIX<id>.yaml; skip:
+ * effects already in the model. */
+static int diag_write_round(dm_candidate *cand, const dm_study *s,
+                            const dm_fit_result *base, const char *cdir,
+                            const char *prefix, const size_t *skip,
+                            size_t n_skip, const dm_diagnose_opts *o,
+                            dm_error *err) {
+  dm_registry *reg;
+  dm_model *m;
+  dm_netlist *net;
+  int rc = dm_simexp_load(s->model, o->sets, o->n_sets, &reg, &m, &net, err);
+  cand[0].applicable = cand[0].fitted = 1;
+  for (size_t k = 1; k < DM_EFFECT_COUNT && !rc; k++) {
+    dm_candidate *c = &cand[k];
+    int skipped = 0;
+    for (size_t i = 0; i < n_skip; i++)
+      skipped |= skip[i] == k;
+    if (skipped) {
+      snprintf(c->reason, sizeof c->reason, "already in the model");
+      continue;
+    }
+    snprintf(c->path, sizeof c->path, "%s/%s%s.yaml", cdir, prefix,
+             dm_effects[k].id);
+    rc = dm_effect_write(k, reg, m, s, o->sets, o->n_sets, base, c->path,
+                         &c->applicable, c->reason, sizeof c->reason,
+                         c->effect_params, sizeof c->effect_params, err);
+  }
+  dm_simexp_unload(reg, m, net);
+  return rc;
+}
+
+/* The second round: every remaining candidate added to the cause's
+ * model. Failures only leave the round empty. */
+static void diag_second_round(dm_diagnosis *dg, const char *cdir,
+                              const dm_diagnose_opts *o,
+                              const char *const *data, size_t n_data) {
+  dm_candidate *c1 = &dg->cand[dg->cause];
+  dm_error err = {0};
+  dm_study s1;
+  if (dm_study_load(c1->path, data, n_data, o->sets, o->n_sets, &s1, &err))
+    return;
+  char prefix[128];
+  snprintf(prefix, sizeof prefix, "%s+", dm_effects[dg->cause].id);
+  size_t skip[1] = {dg->cause};
+  if (!diag_write_round(dg->second, &s1, &c1->fit, cdir, prefix, skip, 1, o,
+                        &err)) {
+    /* only the effects that helped on their own are worth a fit */
+    for (size_t k = 1; k < DM_EFFECT_COUNT; k++)
+      if (dg->second[k].applicable &&
+          !(dg->cand[k].fitted && dg->cand[k].gain > 0)) {
+        dg->second[k].applicable = 0;
+        snprintf(dg->second[k].reason, sizeof dg->second[k].reason,
+                 "did not lower the held-out error on its own");
+      }
+    diag_fit_round(dg->second, o, data, n_data);
+    int misfits = diag_misfits(&c1->fit, dg->noise_rms);
+    dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
+  }
+  dm_study_free(&s1);
+}
+
 int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     const dm_diagnose_opts *o, dm_diagnosis *dg,
                     dm_error *err) {
@@ -151,11 +258,21 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                        .sets = o->sets,
                        .n_sets = o->n_sets,
                        .threads = o->threads,
-                       .max_iter = o->max_iter};
+                       .max_iter = o->max_iter,
+                       .starts = o->starts >= 0
+                                     ? o->starts
+                                     : dm_fit_default_starts(s->e.n_free)};
   if ((rc = dm_fit_run(&pb, &dg->base, err))) {
     dm_error_prefix(err, "the baseline: ");
     dm_study_free(s);
     return rc;
+  }
+  if (!isfinite(dg->base.rms_train) || !isfinite(dg->base.rms_holdout)) {
+    dm_diagnose_free(dg);
+    return dm_error_set(err, DM_EINPUT,
+                        "%s: the baseline's error on the data is not finite "
+                        "(values beyond what the computation holds?)",
+                        model);
   }
   /* the noise, in the unit of the RMS errors */
   if (s->e.n_compare == 1)
@@ -169,42 +286,25 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
   char cdir[2048];
   snprintf(cdir, sizeof cdir, "%s/candidates", o->dir);
   mkdir(cdir, 0755);
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
-  if ((rc =
-           dm_simexp_load(s->model, o->sets, o->n_sets, &reg, &m, &net, err))) {
+  if ((rc = diag_write_round(dg->cand, s, &dg->base, cdir, "", NULL, 0, o,
+                             err))) {
     dm_diagnose_free(dg);
     return rc;
   }
-  dg->cand[0].applicable = dg->cand[0].fitted = 1;
-  for (size_t k = 1; k < DM_EFFECT_COUNT && !rc; k++) {
-    dm_candidate *c = &dg->cand[k];
-    snprintf(c->path, sizeof c->path, "%s/%s.yaml", cdir, dm_effects[k].id);
-    rc = dm_effect_write(k, reg, m, s, o->sets, o->n_sets, &dg->base, c->path,
-                         &c->applicable, c->reason, sizeof c->reason,
-                         c->effect_params, sizeof c->effect_params, err);
-  }
-  dm_simexp_unload(reg, m, net);
-  if (rc) {
-    dm_diagnose_free(dg);
-    return rc;
-  }
-  diag_ctx cx = {.dg = dg, .o = o, .data = data, .n_data = n_data};
-  pthread_mutex_init(&cx.lock, NULL);
-  int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
-  pthread_t th[8];
-  int started = 0;
-  for (int i = 1; i < nt; i++)
-    if (pthread_create(&th[started], NULL, diag_worker, &cx) == 0)
-      started++;
-  diag_worker(&cx);
-  for (int i = 0; i < started; i++)
-    pthread_join(th[i], NULL);
-  pthread_mutex_destroy(&cx.lock);
-  diag_decide(dg);
+  diag_fit_round(dg->cand, o, data, n_data);
+  dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
+  dg->cause =
+      diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);
+  dm_phase_analyze(s, &dg->base, dg->noise_rms, &dg->phases);
+  dg->verdict = dg->cause              ? dm_effects[dg->cause].id
+                : dg->baseline_misfits ? "model-form"
+                                       : "none";
+  if (dg->cause && !o->single)
+    diag_second_round(dg, cdir, o, data, n_data);
   if (dg->cause)
-    diag_refit_all(dg, o, data, n_data);
+    diag_refit_all(dg,
+                   dg->cause2 ? &dg->second[dg->cause2] : &dg->cand[dg->cause],
+                   o, data, n_data);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   dg->seconds = (double)(t1.tv_sec - t0.tv_sec) +
                 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
@@ -217,6 +317,9 @@ void dm_diagnose_free(dm_diagnosis *dg) {
     if (dg->cand[k].fitted)
       dm_fit_result_free(&dg->cand[k].fit, np);
     dm_experiment_free(&dg->cand[k].e);
+    if (dg->second[k].fitted)
+      dm_fit_result_free(&dg->second[k].fit, np);
+    dm_experiment_free(&dg->second[k].e);
   }
   dm_fit_result_free(&dg->base, np);
   if (dg->final_ok)

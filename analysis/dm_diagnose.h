@@ -20,6 +20,7 @@
 #define DM_DIAGNOSE_H
 
 #include "dm_effects.h"
+#include "dm_phase.h"
 
 typedef struct dm_candidate {
   int applicable, fitted, wins;
@@ -47,6 +48,18 @@ typedef struct dm_diagnosis {
   char final_msg[2048];
   double noise_rms; /* in the unit of the RMS errors */
   int baseline_misfits;
+  /* The verdict: an effect's id (the cause), "model-form" (the baseline
+   * misfits beyond noise and no candidate explains it: phases says where
+   * the misfit lives), or "none" (the baseline explains the data within
+   * noise). */
+  const char *verdict;
+  dm_phase_report phases; /* the baseline's residual by phase */
+  /* Forward selection: after the cause, each remaining candidate added to
+   * the cause's model (second[k], fitted like the first round) and judged
+   * by the same rule against the cause's model; cause2 the one accepted
+   * (0: none). */
+  dm_candidate second[DM_EFFECT_COUNT];
+  size_t cause2;
   double seconds;
 } dm_diagnosis;
 
@@ -55,7 +68,18 @@ typedef struct dm_diagnose_opts {
   const char *const *sets;
   size_t n_sets;
   int threads, max_iter;
+  int starts; /* the baseline's global look (dm_fit_problem.starts); -1:
+                 dm_fit_default_starts */
+  int single; /* 1: no forward selection of a second effect */
 } dm_diagnose_opts;
+
+/* The candidate of the verdict (the pair of forward selection when a
+ * second effect was accepted; NULL when no cause) and the fit to show as
+ * the extended model (the baseline's when no cause). */
+const dm_candidate *dm_diagnose_extended(const dm_diagnosis *dg);
+const dm_fit_result *dm_diagnose_extended_fit(const dm_diagnosis *dg);
+/* Is name one of the accepted effects' own parameters? */
+int dm_diagnose_is_cause_param(const dm_diagnosis *dg, const char *name);
 
 int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     const dm_diagnose_opts *o, dm_diagnosis *dg, dm_error *err);

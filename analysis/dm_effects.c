@@ -9,18 +9,6 @@
 #include "dm_file.h"
 #include "dm_simexp.h"
 
-const dm_effect dm_effects[DM_EFFECT_COUNT] = {
-    {"none", "the baseline explains the data within noise"},
-    {"disc_friction", "Coulomb friction between the shim discs (mu_f)"},
-    {"compressibility",
-     "low effective bulk modulus: entrained air in the oil, or a compliant "
-     "volume ahead of the valve"},
-    {"cavitation",
-     "chamber pressure held at the gas-release (cavitation) pressure"},
-    {"thermal", "the oil warms with the dissipated power and its viscosity "
-                "falls"},
-    {"seal_friction", "Coulomb friction of the rod and piston seals"}};
-
 /* Restrictions and their variants with a heat port (viscosity at the
  * port's temperature, dissipated power into it). */
 static const char *const effects_thermal_swap[][2] = {
@@ -32,9 +20,17 @@ static const char *const effects_thermal_swap[][2] = {
     {"shim_stack", "shim_stack_thermal"}};
 
 typedef struct effects_out {
-  FILE *f;
   char comps[8192], conns[8192], fit[8192];
   size_t nc, nn, nf;
+  /* what an effect works on */
+  const dm_registry *reg;
+  const dm_model *m;
+  const dm_study *s;
+  const char *const *sets;
+  size_t n_sets;
+  char *why, *ep; /* why it does not apply; its own parameters */
+  size_t wl, el;
+  dm_error *err;
 } effects_out;
 
 static void effects_add(char *buf, size_t cap, size_t *len, const char *fmt,
@@ -139,9 +135,19 @@ static int effects_name_free(const dm_model *m, const char *name) {
   return dm_model_find_comp(m, name) < 0 && dm_model_find_node(m, name) < 0;
 }
 
-static int effect_disc_friction(effects_out *o, const dm_model *m,
-                                const dm_study *s, char *why, size_t wl,
-                                char *ep, size_t el) {
+/* Each effect writes its part of the candidate into o and returns 1, or
+ * returns 0 with the reason in o->why when it cannot apply to the model,
+ * or a negated DM_E* code. */
+static int effect_none(effects_out *o) {
+  (void)o;
+  return 1;
+}
+
+static int effect_disc_friction(effects_out *o) {
+  const dm_model *m = o->m;
+  const dm_study *s = o->s;
+  char *why = o->why, *ep = o->ep;
+  size_t wl = o->wl, el = o->el;
   static const char *const types[] = {"shim_stack", "shim_stack_thermal"};
   if (!effects_free_tied(o, m, s, types, 2, "mu_f", "disc_friction.mu_f", 0.1,
                          0.0, 1.0)) {
@@ -152,10 +158,11 @@ static int effect_disc_friction(effects_out *o, const dm_model *m,
   return 1;
 }
 
-static int effect_compressibility(effects_out *o, const dm_model *m,
-                                  const dm_study *s, const char *const *sets,
-                                  size_t n_sets, char *why, size_t wl, char *ep,
-                                  size_t el, dm_error *err) {
+static int effect_compressibility(effects_out *o) {
+  const dm_model *m = o->m;
+  const dm_study *s = o->s;
+  char *why = o->why, *ep = o->ep;
+  size_t wl = o->wl, el = o->el;
   static const char *const types[] = {"piston_chamber"};
   double x0 = effects_value(m, "piston_chamber", "x_air", 0.0);
   if (effects_free_tied(o, m, s, types, 1, "x_air", "compressibility.x_air",
@@ -177,8 +184,8 @@ static int effect_compressibility(effects_out *o, const dm_model *m,
     return 0;
   }
   double p0;
-  int rc = dm_simexp_initial(s->model, &s->e, &s->data[0], sets, n_sets,
-                             m->nodes[ni].name, &p0, err);
+  int rc = dm_simexp_initial(s->model, &s->e, &s->data[0], o->sets, o->n_sets,
+                             m->nodes[ni].name, &p0, o->err);
   if (rc)
     return -rc;
   effects_add(o->comps, sizeof o->comps, &o->nc,
@@ -195,9 +202,11 @@ static int effect_compressibility(effects_out *o, const dm_model *m,
   return 1;
 }
 
-static int effect_cavitation(effects_out *o, const dm_model *m,
-                             const dm_study *s, char *why, size_t wl, char *ep,
-                             size_t el) {
+static int effect_cavitation(effects_out *o) {
+  const dm_model *m = o->m;
+  const dm_study *s = o->s;
+  char *why = o->why, *ep = o->ep;
+  size_t wl = o->wl, el = o->el;
   static const char *const types[] = {"piston_chamber"};
   /* the oil law needs the release pressure below the reference pressure
    * of its free air */
@@ -211,9 +220,11 @@ static int effect_cavitation(effects_out *o, const dm_model *m,
   return 1;
 }
 
-static int effect_thermal(effects_out *o, const dm_registry *reg,
-                          const dm_model *m, char *why, size_t wl, char *ep,
-                          size_t el) {
+static int effect_thermal(effects_out *o) {
+  const dm_registry *reg = o->reg;
+  const dm_model *m = o->m;
+  char *why = o->why, *ep = o->ep;
+  size_t wl = o->wl, el = o->el;
   char heat[4096];
   size_t hl = 0, n = 0;
   if (!dm_registry_find(reg, "heat_capacity") ||
@@ -261,9 +272,11 @@ static int effect_thermal(effects_out *o, const dm_registry *reg,
   return 1;
 }
 
-static int effect_seal_friction(effects_out *o, const dm_model *m,
-                                const dm_study *s, char *why, size_t wl,
-                                char *ep, size_t el) {
+static int effect_seal_friction(effects_out *o) {
+  const dm_model *m = o->m;
+  const dm_study *s = o->s;
+  char *why = o->why, *ep = o->ep;
+  size_t wl = o->wl, el = o->el;
   long rod = effects_driven_node(m, s), body = effects_fixed_node(m);
   if (s->e.kind != DM_EXP_DYNO || rod < 0 || body < 0 ||
       m->comps[m->nodes[rod].ports[0].comp]
@@ -289,6 +302,87 @@ static int effect_seal_friction(effects_out *o, const dm_model *m,
   return 1;
 }
 
+/* A stiffness between the actuator and the damper (the rig, the eyes,
+ * the load cell, the bushings): the actuator drives one end of a spring,
+ * the rod and its eye (a small mass) sit on the other, and the force the
+ * dyno measures is the spring's. The force lags the stroke after every
+ * reversal, the dominant misfit of real dyno data. */
+static int effect_compliance(effects_out *o) {
+  const dm_model *m = o->m;
+  const dm_study *s = o->s;
+  long rod = effects_driven_node(m, s);
+  const char *p = s->e.drive[0].param, *dot = strrchr(p, '.');
+  char comp[DM_MODEL_MAX_NAME + 1];
+  snprintf(comp, sizeof comp, "%.*s", (int)(dot - p), p);
+  long ci = dm_model_find_comp(m, comp);
+  if (s->e.kind != DM_EXP_DYNO || rod < 0 || ci < 0 ||
+      !effects_is(m, (size_t)ci, "position_source") ||
+      !dm_registry_find(o->reg, "spring") ||
+      !dm_registry_find(o->reg, "mass")) {
+    snprintf(o->why, o->wl,
+             "not a dyno test whose actuator is a position source");
+    return 0;
+  }
+  if (!effects_name_free(m, "effect_rig") ||
+      !effects_name_free(m, "effect_eye") ||
+      !effects_name_free(m, "effect_actuator")) {
+    snprintf(o->why, o->wl,
+             "the names 'effect_rig'/'effect_eye'/'effect_actuator' are "
+             "taken");
+    return 0;
+  }
+  /* the rod starts where the stroke starts, at the stroke's rate */
+  const dm_data *d = &s->data[0];
+  double x0 = d->drive[0][0];
+  size_t j = d->n > 6 ? 5 : d->n - 1;
+  double v0 = (d->drive[0][j] - d->drive[0][0]) / (d->t[j] - d->t[0]);
+  effects_add(o->comps, sizeof o->comps, &o->nc,
+              "  # the rig's stiffness between the actuator and the rod, "
+              "whose eye and rod\n  # end are a small mass\n"
+              "  effect_rig: {type: spring, k: 2e5}\n"
+              "  effect_eye: {type: mass, m: 0.5, x0: %.17g, v0: %.17g}\n",
+              x0, v0);
+  const dm_model_node *nd = &m->nodes[rod];
+  effects_add(o->conns, sizeof o->conns, &o->nn, "  %s: [", nd->name);
+  for (size_t i = 0; i < nd->n_ports; i++) {
+    const dm_model_comp *c = &m->comps[nd->ports[i].comp];
+    if (nd->ports[i].comp == (size_t)ci)
+      continue;
+    effects_add(o->conns, sizeof o->conns, &o->nn, "%s.%s, ", c->name,
+                c->type->ports[nd->ports[i].port].name);
+  }
+  effects_add(o->conns, sizeof o->conns, &o->nn,
+              "effect_rig.b, effect_eye.a]\n"
+              "  effect_actuator: [%s.%s, effect_rig.a]\n",
+              comp, m->comps[ci].type->ports[0].name);
+  effects_add(o->fit, sizeof o->fit, &o->nf,
+              "  compliance.k: {targets: [effect_rig.k], initial: 2e5, min: "
+              "1e4, max: 1e8}\n");
+  snprintf(o->ep, o->el, "compliance.k");
+  return 1;
+}
+
+const dm_effect dm_effects[DM_EFFECT_COUNT] = {
+    {"none", "the baseline explains the data within noise", effect_none},
+    {"disc_friction", "Coulomb friction between the shim discs (mu_f)",
+     effect_disc_friction},
+    {"compressibility",
+     "low effective bulk modulus: entrained air in the oil, or a compliant "
+     "volume ahead of the valve",
+     effect_compressibility},
+    {"cavitation",
+     "chamber pressure held at the gas-release (cavitation) pressure",
+     effect_cavitation},
+    {"thermal",
+     "the oil warms with the dissipated power and its viscosity falls",
+     effect_thermal},
+    {"seal_friction", "Coulomb friction of the rod and piston seals",
+     effect_seal_friction},
+    {"compliance",
+     "a series stiffness between actuator and damper (rig, eyes, load "
+     "cell, bushings): the force lags the stroke after every reversal",
+     effect_compliance}};
+
 int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
                     const dm_study *s, const char *const *sets, size_t n_sets,
                     const dm_fit_result *base, const char *path,
@@ -310,23 +404,18 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
     effects_add(o->fit, sizeof o->fit, &o->nf, "  %s: {initial: %.17g}\n",
                 f->name, v);
   }
-  int ok;
+  o->reg = reg;
+  o->m = m;
+  o->s = s;
+  o->sets = sets;
+  o->n_sets = n_sets;
+  o->why = reason;
+  o->wl = reason_len;
+  o->ep = effect_params;
+  o->el = ep_len;
+  o->err = err;
   const char *id = dm_effects[k].id;
-  if (strcmp(id, "none") == 0)
-    ok = 1;
-  else if (strcmp(id, "disc_friction") == 0)
-    ok = effect_disc_friction(o, m, s, reason, reason_len, effect_params,
-                              ep_len);
-  else if (strcmp(id, "compressibility") == 0)
-    ok = effect_compressibility(o, m, s, sets, n_sets, reason, reason_len,
-                                effect_params, ep_len, err);
-  else if (strcmp(id, "cavitation") == 0)
-    ok = effect_cavitation(o, m, s, reason, reason_len, effect_params, ep_len);
-  else if (strcmp(id, "thermal") == 0)
-    ok = effect_thermal(o, reg, m, reason, reason_len, effect_params, ep_len);
-  else
-    ok = effect_seal_friction(o, m, s, reason, reason_len, effect_params,
-                              ep_len);
+  int ok = dm_effects[k].write(o);
   if (ok < 0) {
     free(o);
     return -ok;

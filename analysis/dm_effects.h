@@ -13,15 +13,20 @@
 #include "dm_fit.h"
 #include "dm_study.h"
 
-#define DM_EFFECT_COUNT 6
+#define DM_EFFECT_COUNT 7
 
+struct effects_out;
+/* One entry of the table of candidates: its id, its physics in one line,
+ * and the operation that writes its part of a candidate model (returns 1,
+ * 0 when the effect cannot apply to the model, or a negated DM_E* code) */
 typedef struct dm_effect {
   const char *id;
-  const char *physics; /* one line */
+  const char *physics;
+  int (*write)(struct effects_out *o);
 } dm_effect;
 
 /* none, disc_friction, compressibility, cavitation, thermal,
- * seal_friction */
+ * seal_friction, compliance */
 extern const dm_effect dm_effects[DM_EFFECT_COUNT];
 
 /* Writes the candidate of effect k for the baseline study s (with the

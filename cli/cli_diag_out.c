@@ -48,7 +48,7 @@ static double sig_h(dm_exp_kind kind, const double *x, const double *y,
 void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig) {
   const dm_study *s = &dg->s;
   size_t nc = s->e.n_compare;
-  const dm_fit_result *ext = dg->cause ? &dg->cand[dg->cause].fit : &dg->base;
+  const dm_fit_result *ext = dm_diagnose_extended_fit(dg);
   for (size_t f = 0; f < s->n_data; f++) {
     const dm_data *d = &s->data[f];
     cli_diag_sig *g = &sig[f];
@@ -107,8 +107,8 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
   if (rc)
     return rc;
   const dm_study *s = &dg->s;
-  const dm_candidate *cc = &dg->cand[dg->cause];
-  const dm_fit_result *ext = dg->cause ? &cc->fit : &dg->base;
+  const dm_candidate *cc = dm_diagnose_extended(dg);
+  const dm_fit_result *ext = dm_diagnose_extended_fit(dg);
   fputs("{\n  \"model\": ", f);
   cli_json_str(f, s->model);
   fputs(",\n  \"data\": [", f);
@@ -120,8 +120,38 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
           s->e.kind == DM_EXP_DYNO    ? "dyno"
           : s->e.kind == DM_EXP_BENCH ? "bench"
                                       : "other",
-          dm_effects[dg->cause].id);
-  cli_json_str(f, dm_effects[dg->cause].physics);
+          dg->verdict);
+  cli_json_str(f, dg->cause ? dm_effects[dg->cause].physics
+                  : dg->baseline_misfits
+                      ? "the baseline misfits the data beyond noise and no "
+                        "candidate explains it: the model's form is wrong "
+                        "where the misfit lives"
+                      : dm_effects[0].physics);
+  fputs(",\n  \"causes\": [", f);
+  if (dg->cause)
+    fprintf(f, "\"%s\"", dm_effects[dg->cause].id);
+  if (dg->cause2)
+    fprintf(f, ", \"%s\"", dm_effects[dg->cause2].id);
+  fputs("],\n  \"misfit_by_phase\": {\"words\": ", f);
+  cli_json_str(f, dg->phases.words);
+  fputs(", \"drift_share\": ", f);
+  cli_json_num(f, dg->phases.drift_share);
+  fputs(", \"phases\": [", f);
+  for (size_t p = 0; p < DM_PHASE_COUNT; p++) {
+    const dm_phase *ph = &dg->phases.ph[p];
+    fprintf(f, "%s{\"phase\": ", p ? ", " : "");
+    cli_json_str(f, ph->name);
+    fputs(", \"share_of_samples\": ", f);
+    cli_json_num(f, ph->share_t);
+    fputs(", \"share_of_excess\": ", f);
+    cli_json_num(f, ph->share);
+    fputs(", \"rms\": ", f);
+    cli_json_num(f, ph->rms);
+    fputs(", \"bias\": ", f);
+    cli_json_num(f, ph->bias);
+    fputc('}', f);
+  }
+  fputs("]}", f);
   fputs(",\n  \"rms_unit\": ", f);
   cli_json_str(f, s->e.n_compare == 1 ? s->e.compare[0].unit : "scaled");
   fputs(",\n  \"noise_rms\": ", f);
@@ -137,8 +167,25 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     fputs("\n  }", f);
   } else
     fputs("null", f);
-  fputs(",\n  \"candidates\": [", f);
+  fputs(",\n  \"second_round\": [", f);
   int first = 1;
+  for (size_t k = 1; dg->cause && k < DM_EFFECT_COUNT; k++) {
+    const dm_candidate *c = &dg->second[k];
+    if (!c->fitted)
+      continue;
+    fprintf(f, "%s\n    {\"id\": \"%s+%s\", \"wins\": %s, \"gain\": ",
+            first ? "" : ",", dm_effects[dg->cause].id, dm_effects[k].id,
+            c->wins ? "true" : "false");
+    cli_json_num(f, c->gain);
+    fputs(", \"holdout_rms\": ", f);
+    cli_json_num(f, c->fit.rms_holdout);
+    fputs(", \"bic\": ", f);
+    cli_json_num(f, c->fit.bic);
+    fputc('}', f);
+    first = 0;
+  }
+  fputs("],\n  \"candidates\": [", f);
+  first = 1;
   for (size_t k = 0; k < DM_EFFECT_COUNT; k++) {
     const dm_candidate *c = &dg->cand[k];
     if (!c->applicable)
@@ -176,12 +223,14 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
   fputs(", \"absolute\": ", f);
   cli_json_num(f, dg->base.rms_holdout - ext->rms_holdout);
   fputs(", \"fraction\": ", f);
-  cli_json_num(f, dg->cause ? cc->gain : 0.0);
+  cli_json_num(f, dg->cause ? (dg->base.rms_holdout - ext->rms_holdout) /
+                                  dg->base.rms_holdout
+                            : 0.0);
   fputs("},\n  \"effect\": {", f);
   first = 1;
-  const dm_fit_result *fr = dg->final_ok ? &dg->final : &cc->fit;
-  for (size_t k = 0; dg->cause && k < fr->n_par; k++)
-    if (dm_diagnose_is_effect_param(cc->effect_params, fr->names[k])) {
+  const dm_fit_result *fr = dg->final_ok ? &dg->final : ext;
+  for (size_t k = 0; cc && k < fr->n_par; k++)
+    if (dm_diagnose_is_cause_param(dg, fr->names[k])) {
       fprintf(f, "%s", first ? "" : ", ");
       cli_json_str(f, fr->names[k]);
       fputs(": {\"value\": ", f);
@@ -192,6 +241,7 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
       cli_json_num(f, 1.96 * fr->stderr_[k]);
       fputs(", \"unit\": ", f);
       cli_json_str(f, fr->units[k]);
+      fprintf(f, ", \"at_bound\": %s", fr->at_bound[k] ? "true" : "false");
       fprintf(f, ", \"all_data\": %s}", dg->final_ok ? "true" : "false");
       first = 0;
     }

@@ -9,6 +9,7 @@
 #include "cli_diag.h"
 #include "cli_svg.h"
 #include "dm_file.h"
+#include "dm_ident.h"
 
 /* At most this many files get plots (the table lists all). */
 #define REPORT_MAX_FILES 8
@@ -24,7 +25,7 @@ static int report_file(FILE *f, const dm_diagnosis *dg, size_t k) {
   const dm_study *s = &dg->s;
   const dm_data *d = &s->data[k];
   size_t nc = s->e.n_compare;
-  const dm_fit_result *ext = dg->cause ? &dg->cand[dg->cause].fit : &dg->base;
+  const dm_fit_result *ext = dm_diagnose_extended_fit(dg);
   const double *pb = dg->base.pred[k * nc], *pe = ext->pred[k * nc];
   double *x = cli_diag_excitation(dg, k);
   double *rb = malloc(d->n * sizeof *rb), *re = malloc(d->n * sizeof *re);
@@ -38,8 +39,9 @@ static int report_file(FILE *f, const dm_diagnosis *dg, size_t k) {
     re[i] = d->meas[0][i] - pe[i];
   }
   char ext_label[128];
-  snprintf(ext_label, sizeof ext_label, "extended (%s)",
-           dm_effects[dg->cause].id);
+  snprintf(ext_label, sizeof ext_label, "extended (%s%s%s)",
+           dm_effects[dg->cause].id, dg->cause2 ? " + " : "",
+           dg->cause2 ? dm_effects[dg->cause2].id : "");
   svg_series a[3] = {{x, d->meas[0], d->n, "data", 0, 0, 0},
                      {x, pb, d->n, "baseline", 0, 1, 0},
                      {x, pe, d->n, ext_label, 0, 0, 0}};
@@ -80,20 +82,50 @@ int cli_diag_report(const char *path, const dm_diagnosis *dg,
         "sans-serif\">\n<h1>damper diagnose: ",
         f);
   cli_xml_escape(f, s->model);
-  fprintf(f, "</h1>\n<p id=\"cause\">Cause: <b>%s</b> &mdash; ",
-          dm_effects[dg->cause].id);
-  cli_xml_escape(f, dm_effects[dg->cause].physics);
+  fprintf(f, "</h1>\n<p id=\"cause\">Cause: <b>%s%s%s</b> &mdash; ",
+          dg->verdict, dg->cause2 ? " + " : "",
+          dg->cause2 ? dm_effects[dg->cause2].id : "");
+  cli_xml_escape(f, dg->cause ? dm_effects[dg->cause].physics
+                    : dg->baseline_misfits
+                        ? "the baseline misfits the data beyond noise and "
+                          "no candidate explains it"
+                        : dm_effects[0].physics);
+  if (dg->cause2) {
+    fputs("; ", f);
+    cli_xml_escape(f, dm_effects[dg->cause2].physics);
+  }
   fprintf(f, ".</p>\n<p>Noise estimated from the data: %.4g %s. ",
           dg->noise_rms, u);
+  const dm_fit_result *ext = dm_diagnose_extended_fit(dg);
   if (dg->cause)
     fprintf(f, "Held-out RMS error %.4g &rarr; %.4g %s (%.1f %% lower).</p>\n",
-            dg->base.rms_holdout, dg->cand[dg->cause].fit.rms_holdout, u,
-            100.0 * dg->cand[dg->cause].gain);
+            dg->base.rms_holdout, ext->rms_holdout, u,
+            100.0 * (dg->base.rms_holdout - ext->rms_holdout) /
+                dg->base.rms_holdout);
   else
     fprintf(f, "Baseline held-out RMS error %.4g %s: %s.</p>\n",
             dg->base.rms_holdout, u,
             dg->baseline_misfits ? "above the noise, no candidate explains it"
                                  : "within what the noise explains");
+  if (dg->baseline_misfits) {
+    fputs("<p id=\"phases\">Where the baseline's misfit lives: ", f);
+    cli_xml_escape(f, dg->phases.words);
+    fputs(".</p>\n", f);
+  }
+  {
+    dm_ident id;
+    char words[4096];
+    dm_ident_analyze(&dg->base, &id);
+    dm_ident_words(&dg->base, &id, words, sizeof words);
+    fputs("<p id=\"identifiability\">Baseline identifiability: ", f);
+    cli_xml_escape(f, words);
+    fputs("</p>\n", f);
+  }
+  if (!dg->base.converged)
+    fprintf(f,
+            "<p><b>The baseline fit did not converge in %d "
+            "iterations.</b></p>\n",
+            dg->base.iterations);
   fputs("<h2>Candidates</h2>\n<table id=\"candidates\" border=\"1\" "
         "cellpadding=\"3\"><tr><th>effect</th><th>train RMS</th>"
         "<th>held-out RMS</th><th>BIC</th><th>gain</th><th>parameters</th>"

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "cli_diag.h"
 #include "dm_file.h"
+#include "dm_ident.h"
 
 static const char diag_usage[] =
     "usage: damper diagnose MODEL.yaml --data A.csv [--data B.csv ...]\n"
@@ -54,28 +55,66 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
            r->rms_train, r->rms_holdout, r->bic, k ? 100.0 * c->gain : 0.0,
            k && c->wins ? "  wins" : "");
   }
-  const dm_candidate *c = &dg->cand[dg->cause];
-  printf("cause: %s (%s)\n", dm_effects[dg->cause].id,
-         dm_effects[dg->cause].physics);
-  if (dg->cause) {
+  for (size_t k = 1; dg->cause && k < DM_EFFECT_COUNT; k++) {
+    const dm_candidate *c = &dg->second[k];
+    if (!c->fitted)
+      continue;
+    char nm[64];
+    snprintf(nm, sizeof nm, "+ %s", dm_effects[k].id);
+    printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", nm, c->fit.rms_train,
+           c->fit.rms_holdout, c->fit.bic, 100.0 * c->gain,
+           c->wins ? "  wins" : "");
+  }
+  if (!dg->base.converged)
+    printf("the baseline fit did NOT converge in %d iterations: the verdict "
+           "below rests on a fit that may not be its best\n",
+           dg->base.iterations);
+  dm_ident id;
+  char words[4096];
+  dm_ident_analyze(&dg->base, &id);
+  dm_ident_words(&dg->base, &id, words, sizeof words);
+  printf("  baseline identifiability: %s\n", words);
+  const dm_candidate *c = dm_diagnose_extended(dg);
+  if (dg->cause2)
+    printf("causes: %s + %s (%s; %s)\n", dm_effects[dg->cause].id,
+           dm_effects[dg->cause2].id, dm_effects[dg->cause].physics,
+           dm_effects[dg->cause2].physics);
+  else if (dg->cause)
+    printf("cause: %s (%s)\n", dm_effects[dg->cause].id,
+           dm_effects[dg->cause].physics);
+  else
+    printf("cause: %s\n", dg->verdict);
+  if (c) {
     printf("  held-out RMS error %.4g -> %.4g %s (%.1f %% lower)\n",
-           dg->base.rms_holdout, c->fit.rms_holdout, u, 100.0 * c->gain);
+           dg->base.rms_holdout, c->fit.rms_holdout, u,
+           100.0 * (dg->base.rms_holdout - c->fit.rms_holdout) /
+               dg->base.rms_holdout);
     const dm_fit_result *fr = dg->final_ok ? &dg->final : &c->fit;
-    for (size_t k = 0; k < fr->n_par; k++)
-      if (dm_diagnose_is_effect_param(c->effect_params, fr->names[k]))
+    for (size_t k = 0; k < fr->n_par; k++) {
+      if (!dm_diagnose_is_cause_param(dg, fr->names[k]))
+        continue;
+      const char *sp = strcmp(fr->units[k], "1") ? " " : "";
+      const char *un = strcmp(fr->units[k], "1") ? fr->units[k] : "";
+      if (fr->at_bound[k])
+        printf("  %s = %.5g%s%s, on its %s bound: the data push it further "
+               "(no interval)\n",
+               fr->names[k], fr->value[k], sp, un,
+               fr->at_bound[k] < 0 ? "lower" : "upper");
+      else
         printf("  %s = %.5g +/- %.2g%s%s (95 %%; refitted on all the "
                "data)\n",
-               fr->names[k], fr->value[k], 1.96 * fr->stderr_[k],
-               strcmp(fr->units[k], "1") ? " " : "",
-               strcmp(fr->units[k], "1") ? fr->units[k] : "");
+               fr->names[k], fr->value[k], 1.96 * fr->stderr_[k], sp, un);
+    }
     if (!dg->final_ok)
       printf("  (the refit on all the data failed: %s)\n", dg->final_msg);
-  } else
-    printf("  the baseline's held-out error %.4g %s is %s\n",
-           dg->base.rms_holdout, u,
-           dg->baseline_misfits
-               ? "above the noise, but no candidate explains it"
-               : "what the noise explains");
+  } else if (dg->baseline_misfits)
+    printf("  the baseline's held-out error %.4g %s is above the noise and "
+           "no candidate explains it: %s\n",
+           dg->base.rms_holdout, u, dg->phases.words);
+  else
+    printf("  the baseline's held-out error %.4g %s is what the noise "
+           "explains\n",
+           dg->base.rms_holdout, u);
   if (isfinite(sig[0].h_data))
     printf("  H (Eq. 5, %s): data %.2f %%, baseline %.2f %%, extended %.2f "
            "%%\n",
@@ -102,7 +141,8 @@ int cli_diagnose(int argc, char **argv) {
                         .sets = a.sets,
                         .n_sets = a.n_sets,
                         .threads = a.threads,
-                        .max_iter = a.max_iter};
+                        .max_iter = a.max_iter,
+                        .starts = a.starts};
   dm_diagnosis dg;
   rc = dm_diagnose_run(a.model, a.data, a.n_data, &o, &dg, &err);
   if (rc) {
@@ -122,7 +162,7 @@ int cli_diagnose(int argc, char **argv) {
   char path[4096];
   snprintf(path, sizeof path, "%s/diagnosis.json", dir);
   rc = cli_diag_json(path, &dg, sig, &err);
-  const dm_candidate *c = &dg.cand[dg.cause];
+  const dm_candidate *c = dm_diagnose_extended(&dg);
   if (!rc) {
     snprintf(path, sizeof path, "%s/baseline.yaml", dir);
     rc = dm_fit_write_yaml(path, dg.s.model, &dg.s.e, &dg.base,
@@ -130,8 +170,9 @@ int cli_diagnose(int argc, char **argv) {
   }
   if (!rc) {
     char note[300];
-    snprintf(note, sizeof note, "the model extended with '%s', fitted",
-             dm_effects[dg.cause].id);
+    snprintf(note, sizeof note, "the model extended with '%s%s%s', fitted",
+             dm_effects[dg.cause].id, dg.cause2 ? "' and '" : "",
+             dg.cause2 ? dm_effects[dg.cause2].id : "");
     snprintf(path, sizeof path, "%s/extended.yaml", dir);
     rc = dg.cause
              ? dm_fit_write_yaml(path, c->path,
