@@ -343,6 +343,21 @@ static int effect_compliance(effects_out *o) {
               "  effect_eye: {type: mass, m: 0.5, x0: %.17g, v0: %.17g}\n",
               x0, v0);
   const dm_model_node *nd = &m->nodes[rod];
+  /* With the rod free to move, a regularized Coulomb seal (tanh of the
+   * velocity, a Stribeck drop) makes it chatter at every reversal and IDA
+   * fails there; the seal's presliding model (LuGre, the same Coulomb and
+   * break-away forces) resolves the sticking the compliance brings. */
+  for (size_t i = 0; i < nd->n_ports; i++) {
+    const dm_model_comp *c = &m->comps[nd->ports[i].comp];
+    if (!strchr(c->name, '.') &&
+        effects_is(m, nd->ports[i].comp, "seal_friction")) {
+      long pm = dm_type_find_param(c->type, "model");
+      long pf = dm_type_find_param(c->type, "Fc");
+      if (pm >= 0 && pf >= 0 && c->p[pm] == 0 && c->p[pf] > 0)
+        effects_add(o->comps, sizeof o->comps, &o->nc, "  %s: {model: 1}\n",
+                    c->name);
+    }
+  }
   effects_add(o->conns, sizeof o->conns, &o->nn, "  %s: [", nd->name);
   for (size_t i = 0; i < nd->n_ports; i++) {
     const dm_model_comp *c = &m->comps[nd->ports[i].comp];
