@@ -42,6 +42,7 @@ typedef struct diag_ctx {
   const dm_diagnose_opts *o;
   const char *const *data;
   size_t n_data;
+  double rtol;
   pthread_mutex_t lock;
   size_t next;
 } diag_ctx;
@@ -68,7 +69,8 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
                          .sets = cx->o->sets,
                          .n_sets = cx->o->n_sets,
                          .threads = 1,
-                         .max_iter = cx->o->max_iter};
+                         .max_iter = cx->o->max_iter,
+                         .rtol = cx->rtol};
     rc = dm_fit_run(&pb, &c->fit, &err);
     if (!rc) {
       c->e = s.e; /* keep the experiment: the fit's names point into it */
@@ -96,8 +98,10 @@ static void *diag_worker(void *arg) {
 
 /* Fits the applicable candidates of a round, in parallel. */
 static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
-                           const char *const *data, size_t n_data) {
-  diag_ctx cx = {.cand = cand, .o = o, .data = data, .n_data = n_data};
+                           const char *const *data, size_t n_data,
+                           double rtol) {
+  diag_ctx cx = {
+      .cand = cand, .o = o, .data = data, .n_data = n_data, .rtol = rtol};
   pthread_mutex_init(&cx.lock, NULL);
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
   pthread_t th[8];
@@ -164,7 +168,8 @@ static void diag_refit_all(dm_diagnosis *dg, const dm_candidate *c,
                          .sets = o->sets,
                          .n_sets = o->n_sets,
                          .threads = o->threads,
-                         .max_iter = o->max_iter};
+                         .max_iter = o->max_iter,
+                         .rtol = dg->rtol};
     rc = dm_fit_run(&pb, &dg->final, &err);
     if (!rc) {
       dg->final_e = s.e;
@@ -227,12 +232,12 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
     /* only the effects that helped on their own are worth a fit */
     for (size_t k = 1; k < DM_EFFECT_COUNT; k++)
       if (dg->second[k].applicable &&
-          !(dg->cand[k].fitted && dg->cand[k].gain > 0)) {
+          !(dg->cand[k].fitted && dg->cand[k].gain > 0.01)) {
         dg->second[k].applicable = 0;
         snprintf(dg->second[k].reason, sizeof dg->second[k].reason,
                  "did not lower the held-out error on its own");
       }
-    diag_fit_round(dg->second, o, data, n_data);
+    diag_fit_round(dg->second, o, data, n_data, dg->rtol);
     int misfits = diag_misfits(&c1->fit, dg->noise_rms);
     dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
   }
@@ -250,7 +255,9 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     return rc;
   dm_study_holdout_auto(&dg->s);
   dm_study *s = &dg->s;
+  dg->rtol = dm_study_rtol(s);
   dm_fit_problem pb = {.model = s->model,
+                       .rtol = dg->rtol,
                        .e = &s->e,
                        .data = s->data,
                        .n_data = s->n_data,
@@ -291,14 +298,18 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     dm_diagnose_free(dg);
     return rc;
   }
-  diag_fit_round(dg->cand, o, data, n_data);
+  diag_fit_round(dg->cand, o, data, n_data, dg->rtol);
   dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);
   dm_phase_analyze(s, &dg->base, dg->noise_rms, &dg->phases);
-  dg->verdict = dg->cause              ? dm_effects[dg->cause].id
-                : dg->baseline_misfits ? "model-form"
-                                       : "none";
+  /* a model is never exactly right: within twice the noise, a misfit no
+   * candidate explains is not worth a verdict of its own */
+  dg->verdict = dg->cause ? dm_effects[dg->cause].id
+                : dg->baseline_misfits &&
+                        dg->base.rms_holdout > DM_DIAG_MODEL_FORM * dg->noise_rms
+                    ? "model-form"
+                    : "none";
   if (dg->cause && !o->single)
     diag_second_round(dg, cdir, o, data, n_data);
   if (dg->cause)

@@ -19,6 +19,10 @@
 #ifndef DM_DIAGNOSE_H
 #define DM_DIAGNOSE_H
 
+/* No candidate winning, the verdict is `model-form` when the baseline's
+ * held-out RMS error exceeds this many times the noise, else `none`. */
+#define DM_DIAG_MODEL_FORM 2.0
+
 #include "dm_effects.h"
 #include "dm_phase.h"
 
@@ -47,6 +51,7 @@ typedef struct dm_diagnosis {
   int final_ok;
   char final_msg[2048];
   double noise_rms; /* in the unit of the RMS errors */
+  double rtol;      /* the solver's, from the noise (dm_study_rtol) */
   int baseline_misfits;
   /* The verdict: an effect's id (the cause), "model-form" (the baseline
    * misfits beyond noise and no candidate explains it: phases says where

@@ -170,9 +170,26 @@ static int effect_compressibility(effects_out *o) {
     snprintf(ep, el, "compressibility.x_air");
     return 1;
   }
-  /* no oil volume of its own (a flow bench): a compliant volume on the
-   * node the flow is fed into, whose bulk modulus is fitted */
+  /* a flow bench: the oil volume on the node the flow is fed into (the
+   * rig's) gets a bulk modulus of its own, fitted: entrained air, a hose */
   long ni = effects_driven_node(m, s);
+  for (size_t i = 0; ni >= 0 && i < m->nodes[ni].n_ports; i++) {
+    size_t ci = m->nodes[ni].ports[i].comp;
+    const dm_model_comp *c = &m->comps[ci];
+    char key[512];
+    snprintf(key, sizeof key, "%s.K", c->name);
+    if (!effects_is(m, ci, "chamber") || strchr(c->name, '.') ||
+        effects_fitted(s, key))
+      continue;
+    long pk = dm_type_find_param(c->type, "K");
+    effects_add(o->fit, sizeof o->fit, &o->nf,
+                "  compressibility.K: {targets: [%s], initial: %.17g, min: "
+                "1e6, max: 1e11}\n",
+                key, fmin(fmax(0.5 * c->p[pk], 2e6), 5e10));
+    snprintf(ep, el, "compressibility.K");
+    return 1;
+  }
+  /* no oil volume at all: a compliant volume on that node */
   if (ni < 0 || m->nodes[ni].n_ports == 0 ||
       m->comps[m->nodes[ni].ports[0].comp].type->ports[0].domain !=
           DM_HYDRAULIC) {

@@ -55,6 +55,7 @@ typedef struct fit_ctx {
   int have_last;
   /* per free parameter: the cost's noise seen by the last Jacobian */
   double cost_noise[64];
+  char rtol_set[64]; /* "solver.rtol=..." or "" */
   /* batch work queue */
   pthread_mutex_t lock;
   size_t first, next, n_tasks;
@@ -103,13 +104,17 @@ static void fit_task(fit_ctx *cx, size_t s, size_t f) {
   size_t n_t = 0;
   for (size_t k = 0; k < cx->n_free; k++)
     n_t += e->free[k].n_targets;
-  size_t n_sets = pb->n_sets + n_t;
-  const char **sets = calloc(n_sets ? n_sets : 1, sizeof *sets);
+  size_t n_sets = pb->n_sets + n_t + 1;
+  const char **sets = calloc(n_sets, sizeof *sets);
   char *buf = calloc(n_t ? n_t : 1, 320);
   dm_error *err = &cx->errs[s * pb->n_data + f];
   int rc = DM_ENOMEM;
   if (sets && buf) {
     size_t j = 0;
+    if (cx->rtol_set[0])
+      sets[j++] = cx->rtol_set;
+    else
+      n_sets--;
     for (size_t i = 0; i < pb->n_sets; i++)
       sets[j++] = pb->sets[i];
     size_t b = 0;
@@ -318,6 +323,11 @@ static int fit_df(const gsl_vector *x, void *user, gsl_matrix *J) {
 static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
   const dm_experiment *e = pb->e;
   cx->pb = pb;
+  int user_rtol = 0;
+  for (size_t i = 0; i < pb->n_sets; i++)
+    user_rtol |= strncmp(pb->sets[i], "solver.rtol=", 12) == 0;
+  if (pb->rtol > 0 && !user_rtol)
+    snprintf(cx->rtol_set, sizeof cx->rtol_set, "solver.rtol=%.3g", pb->rtol);
   if (pthread_mutex_init(&cx->lock, NULL))
     return dm_error_set(err, DM_EINTERNAL, "cannot create a mutex");
   cx->nc = e->n_compare;

@@ -41,6 +41,10 @@ typedef struct dm_fit_problem {
   /* 1: no search at all; the model at its initial values (the offsets
    * alone are fitted), to predict a file with an already fitted model */
   int predict;
+  /* > 0: the solver's relative tolerance for every simulation (as
+   * dm_study_rtol gives it), unless sets hold a solver.rtol of the user's,
+   * which wins */
+  double rtol;
 } dm_fit_problem;
 
 typedef struct dm_fit_result {

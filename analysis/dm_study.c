@@ -93,3 +93,19 @@ void dm_study_holdout_auto(dm_study *s) {
       s->train[f][k] = d->t[k] < t_split;
   }
 }
+
+double dm_study_rtol(const dm_study *s) {
+  double q = HUGE_VAL;
+  for (size_t c = 0; c < s->e.n_compare; c++) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t f = 0; f < s->n_data; f++)
+      for (size_t i = 0; i < s->data[f].n; i++) {
+        lo = fmin(lo, s->data[f].meas[c][i]);
+        hi = fmax(hi, s->data[f].meas[c][i]);
+      }
+    if (hi > lo && s->noise[c] > 0)
+      q = fmin(q, s->noise[c] / (hi - lo));
+  }
+  double r = DM_STUDY_RTOL_FRACTION * q;
+  return isfinite(r) ? fmin(fmax(r, 1e-7), 1e-3) : 1e-6;
+}

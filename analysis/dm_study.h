@@ -21,6 +21,13 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
                   dm_error *err);
 void dm_study_free(dm_study *s);
 
+/* The solver's relative tolerance that a fit on these data needs: a
+ * fraction DM_STUDY_RTOL_FRACTION of the smallest noise-to-range ratio of
+ * the compared signals (the simulation's error then stays a few percent
+ * of the noise), within [1e-7, 1e-3]. */
+#define DM_STUDY_RTOL_FRACTION 0.05
+double dm_study_rtol(const dm_study *s);
+
 /* Which samples are held out: the last third in time of every file
  * (later cycles of every test condition). */
 void dm_study_holdout_auto(dm_study *s);

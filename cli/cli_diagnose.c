@@ -37,10 +37,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
   const dm_study *s = &dg->s;
   const char *u = diag_unit(dg);
   printf("diagnose: %s on %zu file%s (%zu samples, %zu held out); noise "
-         "%.4g %s\n",
+         "%.4g %s; solver rtol %.3g\n",
          s->model, s->n_data, s->n_data == 1 ? "" : "s",
          dg->base.n_train + dg->base.n_holdout, dg->base.n_holdout,
-         dg->noise_rms, u);
+         dg->noise_rms, u, dg->rtol);
   printf("  %-18s %12s %14s %12s %8s\n", "candidate", "train RMS",
          "held-out RMS", "BIC", "gain");
   for (size_t k = 0; k < DM_EFFECT_COUNT; k++) {
@@ -107,10 +107,16 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     }
     if (!dg->final_ok)
       printf("  (the refit on all the data failed: %s)\n", dg->final_msg);
-  } else if (dg->baseline_misfits)
-    printf("  the baseline's held-out error %.4g %s is above the noise and "
-           "no candidate explains it: %s\n",
-           dg->base.rms_holdout, u, dg->phases.words);
+  } else if (strcmp(dg->verdict, "model-form") == 0)
+    printf("  the baseline's held-out error %.4g %s is %.1f times the noise "
+           "and no candidate explains it: %s\n",
+           dg->base.rms_holdout, u, dg->base.rms_holdout / dg->noise_rms,
+           dg->phases.words);
+  else if (dg->baseline_misfits)
+    printf("  the baseline's held-out error %.4g %s is %.2f times the noise, "
+           "within %.0f times it, and no candidate explains the rest (%s)\n",
+           dg->base.rms_holdout, u, dg->base.rms_holdout / dg->noise_rms,
+           DM_DIAG_MODEL_FORM, dg->phases.words);
   else
     printf("  the baseline's held-out error %.4g %s is what the noise "
            "explains\n",

@@ -303,7 +303,13 @@ int cli_fit(int argc, char **argv) {
            r.rms_train, u);
     if (r.n_holdout)
       printf(", %.4g -> %.4g on held-out data", r.rms_holdout0, r.rms_holdout);
-    printf("\n  noise (estimated from the data): %.4g %s\n", s.noise[0], u);
+    int user_rtol = 0;
+    for (size_t i = 0; i < a.n_sets; i++)
+      user_rtol |= strncmp(a.sets[i], "solver.rtol=", 12) == 0;
+    printf("\n  noise (estimated from the data): %.4g %s; solver rtol %.3g "
+           "from it%s\n",
+           s.noise[0], u, dm_study_rtol(&s),
+           user_rtol ? " (--set solver.rtol overrides it)" : "");
     if (a.predict)
       printf("  a prediction: the model as given, only the sensor offsets "
              "fitted\n");

@@ -1,12 +1,18 @@
-# Baseline for diagnosis on the dyno: the monotube of models/monotube.yaml
-# charged to 4 bar, with a laminar bleed passage through the piston (a
-# long 1.6 mm hole, in parallel with the needle bleed) whose flow depends
-# on the oil's viscosity. The data's stroke drives the rod; the measured force
-# is compared with the dyno's. A fit adjusts the bleed orifice; the charge
-# pressure stays as given, since its gas force p0 A_rod is nearly constant
-# and a fit could not tell it from the force sensor's offset (fitted with
-# every compared signal). `damper diagnose` then tries the effects the
-# baseline leaves out.
+# Baseline for diagnosis on the dyno, for a monotube whose valving is not
+# known in detail: the thesis monotube of models/monotube.yaml, with a
+# laminar bleed passage through the piston (a long 1.6 mm hole, in
+# parallel with the needle bleed) whose flow depends on the oil's
+# viscosity, and a rod seal of a nominal 40 N. The data's stroke drives the
+# rod; the measured force is compared with the dyno's.
+#
+# What a user does not know is fitted: the bleed, the gas charge (one
+# pressure for the gas and the oil it loads; the sensor offset is bounded,
+# so the gas force p0 A_rod cannot hide in it), and each shim stack's
+# preload (its cracking pressure) and stiffness (the discs' Young's modulus
+# stands for it: a few percent in thickness are ten in stiffness). The
+# seal stays at its nominal value: friction beyond it is the seal_friction
+# candidate's. `damper diagnose` then tries the effects the baseline leaves
+# out.
 extends: ../../models/monotube.yaml
 name: monotube_baseline
 components:
@@ -14,6 +20,7 @@ components:
   comp_p: {p0: 4 bar}
   comp_f: {p0: 4 bar}
   gas: {p0: 4 bar}
+  rod_seal: {Fc: 40 N, Fs: 40 N}
   passage: {type: laminar_restriction, d: 1.6 mm, L: 25 mm}
 connections:
   R: [rebound.a, rebound_stack.a, compression_stack.b, bleed.a, leakage.a, passage.a]
@@ -24,4 +31,10 @@ experiment:
   compare: {dyno.F: F}
 fit:
   bleed.D_b: {initial: 1.2 mm, min: 0.3 mm, max: 4 mm}
+  charge: {targets: [rebound.p0, comp_p.p0, comp_f.p0, gas.p0], initial: 5 bar,
+           min: 1.5 bar, max: 25 bar}
+  rebound_stack.h_pre: {initial: 0.05 mm, min: 0 mm, max: 0.5 mm}
+  rebound_stack.E: {initial: 210 GPa, min: 30 GPa, max: 2000 GPa}
+  compression_stack.h_pre: {initial: 0.05 mm, min: 0 mm, max: 0.5 mm}
+  compression_stack.E: {initial: 210 GPa, min: 30 GPa, max: 2000 GPa}
 outputs: [dyno.a.x, dyno.F]

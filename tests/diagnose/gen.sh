@@ -46,16 +46,17 @@ bench/disc_friction)
   echo "disc_friction disc_friction.mu_f $mu" >"$out/truth.txt"
   ;;
 bench/compressibility)
-  # oil with entrained air in 150 cm^3 of hose between pump and valve;
-  # diagnose's candidate has 100 cm^3, so it sees K * 100/150
+  # oil with entrained air in 150 cm^3 of hose between pump and valve
   k=$(loglerp 1.5e8 6e8 "$u1")
   cat >>"$truth" <<EOT
 components:
   hose: {type: chamber, V: 150 cm^3, K: $k, p0: 1 bar}
 connections:
-  inlet: [pump.a, valve.a, hose.a]
+  inlet: [pump.a, valve.a, rig.a, leak.a, hose.a]
 EOT
-  echo "compressibility compressibility.K $(awk -v k="$k" 'BEGIN { printf "%.6g", k * 100 / 150 }')" >"$out/truth.txt"
+  # the candidate gives the baseline's 100 cm^3 of rig oil (1.5 GPa) a bulk
+  # modulus of its own: the one with the same total compliance
+  echo "compressibility compressibility.K $(awk -v k="$k" 'BEGIN { printf "%.6g", 1e-4 / (1e-4 / 1.5e9 + 1.5e-4 / k) }')" >"$out/truth.txt"
   ;;
 dyno/none)
   d=$(lerp 1.3 1.7 "$u1")
