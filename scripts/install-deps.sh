@@ -1,12 +1,13 @@
 #!/bin/sh
 # Installs the Debian packages damperlab builds with, if any are missing;
 # with the argument "test", also those the test suite uses (headless
-# Chromium, to load the HTML reports as a person would); with "valgrind",
-# valgrind (make valgrind).
+# Chromium, to load the HTML reports as a person would; Python 3 with numpy
+# and scipy for the independent data generator, tests/diagnose/indep); with
+# "valgrind", valgrind (make valgrind).
 set -eu
 pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev"
 if [ "${1:-}" = "test" ]; then
-  pkgs="$pkgs chromium"
+  pkgs="$pkgs chromium python3-numpy python3-scipy"
 fi
 if [ "${1:-}" = "valgrind" ]; then
   pkgs="$pkgs valgrind"

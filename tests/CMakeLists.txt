@@ -187,3 +187,12 @@ add_test(NAME fit_cli
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
+# The independent data generator for the diagnosis (tests/diagnose/indep,
+# Python with Debian's numpy/scipy): its physics checked (oil volume and
+# mass balance, energy of a dyno cycle, opening pressures, signs).
+set(DM_INDEP_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "Python 3 with Debian's numpy and scipy, for tests/diagnose/indep")
+add_test(NAME indep_generator_selfcheck
+         COMMAND ${DM_INDEP_PYTHON} -W ignore
+                 ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep/selfcheck.py)
+set_tests_properties(indep_generator_selfcheck PROPERTIES TIMEOUT 300)

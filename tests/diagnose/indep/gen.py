@@ -19,6 +19,7 @@ and effect strength is drawn from the seed (numpy default_rng(seed)).
 import math
 import os
 import sys
+import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -345,7 +346,7 @@ class Dyno:
         g["A_a"] = g["A_p"] - g["A_r"]
         g["V_r0"] = g["A_a"] * rng.uniform(60e-3, 100e-3)
         g["V_c0"] = g["A_p"] * rng.uniform(40e-3, 80e-3)
-        g["V_g0"] = g["A_p"] * rng.uniform(40e-3, 90e-3)
+        g["V_g0"] = g["A_p"] * rng.uniform(70e-3, 140e-3)
         g["n_gas"] = rng.uniform(1.05, 1.3)
         # oil: density, viscosity at T_0 and its temperature coefficient,
         # liquid bulk modulus K0 + K1 (p - p_atm)
@@ -379,16 +380,17 @@ class Dyno:
         g["tau_o"] = rng.uniform(0.1e-3, 0.3e-3)   # opening lag
         g["tau_c"] = rng.uniform(0.5e-3, 1.5e-3)   # closing lag (squeeze film)
         g["w_v"] = rng.uniform(0.3e5, 0.8e5)
-        g["A_max_r"] = rng.uniform(25e-6, 40e-6)
-        g["A_max_c"] = rng.uniform(30e-6, 50e-6)
+        # saturation: A_max this factor above the area at the 0.6 m/s point
+        g["A_sat_r"] = rng.uniform(1.3, 2.0)
+        g["A_sat_c"] = rng.uniform(1.3, 2.0)
         dp_r6 = rng.uniform(9e5, 16e5)        # rebound drop at 0.6 m/s
         dp_c6 = rng.uniform(3e5, 8e5)          # compression drop at 0.6 m/s
         dp_c6_cav = rng.uniform(5e5, 8e5)
         if "cavitation" in effects:
             dp_c6 = dp_c6_cav
         self.g = g
-        g["slope_r"] = self._design_slope(dp_r6, g["pcr_r"], g["A_max_r"])
-        g["slope_c"] = self._design_slope(dp_c6, g["pcr_c"], g["A_max_c"])
+        g["slope_r"], g["A_max_r"] = self._design(dp_r6, g["pcr_r"], g["A_sat_r"])
+        g["slope_c"], g["A_max_c"] = self._design(dp_c6, g["pcr_c"], g["A_sat_c"])
         g["dp_r6"], g["dp_c6"] = dp_r6, dp_c6
         # gas release (cavitation): release pressure, rates
         p_rel_c = rng.uniform(0.5e5, 0.95e5)
@@ -435,8 +437,9 @@ class Dyno:
         g["F_off"] = rng.uniform(-15.0, 15.0)
         g["x_noise"] = 2e-6
         g["T_noise"] = 0.1
-        g["P_ext"] = 0.0
+        g["heat_K"] = None
         self.rng = rng
+        self.timing = []
         m_r = g["V_r0"] / self.v(g["p_g0"])
         m_c = g["V_c0"] / self.v(g["p_g0"])
         g["m_tot"] = m_r + m_c
@@ -489,16 +492,17 @@ class Dyno:
                 Qv += sgn * max(q, 0.0) if sgn * dp > 0 else 0.0
         return Qb, Ql, Qv
 
-    def _design_slope(self, dp6, pcr, A_max):
-        """Area slope that makes the valve (with bleed and leak) pass the
-        annulus flow at 0.6 m/s at a drop dp6 (viscosity at T_0)."""
+    def _design(self, dp6, pcr, sat):
+        """Area slope and largest area that make the valve (with bleed and
+        leak) pass the annulus flow at 0.6 m/s at a drop dp6 (viscosity at
+        T_0), the largest area sat times the area there."""
         g = self.g
         Q6 = g["A_a"] * 0.6
         Qb, Ql, _ = self._flows(dp6, g["mu0"], 0.0, 0.0, 0.0)
         Qneed = max(Q6 - Qb - Ql, 0.1 * Q6)
         # area from the turbulent law, then the laminar term corrected by
         # bisection on the area
-        lo, hi = 1e-9, 0.999 * A_max
+        lo, hi = 1e-9, 1e-3
         for _ in range(60):
             A = math.sqrt(lo * hi)
             h = A / (math.pi * 20e-3)
@@ -508,8 +512,9 @@ class Dyno:
                 lo = A
             else:
                 hi = A
+        A_max = sat * A
         lin = A_max * math.atanh(A / A_max)
-        return lin / softplus(dp6 - pcr, g["w_v"])
+        return lin / softplus(dp6 - pcr, g["w_v"]), A_max
 
     def drive(self, t):
         g = self.g
@@ -563,14 +568,18 @@ class Dyno:
         P_d = dp * Q
         F, F_f = self.forces(z, x, xd)
         P_f = F_f * xd
-        P_tot = P_d + P_f
+        # gas coming out of solution below the release pressure, or
+        # dissolving above it, dissipates p_atm dG ln(p_rel / p) (chemical
+        # potential of the dissolved gas is that of gas at p_rel)
+        P_g = -P_ATM * (dG_r * math.log(p_r / g["p_rel"]) + dG_c * math.log(p_c / g["p_rel"]))
+        P_tot = P_d + P_f + P_g
         if g["thermal"]:
-            dT = (P_tot + g["P_ext"] - g["G_th"] * (T - g["T0"])) / g["C_th"]
+            dT = (P_tot + self.heater(t, T) - g["G_th"] * (T - g["T0"])) / g["C_th"]
             dVg_T = Vg / (g["n_gas"] * (T + 273.15)) * dT
         else:
             dT = 0.0
             dVg_T = 0.0
-        dp_c = (g["A_p"] * xd - mdot * self.v(p_c) - dG_c * P_ATM / p_c - dVg_T) / comp_c
+        dp_c = -(g["A_p"] * xd - mdot * self.v(p_c) - dG_c * P_ATM / p_c - dVg_T) / comp_c
         # valves: opening areas lag their quasi-static values
         a_r_ss = self._valve_area(dp, g["pcr_r"], g["slope_r"], g["A_max_r"])
         a_c_ss = self._valve_area(-dp, g["pcr_c"], g["slope_c"], g["A_max_c"])
@@ -594,6 +603,12 @@ class Dyno:
         back = g["k_abs"] * G * splus(p - g["p_rel"], w) / P_ATM
         return out - back
 
+    def gas_free_energy(self, z):
+        """Free energy of the released gas relative to dissolved at p_rel."""
+        g = self.g
+        return sum(G * P_ATM * (math.log(p / g["p_rel"]) - 1.0)
+                   for G, p in ((z[6], z[0]), (z[7], z[1])))
+
     def masses(self, z, x):
         g = self.g
         p_r, p_c, G_r, G_c, T = z[0], z[1], z[6], z[7], z[8]
@@ -603,6 +618,12 @@ class Dyno:
         return m_r, m_c
 
     def simulate(self, vpk, cycles):
+        t0 = time.time()
+        r = self._simulate(vpk, cycles)
+        self.timing.append((vpk, cycles, time.time() - t0))
+        return r
+
+    def _simulate(self, vpk, cycles):
         g = self.g
         self.omega = vpk / g["X"]
         period = 2 * math.pi / self.omega
@@ -632,20 +653,33 @@ class Dyno:
             F = np.array([self.forces(Z[:, j], xa[j], va[j])[0] for j in range(n)])
         return t_out, xa, F, Z
 
-    def heat_input(self, vpk, cycles):
-        """External heat power that warms the oil by about opts.heat over the
-        file, from the damper's mean power on a short isothermal run."""
+    def heater(self, t, T):
+        """External heat flow (a temperature-controlled jacket on the tube
+        that heats, or cools when the damper's own power would overshoot,
+        following a warm-up program): feed-forward of the program's heat
+        demand less the damper's own mean power, plus a proportional term."""
+        g = self.g
+        if g["heat_K"] is None:
+            return 0.0
+        te = g["heat_tend"]
+        e3 = 1 - math.exp(-3.0)
+        Tt = g["T0"] + g["heat_K"] * (1 - math.exp(-3.0 * t / te)) / e3
+        dTt = g["heat_K"] * 3.0 / te * math.exp(-3.0 * t / te) / e3
+        P = g["C_th"] * dTt + g["G_th"] * (Tt - g["T0"]) - g["heat_Pd"]
+        return P + 30.0 * (Tt - T)
+
+    def heat_setup(self, vpk, cycles):
+        """The heater's program: opts.heat kelvin over the file; the damper's
+        mean power from a one-cycle isothermal run."""
         g = self.g
         th = g["thermal"]
         g["thermal"] = False
+        g["heat_K"] = None
         t, x, F, Z = self.simulate(vpk, 1)
         g["thermal"] = th
-        P_d = Z[10][-1] / t[-1]
-        t_end = cycles * 2 * math.pi * g["X"] / vpk
-        dT = self.opts["heat"]
-        P_tot = dT * g["G_th"] / (1 - math.exp(-g["G_th"] * t_end / g["C_th"]))
-        # the damping falls as the oil thins: count 80 % of the cold power
-        return max(P_tot - 0.8 * P_d, 0.0)
+        g["heat_Pd"] = Z[10][-1] / t[-1]
+        g["heat_tend"] = cycles * 2 * math.pi * g["X"] / vpk
+        g["heat_K"] = self.opts["heat"]
 
     def write(self, outdir, files_seed):
         g = self.g
@@ -653,7 +687,7 @@ class Dyno:
         cycles = self.opts["cycles"]
         for i, vpk in enumerate((0.2, 0.4, 0.6), start=1):
             if self.opts["heat"] is not None:
-                g["P_ext"] = self.heat_input(vpk, cycles)
+                self.heat_setup(vpk, cycles)
             t, x, F, Z = self.simulate(vpk, cycles)
             rng = np.random.default_rng([files_seed, 100 + i])
             xm = x + g["x_noise"] * rng.standard_normal(len(t))
@@ -665,7 +699,7 @@ class Dyno:
                 for j in range(len(t)):
                     f.write("%.6g,%.6f,%.4f" % (t[j], xm[j] * 1e3, Fm[j]))
                     f.write(",%.3f\n" % Tm[j] if temp else "\n")
-            res.append((t, x, F, Z, g["P_ext"]))
+            res.append((t, x, F, Z))
         return res
 
     def truth(self, res):
@@ -711,6 +745,8 @@ def parse(argv):
     allowed = BENCH_EFFECTS if kind == "bench" else DYNO_EFFECTS if kind == "dyno" else None
     if allowed is None:
         sys.exit("gen.py: KIND is bench or dyno")
+    if opts["heat"] is not None and (kind != "dyno" or "thermal" not in eff):
+        sys.exit("gen.py: --heat needs a dyno with the thermal effect")
     for e in eff:
         if e not in allowed:
             sys.exit("gen.py: effect '%s' does not exist on the %s" % (e, kind))
