@@ -35,7 +35,7 @@ sanitize: deps
 	  $(CMAKE_FLAGS)
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) \
-	  -LE 'bench|slow|diagnose_dyno'
+	  -LE 'bench|slow|diagnose_dyno|diagnose_indep'
 
 # The CLI end to end under valgrind memcheck (tests/valgrind), in its own
 # build tree (a plain optimized build with debug info).

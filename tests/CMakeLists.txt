@@ -119,6 +119,8 @@ add_test(NAME thermal_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_thermal.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 
+set(DM_INDEP_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "Python 3 with Debian's numpy and scipy, for tests/diagnose/indep")
 # damper diagnose: data with one hidden effect (tests/diagnose/gen.sh),
 # one case per effect; the cause named, the gain, the effect's parameter.
 # The dyno cases take about a minute each and are left out of the
@@ -143,6 +145,24 @@ foreach(case seal_friction:3 cavitation:4 thermal:4 none:5)
                    dyno)
   set_tests_properties(diagnose_dyno_${effect} PROPERTIES
                        LABELS "diagnose;diagnose_dyno" TIMEOUT 900)
+endforeach()
+# The same on data from the independent generator (tests/diagnose/indep:
+# its own valve, damper, rig and sensors, no code shared with the
+# component library): the baseline is never exactly right. One case per
+# effect; left out of the sanitizer run (label diagnose_indep).
+foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
+             dyno:none:1 dyno:seal_friction:1 dyno:compressibility:1
+             dyno:cavitation:1 dyno:thermal:1)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 kind)
+  list(GET parts 1 effect)
+  list(GET parts 2 seed)
+  add_test(NAME diagnose_indep_${kind}_${effect}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep_case.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON}
+                   ${kind} ${effect} ${seed})
+  set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
+                       LABELS "diagnose;diagnose_indep" TIMEOUT 1800)
 endforeach()
 add_test(NAME diagnose_confusion
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
@@ -190,8 +210,6 @@ target_link_libraries(test_analysis PRIVATE damperlab_analysis)
 # The independent data generator for the diagnosis (tests/diagnose/indep,
 # Python with Debian's numpy/scipy): its physics checked (oil volume and
 # mass balance, energy of a dyno cycle, opening pressures, signs).
-set(DM_INDEP_PYTHON /usr/bin/python3 CACHE FILEPATH
-    "Python 3 with Debian's numpy and scipy, for tests/diagnose/indep")
 add_test(NAME indep_generator_selfcheck
          COMMAND ${DM_INDEP_PYTHON} -W ignore
                  ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep/selfcheck.py)
