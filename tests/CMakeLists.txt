@@ -168,6 +168,11 @@ add_test(NAME diagnose_confusion
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 10)
 set_tests_properties(diagnose_confusion PROPERTIES LABELS slow TIMEOUT 36000)
+add_test(NAME diagnose_indep_confusion
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep_confusion.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON} 10)
+set_tests_properties(diagnose_indep_confusion PROPERTIES LABELS slow
+                     TIMEOUT 86400)
 # Where the monotube's time goes (residual, Jacobian, KLU, driver + IDA),
 # its real-time factor at 10 Hz and the thesis stencil in-process (make bench).
 add_executable(bench_monotube bench/bench_monotube.c)
