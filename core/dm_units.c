@@ -54,6 +54,8 @@ static const units_atom units_atoms[] = {
     {"m", 1, 0, 0, UNITS_LENGTH, UNITS_PREFIX},
     {"g", 1, -3, 0, {0, 1, 0, 0}, UNITS_PREFIX},
     {"s", 1, 0, 0, UNITS_TIME, UNITS_PREFIX},
+    /* as dyno and DAQ software write it in headers: "Time (sec)", "msec" */
+    {"sec", 1, 0, 0, UNITS_TIME, UNITS_PREFIX},
     {"K", 1, 0, 0, {0, 0, 0, 1}, UNITS_PREFIX},
     {"N", 1, 0, 0, UNITS_FORCE, UNITS_PREFIX},
     {"Pa", 1, 0, 0, UNITS_PRESSURE, UNITS_PREFIX},
@@ -66,6 +68,9 @@ static const units_atom units_atoms[] = {
     {"Hz", 1, 0, 0, {0, 0, -1, 0}, UNITS_PREFIX},
     {"l", 1, -3, 0, {3, 0, 0, 0}, UNITS_PREFIX},
     {"L", 1, -3, 0, {3, 0, 0, 0}, UNITS_PREFIX},
+    /* US liquid gallon, 231 in^3 exactly; gpm is US gal/min */
+    {"gal", 3785411784.0, -12, 0, {3, 0, 0, 0}, 0},
+    {"gpm", 3785411784.0 / 60.0, -12, 0, {3, 0, -1, 0}, 0},
     {"min", 60, 0, 0, UNITS_TIME, 0},
     {"h", 3600, 0, 0, UNITS_TIME, 0},
     {"in", 254, -4, 0, UNITS_LENGTH, 0},
@@ -396,8 +401,10 @@ static size_t units_scan_number(const char *s, size_t n, size_t *mant) {
   return i;
 }
 
-int dm_units_convert(const char *text, const char *si_unit, double *value,
-                     dm_error *err) {
+/* diff: a difference of two values (a noise level, a tolerance), in which
+ * the offset of degC or degF cancels. */
+static int units_convert(const char *text, const char *si_unit, int diff,
+                         double *value, dm_error *err) {
   if (!text || !si_unit || !value)
     return dm_error_set(err, DM_EINTERNAL, "dm_units_convert: NULL argument");
   const char *s = text;
@@ -453,7 +460,8 @@ int dm_units_convert(const char *text, const char *si_unit, double *value,
   double v = strtod(buf, NULL);
   if (uq.factor != tq.factor)
     v *= uq.factor / tq.factor;
-  v += (uq.offset - tq.offset) / (tq.factor * units_pow10(tq.exp10));
+  if (!diff)
+    v += (uq.offset - tq.offset) / (tq.factor * units_pow10(tq.exp10));
   if (!isfinite(v))
     return dm_error_set(err, DM_EINPUT, "'%.*s' is out of range", wq, s);
   /* A nonzero number that underflowed to 0 (or to a subnormal) would be
@@ -467,6 +475,16 @@ int dm_units_convert(const char *text, const char *si_unit, double *value,
                         s);
   *value = v;
   return DM_OK;
+}
+
+int dm_units_convert(const char *text, const char *si_unit, double *value,
+                     dm_error *err) {
+  return units_convert(text, si_unit, 0, value, err);
+}
+
+int dm_units_convert_diff(const char *text, const char *si_unit, double *value,
+                          dm_error *err) {
+  return units_convert(text, si_unit, 1, value, err);
 }
 
 int dm_units_factor(const char *unit, const char *si_unit, double *scale,
@@ -485,7 +503,17 @@ int dm_units_factor(const char *unit, const char *si_unit, double *scale,
     return rc;
   if (!units_same_dim(&uq, &tq))
     return units_mismatch(s, n, &uq, &tq, si_unit, err);
-  *scale = uq.factor / tq.factor * units_pow10(uq.exp10 - tq.exp10);
+  /* One rounding where the ratio is an integer (in = 254e-4 m, gal =
+   * 3785411784e-12 m^3): the scale is then the double nearest the exact
+   * value, as a quantity's conversion gives. */
+  double ratio = uq.factor / tq.factor;
+  if (ratio == floor(ratio) && fabs(ratio) < 1e15) {
+    char b[48];
+    snprintf(b, sizeof b, "%.0fe%d", ratio, uq.exp10 - tq.exp10);
+    *scale = strtod(b, NULL);
+  } else {
+    *scale = ratio * units_pow10(uq.exp10 - tq.exp10);
+  }
   *offset = (uq.offset - tq.offset) / (tq.factor * units_pow10(tq.exp10));
   return DM_OK;
 }

@@ -27,6 +27,12 @@
 int dm_units_convert(const char *text, const char *si_unit, double *value,
                      dm_error *err);
 
+/* As dm_units_convert, for a difference of two values such as a noise
+ * level: the offset of degC and degF is not applied, so "2 degC" is 2 K
+ * and "0.9 degF" is 0.5 K. */
+int dm_units_convert_diff(const char *text, const char *si_unit, double *value,
+                          dm_error *err);
+
 /* Scale and offset such that value_SI = scale * value_in_unit + offset, for
  * a unit expression like "mm", "bar", "l/min", "degC"; checks that it has the
  * dimension of si_unit. Used for CSV column headers like "x [mm]". */

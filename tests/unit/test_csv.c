@@ -371,6 +371,76 @@ static void test_columns(void) {
   dm_csv_free(&csv);
 }
 
+/* Headers as dyno and DAQ software write them: names with blanks, units
+ * in parentheses or brackets, US units; values exact to the last bit or
+ * two (a value times the unit's exact SI factor, rounded twice at most). */
+static int csv_ulps(double a, double b, int n) {
+  return fabs(a - b) <= n * 2.220446049250313e-16 * fabs(b);
+}
+
+static void test_dyno_headers(void) {
+  const char *path =
+      write_file("Time (sec),Position (in),Velocity (in/s),Force (lbf),"
+                 "Pressure (psi),Temp (degF),Flow (gpm),Load (kN),"
+                 "Stroke [mm],Oil T (K),Rate [mm/s],T2 [degC],dt (ms),"
+                 "Q [l/min],P [bar]\n"
+                 "0.000,0,0,0,0,32,0,0,0,300,0,0,0,0,0\n"
+                 "0.001,1.5,10,100,150,212,2,1.5,12.5,310.5,125,-40,2.5,30,"
+                 "35\n");
+  dm_csv csv;
+  dm_error err;
+  CHECK(dm_csv_read(path, &csv, &err) == DM_OK);
+  if (csv.n_cols != 15) {
+    CHECK(csv.n_cols == 15);
+    dm_csv_free(&csv);
+    return;
+  }
+  static const char *const names[] = {
+      "Time", "Position", "Velocity", "Force",  "Pressure",
+      "Temp", "Flow",     "Load",     "Stroke", "Oil T",
+      "Rate", "T2",       "dt",       "Q",      "P"};
+  static const char *const si[] = {"s",   "m",     "m/s", "N",     "Pa",
+                                   "K",   "m^3/s", "N",   "m",     "K",
+                                   "m/s", "K",     "s",   "m^3/s", "Pa"};
+  static const double want0[] = {0, 0,   0, 0,      0, 273.15, 0, 0,
+                                 0, 300, 0, 273.15, 0, 0,      0};
+  static const double want1[] = {
+      0.001,  /* s */
+      0.0381, /* 1.5 in */
+      0.254,  /* 10 in/s */
+      444.82216152605,
+      1034213.5939752543,      /* 150 psi = 150 lbf / in^2 */
+      373.15,                  /* 212 degF */
+      2 * 3.785411784e-3 / 60, /* 2 US gal/min, 231 in^3 each */
+      1500.0,
+      0.0125,
+      310.5,
+      0.125,
+      233.15, /* -40 degC */
+      0.0025,
+      5e-4, /* 30 l/min */
+      3.5e6};
+  for (size_t j = 0; j < 15; j++) {
+    double v[2] = {-1, -1};
+    CHECK(strcmp(csv.names[j], names[j]) == 0);
+    int rc = dm_csv_column_si(&csv, j, si[j], v, &err);
+    CHECK(rc == DM_OK);
+    if (!(csv_ulps(v[0], want0[j], 2) && csv_ulps(v[1], want1[j], 2))) {
+      failed++;
+      fprintf(
+          stderr, "column %zu ('%s' [%s]): %.17g, %.17g; want %.17g, %.17g\n",
+          j + 1, csv.names[j], csv.units[j], v[0], v[1], want0[j], want1[j]);
+    }
+  }
+  /* the time column in seconds may be checked for order like any other */
+  CHECK(dm_csv_check_increasing(&csv, 0, &err) == DM_OK);
+  double v[2];
+  int rc = dm_csv_column_si(&csv, 3, "m", v, &err);
+  check_msg(__LINE__, &err, rc, DM_EINPUT, path,
+            ": column 'Force' has unit 'lbf', expected a length [m]");
+  dm_csv_free(&csv);
+}
+
 static void test_increasing(void) {
   char content[4096];
   size_t used = 0;
@@ -504,6 +574,7 @@ int main(void) {
   test_formats();
   test_read_errors();
   test_columns();
+  test_dyno_headers();
   test_increasing();
   test_writer();
   for (int i = 0; i < n_made; i++) {

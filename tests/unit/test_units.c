@@ -129,6 +129,29 @@ static void test_more_units(void) {
   CHECK_VALUE("212 degF", "K", 373.15);
   CHECK_VALUE("32 degF", "K", 273.15);
   CHECK_VALUE("-40 degF", "K", 233.15);
+  /* what dyno and DAQ software write in headers, from the exact
+   * definitions (in = 0.0254 m, lbf = 4.4482216152605 N, US gal = 231 in^3)
+   */
+  CHECK_VALUE("1 sec", "s", 1.0);
+  CHECK_VALUE("250 msec", "s", 0.25);
+  CHECK_VALUE("1 ms", "s", 1e-3);
+  CHECK_VALUE("3 in", "m", 0.0762);
+  CHECK_VALUE("1 in/s", "m/s", 0.0254);
+  CHECK_VALUE("1 in/sec", "m/s", 0.0254);
+  CHECK_VALUE("125 mm/s", "m/s", 0.125);
+  CHECK_VALUE("1 kN", "N", 1000.0);
+  CHECK_VALUE("100 lbf", "N", 444.82216152605);
+  CHECK_VALUE("150 psi", "Pa", 1034213.5939752543);
+  CHECK_VALUE("1 lbf/in^2", "Pa", 6894.757293168361);
+  CHECK_VALUE("1 gal", "m^3", 3.785411784e-3);
+  CHECK_VALUE("231 in^3", "m^3", 3.785411784e-3);
+  CHECK_VALUE("1 gpm", "m^3/s", 3.785411784e-3 / 60.0);
+  CHECK_VALUE("60 gpm", "m^3/s", 3.785411784e-3);
+  CHECK_VALUE("1 gal/min", "m^3/s", 3.785411784e-3 / 60.0);
+  CHECK_VALUE("30 l/min", "m^3/s", 5e-4);
+  CHECK_VALUE("98.6 degF", "K", 310.15);
+  CHECK_VALUE("0 degF", "K", 255.37222222222223);
+  CHECK_VALUE("-17.5 degC", "K", 255.65);
   CHECK_VALUE("7 1", "1", 7.0);
   CHECK_VALUE("2 1/s", "Hz", 2.0);
   CHECK_VALUE("3 N * s / m", "kg/s", 3.0);
@@ -256,6 +279,46 @@ static void test_factor(void) {
   CHECK(strcmp(err.msg,
                "degC cannot be combined with other units in 'degC*s'") == 0);
   CHECK(dm_units_factor("m", "q", &scale, &offset, &err) == DM_EINTERNAL);
+
+  /* header units: the scale is the double nearest the exact factor */
+  CHECK(dm_units_factor("in", "m", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 0.0254 && offset == 0.0);
+  CHECK(dm_units_factor("in/s", "m/s", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 0.0254 && offset == 0.0);
+  CHECK(dm_units_factor("sec", "s", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 1.0 && offset == 0.0);
+  CHECK(dm_units_factor("ms", "s", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 1e-3);
+  CHECK(dm_units_factor("lbf", "N", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 4.4482216152605);
+  CHECK(dm_units_factor("psi", "Pa", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 6894.757293168362);
+  CHECK(dm_units_factor("kN", "N", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 1000.0);
+  CHECK(dm_units_factor("gal", "m^3", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 3.785411784e-3);
+  CHECK(dm_units_factor("gpm", "m^3/s", &scale, &offset, &err) == DM_OK);
+  CHECK(near(scale, 3.785411784e-3 / 60.0));
+  CHECK(dm_units_factor("mm/s", "m/s", &scale, &offset, &err) == DM_OK);
+  CHECK(scale == 1e-3);
+  CHECK(dm_units_factor("gpm", "m^3", &scale, &offset, &err) == DM_EINPUT);
+  CHECK(dm_units_factor("sec", "m", &scale, &offset, &err) == DM_EINPUT);
+  CHECK(strcmp(err.msg, "'sec' is a time [s], expected a length [m]") == 0);
+}
+
+/* A difference of two temperatures has no offset. */
+static void test_diff(void) {
+  dm_error err;
+  double v = 0;
+  CHECK(dm_units_convert_diff("2 degC", "K", &v, &err) == DM_OK && v == 2.0);
+  CHECK(dm_units_convert_diff("0.9 degF", "K", &v, &err) == DM_OK &&
+        near(v, 0.5));
+  CHECK(dm_units_convert_diff("2 um", "m", &v, &err) == DM_OK && v == 2e-6);
+  CHECK(dm_units_convert_diff("0.5", "N", &v, &err) == DM_OK && v == 0.5);
+  CHECK(dm_units_convert("2 degC", "K", &v, &err) == DM_OK && v == 275.15);
+  CHECK(dm_units_convert_diff("2 bar", "m", &v, &err) == DM_EINPUT);
+  CHECK(strcmp(err.msg, "'2 bar' is a pressure [Pa], expected a length [m]") ==
+        0);
 }
 
 static void test_valid(void) {
@@ -320,6 +383,7 @@ int main(void) {
   test_more_units();
   test_errors();
   test_factor();
+  test_diff();
   test_valid();
   test_describe();
   printf("%d passed, %d failed\n", passed, failed);
