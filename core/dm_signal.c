@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "dm_csv.h"
+#include "dm_smooth.h"
+#include "dm_units.h"
 
 enum signal_kind { SIG_CONST, SIG_SINE, SIG_RAMP, SIG_TRIANGLE, SIG_TABLE };
 
@@ -166,16 +168,60 @@ static int signal_make_spline(dm_signal *s, dm_error *err) {
   return DM_OK;
 }
 
-/* The optional `interp: linear | spline` of a table or csv input. */
-static int signal_interp(const dm_ynode *map, dm_signal *s, dm_error *err) {
+/* interp: smooth: the table's values become the smoothing spline's,
+ * whose residual is the noise (given, or estimated from the values). */
+static int signal_make_smooth(const dm_ynode *map, const char *unit,
+                              dm_signal *s, dm_error *err) {
+  const dm_ynode *nn = dm_yaml_get(map, "noise");
+  double sigma;
+  if (nn) {
+    if (nn->kind != DM_Y_SCALAR)
+      return dm_yaml_error(err, nn, "'noise' must be a number with a unit");
+    if (dm_units_convert_diff(nn->str, unit, &sigma, err) != DM_OK)
+      return dm_error_prefix(err, "%s:%d:%d: input key 'noise': ", nn->file,
+                             nn->line, nn->col);
+    if (!(sigma >= 0))
+      return dm_yaml_error(err, nn, "'noise' must not be negative");
+  } else {
+    sigma = dm_smooth_noise(s->v, s->n);
+  }
+  if (s->n < 3)
+    return DM_OK;
+  double *g = malloc(s->n * sizeof *g);
+  s->m2 = calloc(s->n, sizeof *s->m2);
+  if (!g || !s->m2) {
+    free(g);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  int rc = dm_smooth_spline(s->t, s->v, s->n, sigma, g, s->m2, NULL, err);
+  if (rc) {
+    free(g);
+    return dm_error_prefix(err, "%s:%d:%d: interp: smooth: ", map->file,
+                           map->line, map->col);
+  }
+  free(s->v);
+  s->v = g;
+  return DM_OK;
+}
+
+/* The optional `interp: linear | spline | smooth` of a table or csv input
+ * (and `noise`, which only smooth reads). */
+static int signal_interp(const dm_ynode *map, const char *unit, dm_signal *s,
+                         dm_error *err) {
   const dm_ynode *n = dm_yaml_get(map, "interp");
+  int smooth = n && n->kind == DM_Y_SCALAR && strcmp(n->str, "smooth") == 0;
+  const dm_ynode *nn = dm_yaml_get(map, "noise");
+  if (nn && !smooth)
+    return dm_yaml_error(err, nn, "'noise' needs 'interp: smooth'");
   if (!n)
     return DM_OK;
   if (n->kind == DM_Y_SCALAR && strcmp(n->str, "linear") == 0)
     return DM_OK;
   if (n->kind == DM_Y_SCALAR && strcmp(n->str, "spline") == 0)
     return s->n >= 3 ? signal_make_spline(s, err) : DM_OK;
-  return dm_yaml_error(err, n, "'interp' must be linear or spline");
+  if (smooth)
+    return signal_make_smooth(map, unit, s, err);
+  return dm_yaml_error(err, n, "'interp' must be linear, spline or smooth");
 }
 
 /* Reads an optional quantity key of a signal mapping. */
@@ -200,7 +246,7 @@ static int signal_req(const dm_ynode *map, const char *key, const char *unit,
 
 static int signal_parse_table(const dm_ynode *map, const char *unit,
                               dm_signal **out, dm_error *err) {
-  static const char *const keys[] = {"type", "points", "interp", NULL};
+  static const char *const keys[] = {"type", "points", "interp", "noise", NULL};
   int rc = dm_yaml_check_keys(map, keys, "a table input", err);
   if (rc)
     return rc;
@@ -233,7 +279,7 @@ static int signal_parse_table(const dm_ynode *map, const char *unit,
   }
   if (!rc)
     rc = dm_signal_new_table(t, v, pts->n, out, err);
-  if (!rc && (rc = signal_interp(map, *out, err))) {
+  if (!rc && (rc = signal_interp(map, unit, *out, err))) {
     dm_signal_free(*out);
     *out = NULL;
   }
@@ -245,8 +291,8 @@ static int signal_parse_table(const dm_ynode *map, const char *unit,
 static int signal_parse_csv(const dm_ynode *map, const char *unit,
                             const char *base_dir, dm_signal **out,
                             dm_error *err) {
-  static const char *const keys[] = {"type",   "file",   "time",
-                                     "column", "interp", NULL};
+  static const char *const keys[] = {"type",   "file",  "time", "column",
+                                     "interp", "noise", NULL};
   int rc = dm_yaml_check_keys(map, keys, "a csv input", err);
   if (rc)
     return rc;
@@ -297,7 +343,7 @@ static int signal_parse_csv(const dm_ynode *map, const char *unit,
     goto done;
   }
   rc = dm_signal_new_table(t, v, csv.n_rows, out, err);
-  if (!rc && (rc = signal_interp(map, *out, err))) {
+  if (!rc && (rc = signal_interp(map, unit, *out, err))) {
     dm_signal_free(*out);
     *out = NULL;
   }

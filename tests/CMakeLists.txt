@@ -187,3 +187,5 @@ add_test(NAME fit_cli
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
+dm_test(test_data analysis/test_data.c)
+target_link_libraries(test_data PRIVATE damperlab_analysis)

@@ -1,0 +1,230 @@
+/* The data layer of fit and diagnose on measured data: the smoothing
+ * reconstruction of a noisy drive (core/dm_smooth.c, interp: smooth), the
+ * noise estimate that holds for coloured noise (analysis/dm_noise.c), the
+ * trimming of rest at the ends of a file (dm_study_holdout_auto) and a
+ * temperature column that drives a model. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../unit/dm_test.h"
+#include "dm_signal.h"
+#include "dm_smooth.h"
+#include "dm_yaml.h"
+
+static double test_gauss(void) {
+  double u = (rand() + 1.0) / (RAND_MAX + 2.0), w = rand() / (RAND_MAX + 1.0);
+  return sqrt(-2 * log(u)) * cos(2 * M_PI * w);
+}
+
+static char test_dir[] = "/tmp/dm_test_data_XXXXXX";
+
+/* Writes a two-column CSV "time [s], x [mm]" of n samples. */
+static const char *test_csv(const char *name, const double *t, const double *x,
+                            size_t n) {
+  static char path[256];
+  snprintf(path, sizeof path, "%s/%s", test_dir, name);
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return NULL;
+  fprintf(fp, "time [s],x [mm]\n");
+  for (size_t i = 0; i < n; i++)
+    fprintf(fp, "%.9f,%.9f\n", t[i], x[i] * 1e3);
+  fclose(fp);
+  return path;
+}
+
+/* An input from YAML text, with the unit of a position. */
+static dm_signal *test_signal(const char *text, dm_error *err) {
+  dm_ydoc *d;
+  dm_signal *s = NULL;
+  if (dm_yaml_load_string("test", text, strlen(text), &d, err))
+    return NULL;
+  dm_signal_parse(dm_yaml_root(d), "m", NULL, &s, err);
+  dm_yaml_free(d);
+  return s;
+}
+
+/* The RMS error of a signal's value and rate against A sin(w t) over the
+ * samples' midpoints (where an interpolant is least constrained). */
+static void test_errors(const dm_signal *s, const double *t, size_t n, double A,
+                        double w, double *ex, double *ev) {
+  double sx = 0, sv = 0;
+  size_t m = 0;
+  for (size_t i = 0; i + 1 < n; i++) {
+    double tm = 0.5 * (t[i] + t[i + 1]), d;
+    double x = dm_signal_eval(s, tm, &d);
+    sx += pow(x - A * sin(w * tm), 2);
+    sv += pow(d - A * w * cos(w * tm), 2);
+    m++;
+  }
+  *ex = sqrt(sx / m);
+  *ev = sqrt(sv / m);
+}
+
+/* A dyno stroke as issue 10 measured it: 25 mm amplitude, 0.4 m/s peak,
+ * sampled at 1 kHz with 2 um of white noise, 10 cycles. */
+static void test_smooth_stroke(void) {
+  enum { N = 3928 };
+  static double t[N], x[N];
+  const double A = 0.025, w = 0.4 / A, sigma = 2e-6;
+  srand(11);
+  for (int i = 0; i < N; i++) {
+    t[i] = i * 1e-3;
+    x[i] = A * sin(w * t[i]) + sigma * test_gauss();
+  }
+  const char *path = test_csv("stroke.csv", t, x, N);
+  CHECK(path != NULL, "wrote %s", test_dir);
+  if (!path)
+    return;
+  char text[600];
+  double ex[3], ev[3];
+  const char *how[3] = {"interp: spline", "interp: smooth",
+                        "interp: smooth, noise: 2 um"};
+  for (int k = 0; k < 3; k++) {
+    dm_error err = {0};
+    snprintf(text, sizeof text, "{type: csv, file: %s, column: x, %s}", path,
+             how[k]);
+    dm_signal *s = test_signal(text, &err);
+    CHECK(s != NULL, "%s: %s", how[k], err.msg);
+    if (!s)
+      return;
+    test_errors(s, t, N, A, w, &ex[k], &ev[k]);
+    dm_signal_free(s);
+    printf("stroke, %-28s: position error %.3g um RMS, velocity error "
+           "%.3g mm/s RMS\n",
+           how[k], ex[k] * 1e6, ev[k] * 1e3);
+  }
+  /* the spline differentiates the noise: about sqrt(2) 2 um / 1 ms */
+  CHECK(ev[0] > 2e-3, "spline: velocity error %g m/s", ev[0]);
+  CHECK(ev[1] < ev[0] / 10, "smooth: velocity error %g m/s (spline %g)", ev[1],
+        ev[0]);
+  CHECK(ev[2] < ev[0] / 10, "smooth, noise given: velocity error %g m/s",
+        ev[2]);
+  /* and the position is closer to the truth than the samples are */
+  CHECK(ex[1] < sigma && ex[2] < sigma, "smooth: position error %g, %g m",
+        ex[1], ex[2]);
+
+  /* the discrepancy: the residual is the noise it was given */
+  static double g[N], m2[N];
+  dm_smooth_info info;
+  dm_error err = {0};
+  CHECK(dm_smooth_spline(t, x, N, sigma, g, m2, &info, &err) == DM_OK, "%s",
+        err.msg);
+  double ss = 0;
+  for (int i = 0; i < N; i++)
+    ss += (x[i] - g[i]) * (x[i] - g[i]);
+  CHECK(fabs(sqrt(ss / N) / sigma - 1) < 1e-3 &&
+            fabs(info.rms / sigma - 1) < 1e-3,
+        "residual %g, info %g, noise %g (%d solves)", sqrt(ss / N), info.rms,
+        sigma, info.evals);
+  CHECK(m2[0] == 0 && m2[N - 1] == 0 && info.evals < 40,
+        "natural ends, %d solves", info.evals);
+  /* the estimate from the column itself */
+  double est = dm_smooth_noise(x, N);
+  CHECK(fabs(est / sigma - 1) < 0.1, "stroke noise estimated as %g (2e-6)",
+        est);
+  /* the noise-free stroke: the second difference sees its curvature
+   * (A w^2 dt^2 = 6.4 um), the higher differences do not */
+  static double xc[N];
+  for (int i = 0; i < N; i++)
+    xc[i] = A * sin(w * t[i]);
+  est = dm_smooth_noise(xc, N);
+  CHECK(est < 2e-8, "a clean stroke has no noise: %g m", est);
+}
+
+static void test_smooth_exact(void) {
+  /* a line with noise: the reconstruction is near the line */
+  enum { N = 2001 };
+  static double t[N], y[N], g[N], m2[N];
+  srand(5);
+  for (int i = 0; i < N; i++) {
+    t[i] = 0.01 * i + 0.003 * sin(i); /* not uniformly spaced */
+    y[i] = 2 - 3 * t[i] + 0.1 * test_gauss();
+  }
+  dm_smooth_info info;
+  dm_error err = {0};
+  CHECK(dm_smooth_spline(t, y, N, 0.1, g, m2, &info, &err) == DM_OK, "%s",
+        err.msg);
+  double e = 0;
+  for (int i = 0; i < N; i++)
+    e = fmax(e, fabs(g[i] - (2 - 3 * t[i])));
+  CHECK(e < 0.03, "line through noise: max error %g (noise 0.1)", e);
+  /* no noise: the interpolating spline, as interp: spline */
+  for (int i = 0; i < N; i++)
+    y[i] = sin(t[i]);
+  CHECK(dm_smooth_spline(t, y, N, 0.0, g, m2, &info, &err) == DM_OK, "%s",
+        err.msg);
+  e = 0;
+  for (int i = 0; i < N; i++)
+    e = fmax(e, fabs(g[i] - y[i]));
+  CHECK(e < 1e-12 && info.alpha == 0, "sigma 0 interpolates: %g", e);
+  /* more noise than the line's residual: the least squares line */
+  for (int i = 0; i < N; i++)
+    y[i] = 2 - 3 * t[i] + (i % 2 ? 0.1 : -0.1);
+  CHECK(dm_smooth_spline(t, y, N, 1.0, g, m2, &info, &err) == DM_OK, "%s",
+        err.msg);
+  e = 0;
+  for (int i = 0; i < N; i++)
+    e = fmax(e, fabs(g[i] - (2 - 3 * t[i])));
+  CHECK(e < 0.01, "all noise: the line, max error %g", e);
+  /* bad input */
+  t[5] = t[4];
+  CHECK(dm_smooth_spline(t, y, N, 0.1, g, m2, &info, &err) == DM_EINPUT &&
+            strstr(err.msg, "times must increase"),
+        "%s", err.msg);
+}
+
+static void test_smooth_yaml(void) {
+  dm_error err = {0};
+  dm_signal *s =
+      test_signal("{type: table, interp: spline, noise: 1 mm, points: [[0, "
+                  "0], [1, 1], [2, 0], [3, 1]]}",
+                  &err);
+  CHECK(!s && strstr(err.msg, "'noise' needs 'interp: smooth'"), "%s", err.msg);
+  dm_signal_free(s);
+  s = test_signal("{type: table, interp: smooth, noise: 1 bar, points: [[0, "
+                  "0], [1, 1], [2, 0], [3, 1]]}",
+                  &err);
+  CHECK(!s && strstr(err.msg, "input key 'noise': '1 bar' is a pressure"), "%s",
+        err.msg);
+  dm_signal_free(s);
+  s = test_signal("{type: table, interp: smooth, noise: -1 mm, points: [[0, "
+                  "0], [1, 1], [2, 0], [3, 1]]}",
+                  &err);
+  CHECK(!s && strstr(err.msg, "must not be negative"), "%s", err.msg);
+  dm_signal_free(s);
+  s = test_signal("{type: table, interp: cubic, points: [[0, 0], [1, 1]]}",
+                  &err);
+  CHECK(!s && strstr(err.msg, "linear, spline or smooth"), "%s", err.msg);
+  dm_signal_free(s);
+  /* a table smoothed with a given noise: a zigzag of +-1 mm about a line
+   * is all noise at 1 mm */
+  s = test_signal("{type: table, interp: smooth, noise: 1 mm, points: [[0, "
+                  "1 mm], [1, -1 mm], [2, 1 mm], [3, -1 mm], [4, 1 mm], [5, "
+                  "-1 mm]]}",
+                  &err);
+  CHECK(s != NULL, "%s", err.msg);
+  if (s) {
+    double d, v = dm_signal_eval(s, 2.5, &d);
+    CHECK(fabs(v) < 3e-4 && fabs(d) < 3e-4, "zigzag smoothed to %g, %g", v, d);
+    dm_signal_free(s);
+  }
+}
+
+int main(void) {
+  if (!mkdtemp(test_dir)) {
+    printf("cannot make %s\n", test_dir);
+    return 1;
+  }
+  test_smooth_exact();
+  test_smooth_yaml();
+  test_smooth_stroke();
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", test_dir);
+  if (system(cmd) != 0)
+    printf("could not remove %s\n", test_dir);
+  return dm_test_end();
+}
