@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include "../unit/dm_test.h"
+#include "dm_data.h"
+#include "dm_noise.h"
 #include "dm_signal.h"
 #include "dm_smooth.h"
 #include "dm_yaml.h"
@@ -214,6 +216,89 @@ static void test_smooth_yaml(void) {
   }
 }
 
+/* The noise estimate against noise of known variance on a 2 Hz signal at
+ * 1 kHz, 60 s (120 cycles). */
+enum { NZ = 60000 };
+static double nz_t[NZ], nz_v[NZ];
+
+static void test_noise_case(const char *what, double truth, double tol,
+                            dm_noise_method want) {
+  dm_noise_est e;
+  double s = dm_noise_estimate(nz_t, nz_v, NZ, &e);
+  printf("noise, %-34s: true %.4g, estimate %.4g (%s; spectral %.4g, "
+         "bound %.4g, second difference %.4g; f0 %.4g Hz, %zu segments)\n",
+         what, truth, s, dm_noise_method_name(e.method), e.spectral, e.bound,
+         e.diff2, e.f0, e.segments);
+  CHECK(fabs(s / truth - 1) < tol, "%s: %g estimated as %g", what, truth, s);
+  CHECK(e.method == want, "%s: decided by %s", what,
+        dm_noise_method_name(e.method));
+  CHECK(s == e.sigma, "the result is the struct's");
+}
+
+static void test_noise(void) {
+  srand(17);
+  for (int i = 0; i < NZ; i++)
+    nz_t[i] = i * 1e-3;
+  /* white noise on a sine */
+  for (int i = 0; i < NZ; i++)
+    nz_v[i] = 1000 * sin(2 * M_PI * 2 * nz_t[i]) + 5 * test_gauss();
+  test_noise_case("white 5 on a sine", 5, 0.05, DM_NOISE_SPECTRUM);
+  /* coloured: white noise through a first-order low pass at 30 Hz, scaled
+   * to a standard deviation of 0.6; its second difference sees little */
+  double a = exp(-2 * M_PI * 30 * 1e-3), y = 0;
+  double b = sqrt(1 - a * a) * 0.6;
+  for (int i = 0; i < 2000; i++)
+    y = a * y + b * test_gauss();
+  for (int i = 0; i < NZ; i++) {
+    y = a * y + b * test_gauss();
+    nz_v[i] = 300 * sin(2 * M_PI * 2 * nz_t[i]) + y;
+  }
+  test_noise_case("low-pass (30 Hz) 0.6 on a sine", 0.6, 0.15,
+                  DM_NOISE_SPECTRUM);
+  double d2 = dm_data_noise(nz_v, NZ);
+  CHECK(d2 < 0.6 * 0.6, "the second difference fails there: %g", d2);
+  /* quantized to 1 N after white noise of 0.5 N: the quantization error
+   * is then uniform and independent, of variance 1/12 */
+  for (int i = 0; i < NZ; i++)
+    nz_v[i] = floor(1000 * sin(2 * M_PI * 2.0137 * nz_t[i] + 0.3) +
+                    0.5 * test_gauss() + 0.5);
+  test_noise_case("0.5 quantized to 1", sqrt(0.25 + 1.0 / 12), 0.1,
+                  DM_NOISE_SPECTRUM);
+  /* quantized with no noise: the error of a pure sine is a function of
+   * its phase, so partly on the harmonics; the estimate is within 20 % */
+  for (int i = 0; i < NZ; i++)
+    nz_v[i] = floor(1000 * sin(2 * M_PI * 2.0137 * nz_t[i] + 0.3) + 0.5);
+  test_noise_case("quantized to 1", sqrt(1.0 / 12), 0.2, DM_NOISE_BOUND);
+  /* the same, repeating every cycle (exactly 500 samples): all of the
+   * error is on the harmonics, the floor is empty, the bound decides */
+  for (int i = 0; i < NZ; i++)
+    nz_v[i] = floor(1000 * sin(2 * M_PI * 2 * nz_t[i] + 0.3) + 0.5);
+  test_noise_case("quantized, repeating every cycle", sqrt(1.0 / 12), 0.2,
+                  DM_NOISE_BOUND);
+  /* a damper's force: a knee at 2 % of the peak velocity, friction that
+   * reverses within 5 % of it (harmonics strong to the 50th and beyond)
+   * and white noise */
+  for (int i = 0; i < NZ; i++) {
+    double vel = cos(2 * M_PI * 2.0137 * nz_t[i]);
+    double f = (vel > 0 ? 800 : 500) * vel / sqrt(fabs(vel) + 0.02);
+    nz_v[i] = f + 26 * tanh(vel / 0.05) + 0.6 * test_gauss();
+  }
+  test_noise_case("white 0.6 on a damper force", 0.6, 0.1, DM_NOISE_SPECTRUM);
+  d2 = dm_data_noise(nz_v, NZ);
+  CHECK(fabs(d2 / 0.6 - 1) < 0.1, "second difference there: %g", d2);
+  /* too few cycles: the difference estimate alone */
+  dm_noise_est e;
+  for (int i = 0; i < 3000; i++)
+    nz_v[i] = 1000 * sin(2 * M_PI * 2 * nz_t[i]) + 5 * test_gauss();
+  double s = dm_noise_estimate(nz_t, nz_v, 3000, &e);
+  CHECK(e.method == DM_NOISE_DIFF && fabs(s / 5 - 1) < 0.08 &&
+            strstr(e.why, "cycles") && isnan(e.spectral),
+        "6 cycles: %g by %s (%s)", s, dm_noise_method_name(e.method), e.why);
+  s = dm_noise_estimate(nz_t, nz_v, 100, &e);
+  CHECK(e.method == DM_NOISE_DIFF && strstr(e.why, "512"), "100 samples: %s",
+        e.why);
+}
+
 int main(void) {
   if (!mkdtemp(test_dir)) {
     printf("cannot make %s\n", test_dir);
@@ -222,6 +307,7 @@ int main(void) {
   test_smooth_exact();
   test_smooth_yaml();
   test_smooth_stroke();
+  test_noise();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", test_dir);
   if (system(cmd) != 0)
