@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "dm_csv.h"
+#include "dm_smooth.h"
 
 static int data_column(const dm_csv *csv, const char *name, const char *unit,
                        const char *role, double **out, dm_error *err) {
@@ -18,6 +19,59 @@ static int data_column(const dm_csv *csv, const char *name, const char *unit,
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   rc = dm_csv_column_si(csv, col, unit, *out, err);
   return rc ? dm_error_prefix(err, "%s: ", role) : DM_OK;
+}
+
+/* Each drive's reconstruction, as dm_simexp will have the model read it
+ * (interp: smooth with the noise found here). */
+static int data_reconstruct(const dm_experiment *e, dm_data *d, dm_error *err) {
+  size_t nd = e->n_drive ? e->n_drive : 1, n = d->n;
+  d->drive_noise = calloc(nd, sizeof *d->drive_noise);
+  d->drive_est = calloc(nd, sizeof *d->drive_est);
+  d->drive_fit = calloc(nd, sizeof *d->drive_fit);
+  d->drive_m2 = calloc(nd, sizeof *d->drive_m2);
+  d->drive_resid = calloc(nd, sizeof *d->drive_resid);
+  if (!d->drive_noise || !d->drive_est || !d->drive_fit || !d->drive_m2 ||
+      !d->drive_resid)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  for (size_t i = 0; i < e->n_drive; i++) {
+    const dm_exp_drive *dr = &e->drive[i];
+    double *x = d->drive[i];
+    d->drive_fit[i] = malloc(n * sizeof **d->drive_fit);
+    d->drive_m2[i] = calloc(n, sizeof **d->drive_m2);
+    if (!d->drive_fit[i] || !d->drive_m2[i])
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    if (dr->interp != DM_EXP_SMOOTH) {
+      /* through every sample: the spline's curvatures as dm_signal's */
+      memcpy(d->drive_fit[i], x, n * sizeof *x);
+      d->drive_est[i] = (dm_noise_est){.spectral = NAN, .why = "not smoothed"};
+      if (dr->interp == DM_EXP_SPLINE) {
+        int rc = dm_smooth_spline(d->t, x, n, 0.0, d->drive_fit[i],
+                                  d->drive_m2[i], NULL, err);
+        if (rc)
+          return dm_error_prefix(err, "drive %s: ", dr->param);
+      }
+      continue;
+    }
+    double sigma = dr->noise;
+    if (sigma < 0) {
+      sigma = dm_noise_estimate(d->t, x, n, &d->drive_est[i]);
+      if (isnan(sigma))
+        return dm_error_set(err, DM_ENOMEM, "out of memory");
+    } else {
+      d->drive_est[i] = (dm_noise_est){.sigma = sigma,
+                                       .spectral = NAN,
+                                       .method = DM_NOISE_DIFF,
+                                       .why = "given (noise:)"};
+    }
+    d->drive_noise[i] = sigma;
+    dm_smooth_info info;
+    int rc = dm_smooth_spline(d->t, x, n, sigma, d->drive_fit[i],
+                              d->drive_m2[i], &info, err);
+    if (rc)
+      return dm_error_prefix(err, "drive %s: ", dr->param);
+    d->drive_resid[i] = info.rms;
+  }
+  return DM_OK;
 }
 
 int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
@@ -58,6 +112,8 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
                           &d->drive[i], err)))
       goto fail;
   }
+  if ((rc = data_reconstruct(e, d, err)))
+    goto fail;
   for (size_t i = 0; i < e->n_compare; i++) {
     char role[300];
     snprintf(role, sizeof role, "compare %s", e->compare[i].output);
@@ -78,6 +134,15 @@ void dm_data_free(dm_data *d) {
     free(d->drive[i]);
   for (size_t i = 0; d->meas && i < d->n_meas; i++)
     free(d->meas[i]);
+  for (size_t i = 0; d->drive_fit && i < d->n_drive; i++)
+    free(d->drive_fit[i]);
+  for (size_t i = 0; d->drive_m2 && i < d->n_drive; i++)
+    free(d->drive_m2[i]);
+  free(d->drive_fit);
+  free(d->drive_m2);
+  free(d->drive_noise);
+  free(d->drive_est);
+  free(d->drive_resid);
   free(d->t);
   free(d->path);
   free(d->drive);
@@ -137,4 +202,27 @@ double dm_data_spacing(const dm_data *d) {
   double m = dt[(d->n - 1) / 2];
   free(dt);
   return m;
+}
+
+double dm_data_drive_residual(const dm_data *d, size_t i) {
+  return d->drive_resid && i < d->n_drive ? d->drive_resid[i] : 0.0;
+}
+
+void dm_data_drive_rate(const dm_data *d, size_t i, double *out) {
+  size_t n = d->n;
+  const double *g = d->drive_fit[i], *m2 = d->drive_m2[i], *t = d->t;
+  if (n < 2) {
+    if (n)
+      out[0] = 0.0;
+    return;
+  }
+  /* the slope of the cubic on [t_k, t_k+1] at its left end (at its right
+   * end for the last sample) */
+  for (size_t k = 0; k + 1 < n; k++) {
+    double h = t[k + 1] - t[k];
+    out[k] = (g[k + 1] - g[k]) / h - (2.0 * m2[k] + m2[k + 1]) * h / 6.0;
+  }
+  double h = t[n - 1] - t[n - 2];
+  out[n - 1] =
+      (g[n - 1] - g[n - 2]) / h + (m2[n - 2] + 2.0 * m2[n - 1]) * h / 6.0;
 }

@@ -5,6 +5,7 @@
 #define DM_DATA_H
 
 #include "dm_experiment.h"
+#include "dm_noise.h"
 
 /* Fewer samples than this cannot carry a fit. */
 #define DM_DATA_MIN_SAMPLES 10
@@ -15,6 +16,16 @@ typedef struct dm_data {
   double *t;
   double **drive; /* per experiment drive: n values */
   double **meas;  /* per compared output: n values */
+  /* The drive's reconstruction, which the model sees (dm_simexp): per
+   * drive, the noise its smoothing leaves in the residual (the drive's
+   * `noise:`, or dm_noise_estimate of the column; 0 for spline and
+   * linear), how that was estimated, the reconstruction's values and
+   * second derivatives at the samples (a natural cubic spline), and the
+   * RMS of data - reconstruction. */
+  double *drive_noise;
+  dm_noise_est *drive_est;
+  double **drive_fit, **drive_m2;
+  double *drive_resid;
 } dm_data;
 
 /* Errors name the file, and the row and column where there is one:
@@ -44,5 +55,15 @@ void dm_data_derivative(const dm_data *d, const double *v, double *out);
  * noise of variance s^2 the second difference has variance 6 s^2). A
  * smooth signal contributes only its curvature at the sample spacing. */
 double dm_data_noise(const double *v, size_t n);
+
+/* The RMS of drive i's data minus its reconstruction: how far the input
+ * the model sees is from the measured column (about its noise for
+ * interp: smooth, 0 for spline and linear). */
+double dm_data_drive_residual(const dm_data *d, size_t i);
+
+/* The rate of drive i's reconstruction at the samples, into out (n
+ * values): the measured stroke's velocity, with its noise smoothed away,
+ * as the model sees it. */
+void dm_data_drive_rate(const dm_data *d, size_t i, double *out);
 
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dm_probe.h"
+#include "dm_units.h"
 
 /* "comp.param" -> the component and the parameter's definition. */
 static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
@@ -33,6 +34,44 @@ static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
   return DM_OK;
 }
 
+/* {column: x, interp: smooth | spline | linear, noise: 2 um} */
+static int exp_parse_drive_opts(const dm_ynode *k, const dm_ynode *v,
+                                dm_exp_drive *d, const dm_ynode **col,
+                                dm_error *err) {
+  static const char *const keys[] = {"column", "interp", "noise", NULL};
+  int rc = dm_yaml_check_keys(v, keys, "a drive", err);
+  if (rc)
+    return rc;
+  *col = dm_yaml_get(v, "column");
+  if (!*col)
+    return dm_yaml_error(err, v, "drive '%s' needs 'column'", k->str);
+  const dm_ynode *in = dm_yaml_get(v, "interp");
+  if (in) {
+    static const char *const names[] = {"smooth", "spline", "linear"};
+    int found = -1;
+    for (int i = 0; i < 3; i++)
+      if (in->kind == DM_Y_SCALAR && strcmp(in->str, names[i]) == 0)
+        found = i;
+    if (found < 0)
+      return dm_yaml_error(err, in,
+                           "'interp' must be smooth, spline or linear");
+    d->interp = (dm_exp_interp)found;
+  }
+  const dm_ynode *nn = dm_yaml_get(v, "noise");
+  if (nn) {
+    if (d->interp != DM_EXP_SMOOTH)
+      return dm_yaml_error(err, nn, "'noise' needs 'interp: smooth'");
+    if (nn->kind != DM_Y_SCALAR)
+      return dm_yaml_error(err, nn, "'noise' must be a number with a unit");
+    if (dm_units_convert_diff(nn->str, d->unit, &d->noise, err) != DM_OK)
+      return dm_error_prefix(err, "%s:%d:%d: drive '%s': noise: ", nn->file,
+                             nn->line, nn->col, k->str);
+    if (!(d->noise >= 0))
+      return dm_yaml_error(err, nn, "'noise' must not be negative");
+  }
+  return DM_OK;
+}
+
 static int exp_parse_drive(const dm_model *m, const dm_ynode *map,
                            dm_experiment *e, dm_error *err) {
   int rc = dm_yaml_expect(map, DM_Y_MAP, "key 'drive'", err);
@@ -54,13 +93,18 @@ static int exp_parse_drive(const dm_model *m, const dm_ynode *map,
                            "can drive only a parameter that is a function "
                            "of time)",
                            k->str);
-    if ((rc = dm_yaml_expect(v, DM_Y_SCALAR, "a drive's column", err)))
-      return rc;
     dm_exp_drive *d = &e->drive[e->n_drive++];
-    d->param = strdup(k->str);
-    d->column = strdup(v->str);
     d->unit = def->unit;
     d->where = k;
+    d->noise = -1.0;
+    d->interp = DM_EXP_SMOOTH;
+    const dm_ynode *col = v;
+    if (v->kind == DM_Y_MAP && (rc = exp_parse_drive_opts(k, v, d, &col, err)))
+      return rc;
+    if ((rc = dm_yaml_expect(col, DM_Y_SCALAR, "a drive's column", err)))
+      return rc;
+    d->param = strdup(k->str);
+    d->column = strdup(col->str);
     if (!d->param || !d->column)
       return dm_error_set(err, DM_ENOMEM, "out of memory");
     if (strcmp(def->unit, "m^3/s") == 0 && e->kind != DM_EXP_DYNO)

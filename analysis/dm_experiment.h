@@ -4,7 +4,9 @@
  *
  *   experiment:
  *     time: time                 # the data's time column (default "time")
- *     drive: {pump.Q: Q}         # signal parameter <- column
+ *     drive: {pump.Q: Q}         # signal parameter <- column; or
+ *                                # {column: x, interp: spline | linear |
+ *                                #  smooth, noise: 2 um}
  *     compare: {valve.dp: dp}    # output path <- column; or
  *                                # {column: dp, offset: false}
  *   fit:
@@ -28,11 +30,20 @@ typedef enum dm_exp_kind {
   DM_EXP_DYNO = 2   /* driven by a displacement [m] */
 } dm_exp_kind;
 
+/* How a drive's samples become the model's input (interp: of a csv input). */
+typedef enum dm_exp_interp {
+  DM_EXP_SMOOTH = 0, /* smoothing spline, residual = the column's noise */
+  DM_EXP_SPLINE = 1, /* natural cubic spline through every sample */
+  DM_EXP_LINEAR = 2
+} dm_exp_interp;
+
 typedef struct dm_exp_drive {
   char *param;  /* "comp.param", a SIGNAL parameter */
   char *column; /* data column */
   const char *unit;
   const dm_ynode *where;
+  dm_exp_interp interp; /* smooth unless the drive says otherwise */
+  double noise;         /* given noise [unit], or -1: estimated per file */
 } dm_exp_drive;
 
 typedef struct dm_exp_compare {

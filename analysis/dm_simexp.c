@@ -97,9 +97,20 @@ static size_t simexp_sets(const dm_experiment *e, const dm_data *d,
   for (size_t i = 0; i < e->n_drive; i++) {
     char *b = bufs + 8192 * i;
     simexp_quote(qc, sizeof qc, e->drive[i].column);
-    snprintf(b, 8192,
-             "%s={type: csv, file: %s, column: %s, time: %s, interp: spline}",
-             e->drive[i].param, qf, qc, qt);
+    /* smoothed with the noise dm_data_load found (or was given), so that
+     * the model sees the reconstruction dm_data holds */
+    const dm_exp_drive *dr = &e->drive[i];
+    if (dr->interp == DM_EXP_SMOOTH)
+      snprintf(b, 8192,
+               "%s={type: csv, file: %s, column: %s, time: %s, interp: "
+               "smooth, noise: %.17g}",
+               dr->param, qf, qc, qt, d->drive_noise ? d->drive_noise[i] : 0);
+    else
+      snprintf(b, 8192,
+               "%s={type: csv, file: %s, column: %s, time: %s, "
+               "interp: %s}",
+               dr->param, qf, qc, qt,
+               dr->interp == DM_EXP_SPLINE ? "spline" : "linear");
     all[k++] = b;
   }
   char *b = bufs + 8192 * e->n_drive;

@@ -33,7 +33,10 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
   s->train = calloc(n_data, sizeof *s->train);
   s->noise = calloc(s->e.n_compare, sizeof *s->noise);
   s->scale = calloc(s->e.n_compare, sizeof *s->scale);
-  if (!s->model || !s->data || !s->train || !s->noise || !s->scale) {
+  s->noise_est = calloc(n_data * (s->e.n_compare ? s->e.n_compare : 1),
+                        sizeof *s->noise_est);
+  if (!s->model || !s->data || !s->train || !s->noise || !s->scale ||
+      !s->noise_est) {
     dm_study_free(s);
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
@@ -52,7 +55,13 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
   for (size_t c = 0; c < s->e.n_compare; c++) {
     double v = 0, n = 0;
     for (size_t i = 0; i < n_data; i++) {
-      double sd = dm_data_noise(s->data[i].meas[c], s->data[i].n);
+      const dm_data *d = &s->data[i];
+      dm_noise_est *ne = &s->noise_est[i * s->e.n_compare + c];
+      double sd = dm_noise_estimate(d->t, d->meas[c], d->n, ne);
+      if (isnan(sd)) {
+        dm_study_free(s);
+        return dm_error_set(err, DM_ENOMEM, "out of memory");
+      }
       v += sd * sd * (double)s->data[i].n;
       n += (double)s->data[i].n;
     }
@@ -72,6 +81,7 @@ void dm_study_free(dm_study *s) {
   free(s->train);
   free(s->noise);
   free(s->scale);
+  free(s->noise_est);
   free(s->model);
   dm_experiment_free(&s->e);
   memset(s, 0, sizeof *s);
@@ -82,14 +92,61 @@ void dm_study_holdout_none(dm_study *s) {
     memset(s->train[i], 1, s->data[i].n);
 }
 
+/* The samples at the start (dir > 0) or the end (dir < 0) of drive i
+ * that stay within the rest threshold of the reconstruction's value
+ * there. */
+static size_t study_rest(const dm_data *d, size_t i, int dir) {
+  const double *x = d->drive[i], *g = d->drive_fit ? d->drive_fit[i] : x;
+  size_t n = d->n;
+  double lo = x[0], hi = x[0];
+  for (size_t k = 1; k < n; k++) {
+    lo = fmin(lo, x[k]);
+    hi = fmax(hi, x[k]);
+  }
+  double sigma = d->drive_est ? d->drive_est[i].sigma : 0.0;
+  if (!(sigma >= 0) || !isfinite(sigma))
+    sigma = 0.0;
+  double thr =
+      fmax(DM_STUDY_REST_NOISE * sigma, DM_STUDY_REST_RANGE * (hi - lo));
+  double ref = dir > 0 ? g[0] : g[n - 1];
+  size_t m = 0;
+  while (m < n && fabs(x[dir > 0 ? m : n - 1 - m] - ref) <= thr)
+    m++;
+  return m;
+}
+
+void dm_study_motion(const dm_study *s, size_t f, size_t *first, size_t *end) {
+  const dm_data *d = &s->data[f];
+  size_t lead = d->n, trail = d->n;
+  for (size_t i = 0; i < d->n_drive; i++) {
+    size_t a = study_rest(d, i, 1), b = study_rest(d, i, -1);
+    lead = a < lead ? a : lead;
+    trail = b < trail ? b : trail;
+  }
+  *first = 0;
+  *end = d->n;
+  if (!d->n_drive || lead + trail >= d->n)
+    return;
+  /* the sample next to the motion stays in it */
+  lead = lead ? lead - 1 : 0;
+  trail = trail ? trail - 1 : 0;
+  if ((double)(d->n - lead - trail) < DM_STUDY_MIN_MOTION * (double)d->n)
+    return;
+  *first = lead;
+  *end = d->n - trail;
+}
+
 void dm_study_holdout_auto(dm_study *s) {
-  /* the last third in time of every file: each test condition (rate,
-   * amplitude, velocity) is in both parts, and what is held out is
-   * predicted forward in time (later cycles: drift) */
+  /* the last third in time of the motion of every file: each test
+   * condition (rate, amplitude, velocity) is in both parts, and what is
+   * held out is predicted forward in time (later cycles: drift), not the
+   * actuator standing after its stop */
   for (size_t f = 0; f < s->n_data; f++) {
     const dm_data *d = &s->data[f];
-    double t_split = d->t[0] + (2.0 / 3.0) * (d->t[d->n - 1] - d->t[0]);
+    size_t a, b;
+    dm_study_motion(s, f, &a, &b);
+    double t_split = d->t[a] + (2.0 / 3.0) * (d->t[b - 1] - d->t[a]);
     for (size_t k = 0; k < d->n; k++)
-      s->train[f][k] = d->t[k] < t_split;
+      s->train[f][k] = !(k < b && d->t[k] >= t_split);
   }
 }

@@ -11,9 +11,13 @@ typedef struct dm_study {
   dm_experiment e;
   size_t n_data;
   dm_data *data;
-  unsigned char **train; /* per file, per sample */
-  double *noise;         /* per compared signal: white-noise estimate */
-  double *scale;         /* per compared signal: measured std deviation */
+  unsigned char **train;   /* per file, per sample */
+  double *noise;           /* per compared signal: noise estimate, pooled
+                              over the files (dm_noise_estimate) */
+  double *scale;           /* per compared signal: measured std deviation */
+  dm_noise_est *noise_est; /* per file and compared signal,
+                              [file * e.n_compare + c]: each file's estimate
+                              and the estimator that decided it */
 } dm_study;
 
 int dm_study_load(const char *model, const char *const *data, size_t n_data,
@@ -21,9 +25,23 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
                   dm_error *err);
 void dm_study_free(dm_study *s);
 
-/* Which samples are held out: the last third in time of every file
- * (later cycles of every test condition). */
+/* Which samples are held out: the last third in time of the motion of
+ * every file (later cycles of every test condition). The motion is the
+ * file without its leading and trailing rest: the samples at either end
+ * where every drive stays within DM_STUDY_REST_NOISE times its noise (or
+ * DM_STUDY_REST_RANGE of its range, if more) of its value at that end, as
+ * a dyno file starts and ends with the actuator standing; those train. A
+ * file whose motion would be shorter than DM_STUDY_MIN_MOTION of it is
+ * taken whole. */
 void dm_study_holdout_auto(dm_study *s);
+
+#define DM_STUDY_REST_NOISE 6.0
+#define DM_STUDY_REST_RANGE 1e-3
+#define DM_STUDY_MIN_MOTION 0.2
+
+/* The motion of file f: samples [*first, *end) (the whole file when it
+ * has no rest at its ends). */
+void dm_study_motion(const dm_study *s, size_t f, size_t *first, size_t *end);
 /* Every sample trains (a plain fit). */
 void dm_study_holdout_none(dm_study *s);
 
