@@ -112,7 +112,8 @@ static size_t study_rest(const dm_data *d, size_t i, int dir) {
   size_t m = 0;
   while (m < n && fabs(x[dir > 0 ? m : n - 1 - m] - ref) <= thr)
     m++;
-  return m;
+  /* a turning point of the motion dwells there too, briefly */
+  return (double)m >= DM_STUDY_MIN_REST * (double)n ? m : 0;
 }
 
 void dm_study_motion(const dm_study *s, size_t f, size_t *first, size_t *end) {

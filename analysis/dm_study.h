@@ -29,14 +29,16 @@ void dm_study_free(dm_study *s);
  * every file (later cycles of every test condition). The motion is the
  * file without its leading and trailing rest: the samples at either end
  * where every drive stays within DM_STUDY_REST_NOISE times its noise (or
- * DM_STUDY_REST_RANGE of its range, if more) of its value at that end, as
- * a dyno file starts and ends with the actuator standing; those train. A
- * file whose motion would be shorter than DM_STUDY_MIN_MOTION of it is
+ * DM_STUDY_REST_RANGE of its range, if more) of its value at that end for
+ * at least DM_STUDY_MIN_REST of the file (shorter, it is a turning point),
+ * as a dyno file starts and ends with the actuator standing; those train.
+ * A file whose motion would be shorter than DM_STUDY_MIN_MOTION of it is
  * taken whole. */
 void dm_study_holdout_auto(dm_study *s);
 
 #define DM_STUDY_REST_NOISE 6.0
 #define DM_STUDY_REST_RANGE 1e-3
+#define DM_STUDY_MIN_REST 0.02
 #define DM_STUDY_MIN_MOTION 0.2
 
 /* The motion of file f: samples [*first, *end) (the whole file when it

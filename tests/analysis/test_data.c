@@ -13,7 +13,9 @@
 #include "dm_data.h"
 #include "dm_noise.h"
 #include "dm_signal.h"
+#include "dm_simexp.h"
 #include "dm_smooth.h"
+#include "dm_study.h"
 #include "dm_yaml.h"
 
 static double test_gauss(void) {
@@ -299,6 +301,259 @@ static void test_noise(void) {
         e.why);
 }
 
+/* Vogel's law of tests/analysis/thermal_drive.yaml's bleed (defaults). */
+static double test_mu(double T) {
+  return 0.017 * exp(1050 * (1 / (T - 120) - 1 / (298.15 - 120)));
+}
+
+/* Item E of issue 10: a `T [degC]` column drives temperature_source.T
+ * through dm_data_load and the experiment's drive, end to end. */
+static void test_temperature_drive(void) {
+  enum { N = 2001 };
+  char path[300];
+  snprintf(path, sizeof path, "%s/thermal.csv", test_dir);
+  FILE *fp = fopen(path, "w");
+  if (!fp) {
+    CHECK(fp != NULL, "cannot write %s", path);
+    return;
+  }
+  static double Tk[N];
+  const double Q = 1e-3 / 60, G = M_PI * pow(1e-3, 4) / (128 * 0.02);
+  srand(23);
+  fprintf(fp, "time (sec),Q [l/min],T [degC],dp (bar)\n");
+  for (int i = 0; i < N; i++) {
+    double t = 0.01 * i, Tc = 20 + 40 * t / 20;
+    Tk[i] = Tc + 273.15;
+    fprintf(fp, "%.2f,1,%.6f,%.9f\n", t, Tc + 0.05 * test_gauss(),
+            Q / G * test_mu(Tk[i]) / 1e5);
+  }
+  fclose(fp);
+  const char *files[1] = {path};
+  dm_study st;
+  dm_error err = {0};
+  int rc = dm_study_load("analysis/thermal_drive.yaml", files, 1, NULL, 0, &st,
+                         &err);
+  CHECK(rc == DM_OK, "load: %s", err.msg);
+  if (rc)
+    return;
+  const dm_data *d = &st.data[0];
+  CHECK(st.e.n_drive == 2 && strcmp(st.e.drive[1].param, "oil.T") == 0 &&
+            strcmp(st.e.drive[1].unit, "K") == 0,
+        "the temperature drive");
+  /* the column in kelvin: the noise averages out of the mean offset */
+  double off = 0;
+  for (int i = 0; i < N; i++)
+    off += (d->drive[1][i] - Tk[i]) / N;
+  CHECK(fabs(off) < 0.01, "T [degC] read as K: mean offset %g K", off);
+  /* noise: 0.05 degC is a difference, 0.05 K */
+  CHECK(fabs(d->drive_noise[1] - 0.05) < 1e-15, "noise %.17g K",
+        d->drive_noise[1]);
+  double res = dm_data_drive_residual(d, 1);
+  CHECK(fabs(res / 0.05 - 1) < 1e-3, "reconstruction residual %g K", res);
+  CHECK(dm_data_drive_residual(d, 0) < 1e-12, "Q is constant: residual %g",
+        dm_data_drive_residual(d, 0));
+  /* the compared T [degC] column in kelvin too */
+  CHECK(fabs(d->meas[1][0] - Tk[0]) < 0.3, "compared T %g K", d->meas[1][0]);
+
+  static double pdp[N], pT[N];
+  double *pred[2] = {pdp, pT};
+  dm_simexp_out out = {.pred = pred};
+  rc = dm_simexp_run(st.model, &st.e, d, NULL, 0, &out, &err);
+  CHECK(rc == DM_OK && out.n_valid == N, "run: %s", err.msg);
+  if (!rc) {
+    double e = 0, et = 0, es = 0;
+    for (int i = 0; i < N; i++) {
+      double want = Q / G * test_mu(Tk[i]);
+      e = fmax(e, fabs(pdp[i] / want - 1));
+      et = fmax(et, fabs(pT[i] - Tk[i]));
+      es += pow(pT[i] - Tk[i], 2) / N;
+    }
+    /* dp falls by a factor mu(60 C)/mu(20 C) = 0.27 over the run */
+    CHECK(e < 2e-3, "dp against the closed form: max relative error %g", e);
+    CHECK(sqrt(es) < 0.02 && et < 0.1,
+          "the model's T against the true one: RMS %g, max %g K", sqrt(es), et);
+    printf("temperature drive: dp within %.2g of the closed form, T within "
+           "%.2g K RMS of the truth (measured with 0.05 K of noise)\n",
+           e, sqrt(es));
+  }
+  dm_study_free(&st);
+}
+
+/* A model file in the test directory with the given experiment: a flow
+ * through a laminar tube, or (body set) that body. */
+static const char *test_model_body(const char *name, const char *body,
+                                   const char *experiment) {
+  static char path[300];
+  snprintf(path, sizeof path, "%s/%s", test_dir, name);
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return NULL;
+  fprintf(fp, "name: m\n%sexperiment: %s\n", body, experiment);
+  fclose(fp);
+  return path;
+}
+
+static const char *test_model(const char *name, const char *experiment) {
+  return test_model_body(
+      name,
+      "components:\n"
+      "  pump: {type: flow_source, Q: 0}\n"
+      "  tube: {type: laminar_restriction, d: 1 mm, L: 20 mm}\n"
+      "  tank: {type: pressure_source, p: 0}\n"
+      "connections:\n  in: [pump.a, tube.a]\n  out: [tube.b, tank.a]\n",
+      experiment);
+}
+
+/* A drive's options, and what a bad one says. */
+static void test_drive_options(void) {
+  static const struct {
+    const char *exp, *msg;
+  } bad[] = {
+      {"{drive: {pump.Q: {column: Q, interp: cubic}}, compare: {tube.dp: dp}}",
+       "'interp' must be smooth, spline or linear"},
+      {"{drive: {pump.Q: {column: Q, interp: spline, noise: 1 l/min}}, "
+       "compare: {tube.dp: dp}}",
+       "'noise' needs 'interp: smooth'"},
+      {"{drive: {pump.Q: {column: Q, noise: 1 bar}}, compare: {tube.dp: dp}}",
+       "drive 'pump.Q': noise: '1 bar' is a pressure [Pa], expected a volume "
+       "flow [m^3/s]"},
+      {"{drive: {pump.Q: {interp: smooth}}, compare: {tube.dp: dp}}",
+       "drive 'pump.Q' needs 'column'"},
+      {"{drive: {pump.Q: {column: Q, smooth: 1}}, compare: {tube.dp: dp}}",
+       "unknown key 'smooth'"},
+  };
+  char data[300];
+  snprintf(data, sizeof data, "%s/q.csv", test_dir);
+  FILE *fp = fopen(data, "w");
+  if (!fp)
+    return;
+  fprintf(fp, "time,Q [l/min],dp [bar]\n");
+  for (int i = 0; i < 20; i++)
+    fprintf(fp, "%g,%g,%g\n", 0.1 * i, 0.5 * i, 0.1 * i);
+  fclose(fp);
+  const char *files[1] = {data};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    const char *m = test_model("bad.yaml", bad[k].exp);
+    dm_study st;
+    dm_error err = {0};
+    int rc = dm_study_load(m, files, 1, NULL, 0, &st, &err);
+    CHECK(rc == DM_EINPUT && strstr(err.msg, bad[k].msg), "'%s': %s",
+          bad[k].exp, err.msg);
+    if (!rc)
+      dm_study_free(&st);
+  }
+  /* spline and linear leave the samples as they are; smooth with a given
+   * noise leaves that noise */
+  static const char *const good[] = {
+      "{drive: {pump.Q: {column: Q, interp: spline}}, compare: {tube.dp: dp}}",
+      "{drive: {pump.Q: {column: Q, interp: linear}}, compare: {tube.dp: dp}}",
+      "{drive: {pump.Q: {column: Q, noise: 0.01 l/min}}, compare: {tube.dp: "
+      "dp}}"};
+  for (int k = 0; k < 3; k++) {
+    const char *m = test_model("good.yaml", good[k]);
+    dm_study st;
+    dm_error err = {0};
+    int rc = dm_study_load(m, files, 1, NULL, 0, &st, &err);
+    CHECK(rc == DM_OK, "'%s': %s", good[k], err.msg);
+    if (rc)
+      continue;
+    CHECK(st.e.drive[0].interp == (dm_exp_interp)(k < 2 ? k + 1 : 0),
+          "interp %d", (int)st.e.drive[0].interp);
+    if (k < 2)
+      CHECK(st.data[0].drive_fit[0][7] == st.data[0].drive[0][7] &&
+                dm_data_drive_residual(&st.data[0], 0) == 0,
+            "not smoothed");
+    else
+      CHECK(fabs(st.data[0].drive_noise[0] - 0.01e-3 / 60) < 1e-20, "noise %g",
+            st.data[0].drive_noise[0]);
+    /* the reconstruction's rate of a ramp of 0.5 l/min per 0.1 s */
+    double rate[20];
+    dm_data_drive_rate(&st.data[0], 0, rate);
+    CHECK(fabs(rate[10] - 5e-3 / 60) < 1e-9, "rate %g", rate[10]);
+    dm_study_free(&st);
+  }
+}
+
+/* Item D: a dyno file that starts and ends with the actuator standing. */
+static void test_holdout_trim(void) {
+  enum { N = 8001 };
+  char data[300];
+  snprintf(data, sizeof data, "%s/rest.csv", test_dir);
+  FILE *fp = fopen(data, "w");
+  if (!fp)
+    return;
+  srand(29);
+  fprintf(fp, "time,x [mm],F [N]\n");
+  /* 1 s at rest, 5 s of a 2 Hz sine from rest, 2 s at rest again, 2 um of
+   * noise on the stroke throughout */
+  for (int i = 0; i < N; i++) {
+    double t = 1e-3 * i;
+    double x = t > 1 && t < 6 ? 25 * sin(2 * M_PI * 2 * (t - 1)) : 0;
+    fprintf(fp, "%.3f,%.6f,%.4f\n", t, x + 2e-3 * test_gauss(),
+            10 * x + test_gauss());
+  }
+  fclose(fp);
+  const char *files[1] = {data};
+  const char *m = test_model_body(
+      "dyno.yaml",
+      "components:\n"
+      "  pos: {type: position_source, x: 0}\n"
+      "  spring: {type: spring, k: 1 N/mm}\n"
+      "  wall: {type: fixed}\n"
+      "connections:\n"
+      "  top: [pos.a, spring.a]\n  ground: [spring.b, wall.a]\n",
+      "{drive: {pos.x: x}, compare: {pos.F: F}}");
+  dm_study st;
+  dm_error err = {0};
+  int rc = dm_study_load(m, files, 1, NULL, 0, &st, &err);
+  CHECK(rc == DM_OK, "%s", err.msg);
+  if (rc)
+    return;
+  size_t a, b;
+  dm_study_motion(&st, 0, &a, &b);
+  const double *t = st.data[0].t;
+  CHECK(fabs(t[a] - 1) < 0.005 && fabs(t[b - 1] - 6) < 0.005,
+        "the motion: %g .. %g s (1 .. 6)", t[a], t[b - 1]);
+  dm_study_holdout_auto(&st);
+  /* held out: the last third of the motion, 4.33 .. 6 s */
+  size_t held = 0;
+  int ok = 1;
+  for (int k = 0; k < N; k++) {
+    int want_held = t[k] >= 1 + 5 * 2.0 / 3 + 0.005 && t[k] < 6 - 0.005;
+    int near_edge =
+        fabs(t[k] - (1 + 5 * 2.0 / 3)) < 0.005 || fabs(t[k] - 6) < 0.005;
+    held += !st.train[0][k];
+    if (!near_edge && want_held != !st.train[0][k])
+      ok = 0;
+  }
+  CHECK(ok && fabs(held * 1e-3 - 5.0 / 3) < 0.01,
+        "held out %zu samples (1667: 4.33 .. 6 s)", held);
+  printf("trimming: the motion is %.3f .. %.3f s of 0 .. 8 s; %zu samples "
+         "held out\n",
+         t[a], t[b - 1], held);
+  dm_study_free(&st);
+
+  /* the whole file moves: the last third in time, as before */
+  fp = fopen(data, "w");
+  fprintf(fp, "time,x [mm],F [N]\n");
+  for (int i = 0; i < 3000; i++)
+    fprintf(fp, "%.3f,%.6f,0\n", 1e-3 * i, 25 * cos(2 * M_PI * 2e-3 * i));
+  fclose(fp);
+  rc = dm_study_load(m, files, 1, NULL, 0, &st, &err);
+  CHECK(rc == DM_OK, "%s", err.msg);
+  if (rc)
+    return;
+  dm_study_motion(&st, 0, &a, &b);
+  CHECK(a == 0 && b == 3000, "no rest: %zu .. %zu", a, b);
+  dm_study_holdout_auto(&st);
+  held = 0;
+  for (int k = 0; k < 3000; k++)
+    held += !st.train[0][k];
+  CHECK(held == 1000 && !st.train[0][2999] && st.train[0][1998],
+        "the last third: %zu held out", held);
+  dm_study_free(&st);
+}
+
 int main(void) {
   if (!mkdtemp(test_dir)) {
     printf("cannot make %s\n", test_dir);
@@ -308,6 +563,9 @@ int main(void) {
   test_smooth_yaml();
   test_smooth_stroke();
   test_noise();
+  test_temperature_drive();
+  test_drive_options();
+  test_holdout_trim();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", test_dir);
   if (system(cmd) != 0)
