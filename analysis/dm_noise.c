@@ -167,9 +167,10 @@ double dm_noise_estimate(const double *t, const double *v, size_t n,
     e.why = "fewer than 512 samples";
     goto done;
   }
-  /* uniform sampling */
-  double dt = (t[n - 1] - t[0]) / (double)(n - 1);
-  for (size_t i = 0; i + 1 < n; i++)
+  /* uniform sampling, but for a shorter last step (a run's end time that
+   * is not on the grid) */
+  double dt = (t[n - 2] - t[0]) / (double)(n - 2);
+  for (size_t i = 0; i + 2 < n; i++)
     if (fabs(t[i + 1] - t[i] - dt) > NOISE_UNIFORM * dt) {
       e.why = "the sampling is not uniform";
       goto done;

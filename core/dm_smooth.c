@@ -12,6 +12,9 @@
 #define SMOOTH_P_MIN 1e-9
 #define SMOOTH_P_MAX 1e12
 #define SMOOTH_MAX_EVALS 80
+/* Orders of differences whose noise estimates agree within this factor
+ * see the same noise. */
+#define SMOOTH_NOISE_MARGIN 1.1
 
 /* The pentadiagonal system R + alpha Q^T Q for the n - 2 interior second
  * derivatives (Green & Silverman 1994, ch. 2): R holds the penalty's
@@ -269,9 +272,10 @@ double dm_smooth_noise(const double *y, size_t n) {
     return NAN;
   }
   memcpy(d, y, n * sizeof *d);
-  double best = INFINITY;
-  for (size_t k = 1; k <= 6 && k + 2 <= n; k++) {
-    size_t m = n - k; /* d holds the k-th differences */
+  double est[7] = {0};
+  int kmax = 1;
+  for (int k = 1; k <= 6 && (size_t)k + 2 <= n; k++) {
+    size_t m = n - (size_t)k; /* d holds the k-th differences */
     for (size_t i = 0; i < m; i++)
       d[i] = d[i + 1] - d[i];
     if (k < 2)
@@ -286,9 +290,20 @@ double dm_smooth_noise(const double *y, size_t n) {
     /* MAD of a zero-mean normal is 0.6745 sigma; a quantized signal that
      * mostly stands still has a median difference of 0: its RMS then */
     double s = med > 0 ? med / 0.6744897501960817 : sqrt(ss / (double)m);
-    s /= sqrt(binom[k]);
-    if (s < best)
-      best = s;
+    est[k] = s / sqrt(binom[k]);
+    kmax = k;
+  }
+  /* the lowest order that is not clearly above a higher one: on white
+   * noise all orders agree and the second difference (the least
+   * scattered) stands; a curvature that leaks into the low orders, or a
+   * low-pass noise that the high orders see less of, moves it up */
+  double best = INFINITY;
+  for (int k = 2; k <= kmax && !isfinite(best); k++) {
+    double lowest = est[k];
+    for (int j = k + 1; j <= kmax; j++)
+      lowest = fmin(lowest, est[j]);
+    if (est[k] <= SMOOTH_NOISE_MARGIN * lowest)
+      best = est[k];
   }
   free(d);
   free(a);

@@ -31,14 +31,17 @@ int dm_smooth_spline(const double *t, const double *y, size_t n, double sigma,
                      double *g, double *m2, dm_smooth_info *info,
                      dm_error *err);
 
-/* A robust lower estimate of the white noise of uniformly sampled y: the
- * smallest over k = 2..6 of the median absolute k-th difference scaled to
- * a standard deviation (white noise of variance s^2 gives the k-th
- * difference the variance C(2k, k) s^2). A smooth, finely sampled signal
- * leaks into the k-th difference as (omega dt)^k, so the higher orders
- * see the noise alone where the second difference sees the stroke's
- * curvature. Coloured (low-pass) noise is underestimated: analysis/
- * dm_noise.h has the spectral estimate that is not. 0 for n < 8. */
+/* A robust estimate of the white noise of uniformly sampled y from its
+ * k-th differences, k = 2..6: the median absolute k-th difference scaled
+ * to a standard deviation (white noise of variance s^2 gives the k-th
+ * difference the variance C(2k, k) s^2), of the lowest order that is not
+ * more than 10 % above a higher one. On white noise all orders agree and
+ * this is the second difference (dm_data_noise); a smooth, finely sampled
+ * signal leaks into the k-th difference as (omega dt)^k, so where the
+ * second difference sees a stroke's curvature a higher order sees the
+ * noise alone. Coloured (low-pass) noise is underestimated (the higher
+ * orders see less of it): analysis/dm_noise.h has the spectral estimate
+ * that is not. 0 for n < 8. */
 double dm_smooth_noise(const double *y, size_t n);
 
 #endif

@@ -130,6 +130,9 @@ static void test_smooth_stroke(void) {
   double est = dm_smooth_noise(x, N);
   CHECK(fabs(est / sigma - 1) < 0.1, "stroke noise estimated as %g (2e-6)",
         est);
+  printf("stroke: noise estimated as %.3g um, smoothing in %d banded "
+         "solves\n",
+         est * 1e6, info.evals);
   /* the noise-free stroke: the second difference sees its curvature
    * (A w^2 dt^2 = 6.4 um), the higher differences do not */
   static double xc[N];
