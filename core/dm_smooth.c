@@ -43,8 +43,7 @@ static void smooth_free(smooth_sys *s) {
   free(s->x);
 }
 
-static int smooth_setup(smooth_sys *s, const double *t, const double *y,
-                        size_t n) {
+static int smooth_setup(smooth_sys *s, const double *y, size_t n) {
   memset(s, 0, sizeof *s);
   s->n = n;
   s->m = n - 2;
@@ -64,6 +63,13 @@ static int smooth_setup(smooth_sys *s, const double *t, const double *y,
   if (!s->h || !s->rd || !s->re || !s->qd || !s->qe || !s->qf || !s->qty ||
       !s->D || !s->l1 || !s->l2 || !s->x)
     return DM_ENOMEM;
+  return DM_OK;
+}
+
+/* The spacings and the bands, from the (normalized) times and values. */
+static void smooth_setup_h(smooth_sys *s, const double *t) {
+  size_t n = s->n, m = s->m;
+  const double *y = s->y;
   for (size_t i = 0; i + 1 < n; i++)
     s->h[i] = t[i + 1] - t[i];
   /* interior unknown j is the knot i = j + 1 */
@@ -81,7 +87,6 @@ static int smooth_setup(smooth_sys *s, const double *t, const double *y,
     if (j + 2 < m)
       s->qf[j] = b / s->h[j + 2];
   }
-  return DM_OK;
 }
 
 /* Solves (R + alpha Q^T Q) gamma = Q^T y; returns the RMS of
@@ -178,13 +183,50 @@ int dm_smooth_spline(const double *t, const double *y, size_t n, double sigma,
     }
     return DM_OK;
   }
+  /* in units of the mean spacing and of the values' spread about their
+   * mean, so that no intermediate overflows whatever the data's units */
+  double hbar = (t[n - 1] - t[0]) / (double)(n - 1), ym = 0, ys = 0;
+  for (size_t i = 0; i < n; i++)
+    ym += (y[i] - ym) / (double)(i + 1);
+  for (size_t i = 0; i < n; i++)
+    ys = fmax(ys, fabs(y[i] - ym));
+  if (!(ys > 0) || !isfinite(ys) || !(hbar > 0) || !isfinite(hbar)) {
+    if (!(ys > 0)) { /* constant */
+      for (size_t i = 0; i < n; i++) {
+        g[i] = y[i];
+        m2[i] = 0.0;
+      }
+      return DM_OK;
+    }
+    return dm_error_set(err, DM_EINPUT,
+                        "smoothing: the values or times are out of range");
+  }
+  double *tn = malloc(n * sizeof *tn), *yn = malloc(n * sizeof *yn);
   smooth_sys s;
-  if (smooth_setup(&s, t, y, n) != DM_OK) {
-    smooth_free(&s);
+  if (!tn || !yn || smooth_setup(&s, yn, n) != DM_OK) {
+    if (tn && yn)
+      smooth_free(&s);
+    free(tn);
+    free(yn);
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
-  double hbar = (t[n - 1] - t[0]) / (double)(n - 1);
-  double scale = hbar * hbar * hbar;
+  for (size_t i = 0; i < n; i++) {
+    tn[i] = (t[i] - t[0]) / hbar;
+    yn[i] = (y[i] - ym) / ys;
+  }
+  for (size_t i = 0; i + 1 < n; i++)
+    if (!(tn[i + 1] > tn[i])) {
+      smooth_free(&s);
+      free(tn);
+      free(yn);
+      return dm_error_set(err, DM_EINPUT,
+                          "smoothing: times too close to tell apart (point "
+                          "%zu)",
+                          i + 2);
+    }
+  smooth_setup_h(&s, tn);
+  const double scale = 1.0;
+  sigma /= ys;
   double alpha = 0.0, r;
   int rc = DM_OK;
   if (!(sigma > 0)) {
@@ -199,8 +241,8 @@ int dm_smooth_spline(const double *t, const double *y, size_t n, double sigma,
     double rb = smooth_solve(&s, exp(ub) * scale);
     info->evals = 2;
     if (ra < 0 || rb < 0) {
-      rc = dm_error_set(err, DM_EINTERNAL,
-                        "smoothing: the banded system is not positive");
+      rc = dm_error_set(err, DM_EINPUT,
+                        "smoothing: the values or times are out of range");
       goto done;
     }
     if (ra >= sigma) { /* noise below the interpolation's round-off */
@@ -223,8 +265,9 @@ int dm_smooth_spline(const double *t, const double *y, size_t n, double sigma,
         rr = smooth_solve(&s, exp(u) * scale);
         info->evals++;
         if (rr < 0) {
-          rc = dm_error_set(err, DM_EINTERNAL,
-                            "smoothing: the banded system is not positive");
+          rc = dm_error_set(err, DM_EINPUT,
+                            "smoothing: the values or times are out of "
+                            "range");
           goto done;
         }
         f = log(fmax(rr, 1e-300)) - ls;
@@ -249,10 +292,16 @@ int dm_smooth_spline(const double *t, const double *y, size_t n, double sigma,
     }
   }
   smooth_result(&s, alpha, g, m2);
-  info->alpha = alpha;
-  info->rms = r;
+  for (size_t i = 0; i < n; i++) {
+    g[i] = ym + ys * g[i];
+    m2[i] *= ys / (hbar * hbar);
+  }
+  info->alpha = alpha * hbar * hbar * hbar;
+  info->rms = r * ys;
 done:
   smooth_free(&s);
+  free(tn);
+  free(yn);
   return rc;
 }
 

@@ -177,6 +177,22 @@ static void test_smooth_exact(void) {
   for (int i = 0; i < N; i++)
     e = fmax(e, fabs(g[i] - (2 - 3 * t[i])));
   CHECK(e < 0.01, "all noise: the line, max error %g", e);
+  /* the same problem in other units: the same reconstruction, scaled */
+  static double g2[N], m22[N], t2[N], y2[N];
+  for (int i = 0; i < N; i++) {
+    y[i] = 2 - 3 * t[i] + 0.1 * test_gauss();
+    y2[i] = 1e250 * y[i];
+    t2[i] = 1e-200 * t[i];
+  }
+  dm_smooth_info i2;
+  CHECK(dm_smooth_spline(t, y, N, 0.1, g, m2, &info, &err) == DM_OK &&
+            dm_smooth_spline(t2, y2, N, 1e249, g2, m22, &i2, &err) == DM_OK,
+        "%s", err.msg);
+  e = 0;
+  for (int i = 0; i < N; i++)
+    e = fmax(e, fabs(g2[i] / 1e250 - g[i]));
+  CHECK(e < 1e-9 && fabs(i2.rms / 1e250 - info.rms) < 1e-9,
+        "scaled by 1e250 in value and 1e-200 in time: %g", e);
   /* bad input */
   t[5] = t[4];
   CHECK(dm_smooth_spline(t, y, N, 0.1, g, m2, &info, &err) == DM_EINPUT &&
