@@ -212,6 +212,8 @@ add_test(NAME fit_cli
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
+dm_test(test_data analysis/test_data.c)
+target_link_libraries(test_data PRIVATE damperlab_analysis)
 # The independent data generator for the diagnosis (tests/diagnose/indep,
 # Python with Debian's numpy/scipy): its physics checked (oil volume and
 # mass balance, energy of a dyno cycle, opening pressures, signs).
