@@ -306,8 +306,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
   /* a model is never exactly right: within twice the noise, a misfit no
    * candidate explains is not worth a verdict of its own */
   dg->verdict = dg->cause ? dm_effects[dg->cause].id
-                : dg->baseline_misfits &&
-                        dg->base.rms_holdout > DM_DIAG_MODEL_FORM * dg->noise_rms
+                : dg->baseline_misfits && dg->base.rms_holdout >
+                                              DM_DIAG_MODEL_FORM * dg->noise_rms
                     ? "model-form"
                     : "none";
   if (dg->cause && !o->single)

@@ -20,8 +20,8 @@ static const char *const effects_thermal_swap[][2] = {
     {"shim_stack", "shim_stack_thermal"}};
 
 typedef struct effects_out {
-  char comps[8192], conns[8192], fit[8192];
-  size_t nc, nn, nf;
+  char comps[8192], conns[8192], fit[8192], exp[1024];
+  size_t nc, nn, nf, nx;
   /* what an effect works on */
   const dm_registry *reg;
   const dm_model *m;
@@ -272,6 +272,20 @@ static int effect_thermal(effects_out *o) {
     snprintf(why, wl, "the names 'effect_oil'/'effect_ambient' are taken");
     return 0;
   }
+  if (o->s->e.temp_col) {
+    /* the oil's temperature was measured: it drives the restrictions'
+     * heat ports, nothing about the heating is inferred */
+    effects_add(o->comps, sizeof o->comps, &o->nc,
+                "  # the oil at its measured temperature\n"
+                "  effect_oil: {type: temperature_source, T: 298.15}\n");
+    effects_add(o->conns, sizeof o->conns, &o->nn,
+                "  effect_oil_node: [%seffect_oil.a]\n", heat);
+    effects_add(o->exp, sizeof o->exp, &o->nx,
+                "  drive: {effect_oil.T: \"%s\"}\n", o->s->e.temp_col);
+    ep[0] = '\0';
+    (void)el;
+    return 1;
+  }
   /* the oil and the damper body as one heat capacity, cooled to the
    * ambient at 25 C (the restrictions' reference temperature) */
   effects_add(o->comps, sizeof o->comps, &o->nc,
@@ -470,6 +484,8 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
         fprintf(f, "connections:\n%s", o->conns);
       if (o->nf)
         fprintf(f, "fit:\n%s", o->fit);
+      if (o->nx)
+        fprintf(f, "experiment:\n%s", o->exp);
       rc = dm_file_commit(h, err);
     }
   }

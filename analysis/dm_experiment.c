@@ -291,7 +291,8 @@ int dm_experiment_parse(const dm_model *m, const dm_netlist *net,
                         "data columns drive which inputs and are compared "
                         "with which outputs; see docs/yaml.md)",
                         m->file);
-  static const char *const keys[] = {"time", "drive", "compare", NULL};
+  static const char *const keys[] = {"time", "drive", "compare", "temperature",
+                                     NULL};
   int rc;
   if ((rc = dm_yaml_expect(x, DM_Y_MAP, "key 'experiment'", err)) ||
       (rc = dm_yaml_check_keys(x, keys, "the experiment", err)))
@@ -303,6 +304,15 @@ int dm_experiment_parse(const dm_model *m, const dm_netlist *net,
   if (!e->time_col) {
     rc = dm_error_set(err, DM_ENOMEM, "out of memory");
     goto fail;
+  }
+  const dm_ynode *tc = dm_yaml_get(x, "temperature");
+  if (tc) {
+    if ((rc = dm_yaml_expect(tc, DM_Y_SCALAR, "key 'temperature'", err)))
+      goto fail;
+    if (!(e->temp_col = strdup(tc->str))) {
+      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+      goto fail;
+    }
   }
   const dm_ynode *d = dm_yaml_get(x, "drive"), *c = dm_yaml_get(x, "compare");
   if (!d || !c) {
@@ -339,5 +349,6 @@ void dm_experiment_free(dm_experiment *e) {
   free(e->compare);
   free(e->free);
   free(e->time_col);
+  free(e->temp_col);
   memset(e, 0, sizeof *e);
 }

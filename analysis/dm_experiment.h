@@ -4,6 +4,7 @@
  *
  *   experiment:
  *     time: time                 # the data's time column (default "time")
+ *     temperature: T             # a measured oil temperature (optional)
  *     drive: {pump.Q: Q}         # signal parameter <- column; or
  *                                # {column: x, interp: spline | linear |
  *                                #  smooth, noise: 2 um}
@@ -72,6 +73,11 @@ typedef struct dm_fit_param {
 
 typedef struct dm_experiment {
   char *time_col;
+  /* `temperature: T`: a data column with the measured oil temperature.
+   * The baseline does not use it (it is isothermal); the thermal
+   * candidate drives its oil's temperature with it instead of inferring
+   * the heating from a heat capacity. NULL: none. */
+  char *temp_col;
   dm_exp_kind kind;
   size_t n_drive, n_compare, n_free;
   dm_exp_drive *drive;

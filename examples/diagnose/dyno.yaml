@@ -5,11 +5,14 @@
 # viscosity, and a rod seal of a nominal 40 N. The data's stroke drives the
 # rod; the measured force is compared with the dyno's.
 #
-# What a user does not know is fitted: the bleed, the gas charge (one
+# What a user does not know is fitted: the bleed and the laminar passage
+# (how much of the low-speed flow follows the viscosity), the gas charge (one
 # pressure for the gas and the oil it loads; the sensor offset is bounded,
 # so the gas force p0 A_rod cannot hide in it), and each shim stack's
 # preload (its cracking pressure) and stiffness (the discs' Young's modulus
-# stands for it: a few percent in thickness are ten in stiffness). The
+# stands for it: a few percent in thickness are ten in stiffness; with the
+# wide ranges, E and h_pre together stand for a valve's preload force and
+# its stiffness, whatever the real stack). The
 # seal stays at its nominal value: friction beyond it is the seal_friction
 # candidate's. `damper diagnose` then tries the effects the baseline leaves
 # out.
@@ -31,10 +34,11 @@ experiment:
   compare: {dyno.F: F}
 fit:
   bleed.D_b: {initial: 1.2 mm, min: 0.3 mm, max: 4 mm}
+  passage.d: {initial: 1.2 mm, min: 0.2 mm, max: 3 mm}
   charge: {targets: [rebound.p0, comp_p.p0, comp_f.p0, gas.p0], initial: 5 bar,
            min: 1.5 bar, max: 25 bar}
-  rebound_stack.h_pre: {initial: 0.05 mm, min: 0 mm, max: 0.5 mm}
-  rebound_stack.E: {initial: 210 GPa, min: 30 GPa, max: 2000 GPa}
-  compression_stack.h_pre: {initial: 0.05 mm, min: 0 mm, max: 0.5 mm}
-  compression_stack.E: {initial: 210 GPa, min: 30 GPa, max: 2000 GPa}
+  rebound_stack.h_pre: {initial: 0.2 mm, min: 0 mm, max: 6 mm}
+  rebound_stack.E: {initial: 100 GPa, min: 5 GPa, max: 2000 GPa}
+  compression_stack.h_pre: {initial: 0.2 mm, min: 0 mm, max: 6 mm}
+  compression_stack.E: {initial: 100 GPa, min: 5 GPa, max: 2000 GPa}
 outputs: [dyno.a.x, dyno.F]
