@@ -13,6 +13,7 @@
 typedef struct dm_data {
   char *path; /* absolute, for the csv inputs that drive the model */
   size_t n, n_drive, n_meas;
+  size_t group; /* the data group it belongs to (dm_group_apply); 0 */
   double *t;
   double **drive; /* per experiment drive: n values */
   double **meas;  /* per compared output: n values */

@@ -37,6 +37,15 @@ int dm_diagnose_is_cause_param(const dm_diagnosis *dg, const char *name) {
                              dg->second[dg->cause2].effect_params, name)));
 }
 
+/* A study of the data groups of the options (dm_group_apply). */
+static int diag_load(const char *model, const char *const *data, size_t n_data,
+                     const dm_diagnose_opts *o, dm_study *s, dm_error *err) {
+  int rc = dm_study_load(model, data, n_data, o->sets, o->n_sets, s, err);
+  if (!rc && (rc = dm_group_apply(s, o->groups, err)))
+    dm_study_free(s);
+  return rc;
+}
+
 typedef struct diag_ctx {
   dm_candidate *cand; /* the round's candidates, [0] unused */
   const dm_diagnose_opts *o;
@@ -51,8 +60,7 @@ typedef struct diag_ctx {
 static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
   dm_error err = {0};
   dm_study s;
-  int rc = dm_study_load(c->path, cx->data, cx->n_data, cx->o->sets,
-                         cx->o->n_sets, &s, &err);
+  int rc = diag_load(c->path, cx->data, cx->n_data, cx->o, &s, &err);
   if (!rc) {
     dm_study_holdout_auto(&s);
     /* the effect's own parameters are scanned: their best start is not
@@ -154,7 +162,7 @@ static void diag_refit_all(dm_diagnosis *dg, const dm_candidate *c,
                            size_t n_data) {
   dm_error err = {0};
   dm_study s;
-  int rc = dm_study_load(c->path, data, n_data, o->sets, o->n_sets, &s, &err);
+  int rc = diag_load(c->path, data, n_data, o, &s, &err);
   if (!rc) {
     for (size_t k = 0; k < s.e.n_free && k < c->fit.n_par; k++) {
       dm_fit_param *f = &s.e.free[k];
@@ -222,7 +230,7 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
   dm_candidate *c1 = &dg->cand[dg->cause];
   dm_error err = {0};
   dm_study s1;
-  if (dm_study_load(c1->path, data, n_data, o->sets, o->n_sets, &s1, &err))
+  if (diag_load(c1->path, data, n_data, o, &s1, &err))
     return;
   char prefix[128];
   snprintf(prefix, sizeof prefix, "%s+", dm_effects[dg->cause].id);
@@ -250,7 +258,7 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
   memset(dg, 0, sizeof *dg);
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  int rc = dm_study_load(model, data, n_data, o->sets, o->n_sets, &dg->s, err);
+  int rc = diag_load(model, data, n_data, o, &dg->s, err);
   if (rc)
     return rc;
   dm_study_holdout_auto(&dg->s);
@@ -316,6 +324,13 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     diag_refit_all(dg,
                    dg->cause2 ? &dg->second[dg->cause2] : &dg->cand[dg->cause],
                    o, data, n_data);
+  if (o->groups && o->groups->n_groups > 1) {
+    const dm_fit_result *ext =
+        dg->final_ok ? &dg->final : dm_diagnose_extended_fit(dg);
+    dg->groups_explained =
+        dm_group_words(s, o->groups, ext->pred, dg->noise_rms, dg->groups_words,
+                       sizeof dg->groups_words);
+  }
   clock_gettime(CLOCK_MONOTONIC, &t1);
   dg->seconds = (double)(t1.tv_sec - t0.tv_sec) +
                 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

@@ -24,6 +24,7 @@
 #define DM_DIAG_MODEL_FORM 2.0
 
 #include "dm_effects.h"
+#include "dm_group.h"
 #include "dm_phase.h"
 
 typedef struct dm_candidate {
@@ -59,6 +60,11 @@ typedef struct dm_diagnosis {
    * noise). */
   const char *verdict;
   dm_phase_report phases; /* the baseline's residual by phase */
+  /* with data groups: each group's RMS error of the extended model (the
+   * baseline's with no cause) and whether the per-group parameters explain
+   * the groups' difference (dm_group_words); "" without groups */
+  char groups_words[2048];
+  int groups_explained;
   /* Forward selection: after the cause, each remaining candidate added to
    * the cause's model (second[k], fitted like the first round) and judged
    * by the same rule against the cause's model; cause2 the one accepted
@@ -76,6 +82,7 @@ typedef struct dm_diagnose_opts {
   int starts; /* the baseline's global look (dm_fit_problem.starts); -1:
                  dm_fit_default_starts */
   int single; /* 1: no forward selection of a second effect */
+  const dm_groups *groups; /* NULL: one group */
 } dm_diagnose_opts;
 
 /* The candidate of the verdict (the pair of forward selection when a

@@ -69,6 +69,9 @@ typedef struct dm_fit_param {
   double initial, min, max;          /* SI */
   const char *unit;
   const dm_ynode *where;
+  /* 0: one value for every file; g + 1: this copy is the value of the
+   * files of data group g only (dm_group_apply) */
+  size_t group1;
 } dm_fit_param;
 
 typedef struct dm_experiment {

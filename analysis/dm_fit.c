@@ -120,6 +120,12 @@ static void fit_task(fit_ctx *cx, size_t s, size_t f) {
     size_t b = 0;
     for (size_t k = 0; k < cx->n_free; k++) {
       double th = fit_theta(cx, k, cx->zs[s][k]);
+      /* a per-group copy sets its targets only on its group's files */
+      if (e->free[k].group1 && e->free[k].group1 - 1 != pb->data[f].group) {
+        n_sets -= e->free[k].n_targets;
+        b += e->free[k].n_targets;
+        continue;
+      }
       for (size_t t = 0; t < e->free[k].n_targets; t++, b++) {
         snprintf(buf + 320 * b, 320, "%s=%.17g", e->free[k].targets[t], th);
         sets[j++] = buf + 320 * b;

@@ -49,12 +49,19 @@ typedef struct cli_fit_args {
   const char **data, **sets;
   size_t n_data, n_sets;
   int threads, max_iter, holdout, quiet;
+  /* --group NAME before --data files: the files' group (a file before
+   * any --group is in the first); --per-group P: fitted per group */
+  const char **group_names, **per;
+  size_t *group_of;
+  size_t n_groups, n_per;
   int starts;  /* -1: the command's default */
   int predict; /* --max-iter 0 */
 } cli_fit_args;
 /* Returns 0, a DM_E* code (message printed), or -1 after --help. */
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a);
 void cli_fit_args_free(cli_fit_args *a);
+struct dm_groups;
+void cli_fit_groups(const cli_fit_args *a, struct dm_groups *g);
 int cli_mkdir(const char *dir, dm_error *err);
 struct dm_fit_result;
 void cli_fit_print(FILE *o, const struct dm_fit_result *r);

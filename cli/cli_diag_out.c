@@ -132,7 +132,14 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     fprintf(f, "\"%s\"", dm_effects[dg->cause].id);
   if (dg->cause2)
     fprintf(f, ", \"%s\"", dm_effects[dg->cause2].id);
-  fputs("],\n  \"misfit_by_phase\": {\"words\": ", f);
+  fputs("],\n  \"groups\": ", f);
+  if (dg->groups_words[0]) {
+    fputs("{\"words\": ", f);
+    cli_json_str(f, dg->groups_words);
+    fprintf(f, ", \"explained\": %s}", dg->groups_explained ? "true" : "false");
+  } else
+    fputs("null", f);
+  fputs(",\n  \"misfit_by_phase\": {\"words\": ", f);
   cli_json_str(f, dg->phases.words);
   fputs(", \"drift_share\": ", f);
   cli_json_num(f, dg->phases.drift_share);

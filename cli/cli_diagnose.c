@@ -13,7 +13,8 @@
 static const char diag_usage[] =
     "usage: damper diagnose MODEL.yaml --data A.csv [--data B.csv ...]\n"
     "                       [-o DIR] [--set comp.param=VALUE ...] [-j N]\n"
-    "                       [--max-iter N] [-q]\n"
+    "                       [--max-iter N] [--starts N] [-q]\n"
+    "                       [--group NAME --data A.csv ... --per-group P]\n"
     "\n"
     "Fits the model (its `fit:` parameters and sensor offsets) to the data,\n"
     "then each candidate extension: disc_friction, compressibility,\n"
@@ -121,6 +122,8 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     printf("  the baseline's held-out error %.4g %s is what the noise "
            "explains\n",
            dg->base.rms_holdout, u);
+  if (dg->groups_words[0])
+    printf("  %s\n", dg->groups_words);
   if (isfinite(sig[0].h_data))
     printf("  H (Eq. 5, %s): data %.2f %%, baseline %.2f %%, extended %.2f "
            "%%\n",
@@ -143,12 +146,15 @@ int cli_diagnose(int argc, char **argv) {
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
+  dm_groups grp;
+  cli_fit_groups(&a, &grp);
   dm_diagnose_opts o = {.dir = dir,
                         .sets = a.sets,
                         .n_sets = a.n_sets,
                         .threads = a.threads,
                         .max_iter = a.max_iter,
-                        .starts = a.starts};
+                        .starts = a.starts,
+                        .groups = &grp};
   dm_diagnosis dg;
   rc = dm_diagnose_run(a.model, a.data, a.n_data, &o, &dg, &err);
   if (rc) {

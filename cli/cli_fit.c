@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "dm_file.h"
 #include "dm_fit.h"
+#include "dm_group.h"
 #include "dm_ident.h"
 #include "dm_study.h"
 
@@ -16,6 +17,7 @@ static const char fit_usage[] =
     "usage: damper fit MODEL.yaml --data A.csv [--data B.csv ...] [-o DIR]\n"
     "                  [--set comp.param=VALUE ...] [--holdout auto|none]\n"
     "                  [-j N] [--max-iter N] [--starts N] [-q]\n"
+    "                  [--group NAME --data A.csv ... --per-group P ...]\n"
     "\n"
     "Fits the parameters under the model's `fit:` section (initial value\n"
     "and bounds each) and a sensor offset per compared signal, to the data\n"
@@ -30,7 +32,10 @@ static const char fit_usage[] =
     "hypercube over the free parameters before the local search (default:\n"
     "4 per free parameter plus 4, at most 40; 0: from the initial values\n"
     "only). --max-iter 0 fits nothing but the sensor offsets: the model as\n"
-    "it is, applied to other data (a prediction).\n";
+    "it is, applied to other data (a prediction). --group NAME puts the\n"
+    "--data files after it in a group; --per-group P fits the `fit:`\n"
+    "parameter P once per group (shared parameters once over all), and\n"
+    "the fit says whether that explains the groups' difference.\n";
 
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
   memset(a, 0, sizeof *a);
@@ -41,7 +46,10 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
     a->threads = 1;
   a->data = calloc((size_t)argc, sizeof *a->data);
   a->sets = calloc((size_t)argc, sizeof *a->sets);
-  if (!a->data || !a->sets) {
+  a->group_names = calloc((size_t)argc + 1, sizeof *a->group_names);
+  a->per = calloc((size_t)argc, sizeof *a->per);
+  a->group_of = calloc((size_t)argc, sizeof *a->group_of);
+  if (!a->data || !a->sets || !a->group_names || !a->per || !a->group_of) {
     fputs("damper: out of memory\n", stderr);
     return DM_ENOMEM;
   }
@@ -51,8 +59,31 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
     if (cli_is_help(s)) {
       fputs(usage, stdout);
       return -1;
-    } else if (strcmp(s, "--data") == 0 && more)
+    } else if (strcmp(s, "--data") == 0 && more) {
+      if (!a->n_groups)
+        a->group_names[a->n_groups++] = "1";
+      a->group_of[a->n_data] = a->n_groups - 1;
       a->data[a->n_data++] = argv[++i];
+    } else if (strcmp(s, "--group") == 0 && more) {
+      const char *g = argv[++i];
+      if (!*g || strpbrk(g, "[]=,\"")) {
+        fprintf(stderr,
+                "damper: --group '%s': a name without '[', ']', '=', ',' "
+                "or '\"'\n",
+                g);
+        return DM_EUSAGE;
+      }
+      for (size_t k = 0; k < a->n_groups; k++)
+        if (strcmp(a->group_names[k], g) == 0) {
+          fprintf(stderr, "damper: --group '%s' is given twice\n", g);
+          return DM_EUSAGE;
+        }
+      /* the implicit first group, still empty, is replaced */
+      if (a->n_groups == 1 && a->n_data == 0)
+        a->n_groups = 0;
+      a->group_names[a->n_groups++] = g;
+    } else if (strcmp(s, "--per-group") == 0 && more)
+      a->per[a->n_per++] = argv[++i];
     else if (strcmp(s, "--set") == 0 && more)
       a->sets[a->n_sets++] = argv[++i];
     else if (strcmp(s, "-o") == 0 && more)
@@ -106,12 +137,42 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
     fprintf(stderr, "damper: no data: give --data FILE.csv\n");
     return DM_EUSAGE;
   }
+  for (size_t g = 0; g < a->n_groups; g++) {
+    size_t n = 0;
+    for (size_t f = 0; f < a->n_data; f++)
+      n += a->group_of[f] == g;
+    if (!n) {
+      fprintf(stderr, "damper: --group '%s' has no --data file after it\n",
+              a->group_names[g]);
+      return DM_EUSAGE;
+    }
+  }
+  if (a->n_per && a->n_groups < 2) {
+    fprintf(stderr, "damper: --per-group needs two --group of data or more\n");
+    return DM_EUSAGE;
+  }
+  if (a->n_groups > DM_GROUP_MAX) {
+    fprintf(stderr, "damper: %zu groups; at most %d\n", a->n_groups,
+            DM_GROUP_MAX);
+    return DM_EUSAGE;
+  }
   return DM_OK;
+}
+
+void cli_fit_groups(const cli_fit_args *a, dm_groups *g) {
+  g->n_groups = a->n_groups;
+  g->names = a->group_names;
+  g->of_file = a->group_of;
+  g->per = a->per;
+  g->n_per = a->n_per;
 }
 
 void cli_fit_args_free(cli_fit_args *a) {
   free(a->data);
   free(a->sets);
+  free(a->group_names);
+  free(a->per);
+  free(a->group_of);
 }
 
 int cli_mkdir(const char *dir, dm_error *err) {
@@ -271,6 +332,13 @@ int cli_fit(int argc, char **argv) {
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
+  dm_groups grp;
+  cli_fit_groups(&a, &grp);
+  if ((rc = dm_group_apply(&s, &grp, &err))) {
+    dm_study_free(&s);
+    cli_fit_args_free(&a);
+    return cli_fail(&err);
+  }
   if (a.holdout)
     dm_study_holdout_auto(&s);
   dm_fit_problem pb = {
@@ -310,6 +378,11 @@ int cli_fit(int argc, char **argv) {
            "from it%s\n",
            s.noise[0], u, dm_study_rtol(&s),
            user_rtol ? " (--set solver.rtol overrides it)" : "");
+    if (grp.n_groups > 1) {
+      char words[2048];
+      dm_group_words(&s, &grp, r.pred, s.noise[0], words, sizeof words);
+      printf("  %s\n", words);
+    }
     if (a.predict)
       printf("  a prediction: the model as given, only the sensor offsets "
              "fitted\n");

@@ -58,6 +58,24 @@ expect "the bound $bnd is 2 % of the measured range" \
 expect "a prediction exits 0" [ $? -eq 0 ]
 expect "a prediction says so" grep -q "a prediction: the model as given" fitp.log
 expect "a prediction keeps mu" grep -q '"params": {"tube.mu": 0.02,' outp/fit.json
+# groups: a second data set through a tube of another oil (mu 0.05); the
+# shared fit cannot explain both, mu per group does and finds both values
+awk 'BEGIN { srand(12); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
+  print "time,Q [l/min],dp [bar]"
+  for (i = 0; i <= 1000; i++) {
+    t = i / 1000; q = 2e-6 * sin(2 * pi * 3 * t) + 1e-6
+    u = rand(); v = rand(); n = sqrt(-2 * log(1 - u)) * cos(2 * pi * v)
+    printf "%.3f,%.10g,%.10g\n", t, q * 60000, (k * 0.05 * q + 2e4 * n + 5e3) / 1e5 } }' >data_b.csv
+"$damper" fit m.yaml --group thin --data data.csv --group thick --data data_b.csv -o outg1 >g1.log 2>&1
+expect "a shared fit over two groups says it does not explain them" \
+  grep -q "no parameter per group does not explain the difference between the groups" g1.log
+"$damper" fit m.yaml --group thin --data data.csv --group thick --data data_b.csv \
+  --per-group tube.mu -o outg2 >g2.log 2>&1
+expect "mu per group explains the groups" grep -q "tube.mu per group explains the difference between the groups" g2.log
+m1=$(sed -n 's/.*"params": {"tube.mu\[thin\]": \([^,]*\),.*/\1/p' outg2/fit.json)
+m2=$(sed -n 's/.*"tube.mu\[thick\]": \([^,]*\),.*/\1/p' outg2/fit.json | head -1)
+expect "mu[thin] $m1 is the first group's 0.031" awk -v a="$m1" 'BEGIN { exit !(a > 0.0295 && a < 0.0325) }'
+expect "mu[thick] $m2 is the second group's 0.05" awk -v a="$m2" 'BEGIN { exit !(a > 0.0485 && a < 0.0515) }'
 expect "fitted.yaml runs" "$damper" run out/fitted.yaml -q -o f.csv
 expect "fitted.yaml holds the value" grep -q "mu: $(echo "$mu" | cut -c1-6)" out/fitted.yaml
 
@@ -104,4 +122,10 @@ sed 's/compare: {tube.dp: {column: dp, offset_max: 0.2 bar}}/compare: {tube.dq: 
 "$damper" fit out.yaml --data data.csv >/dev/null 2>err.txt
 expect "unknown output: exit 2" [ $? -eq 2 ]
 expect "unknown output: names it" grep -q "tube.dq" err.txt
+check "per-group parameter not under fit" 1 "damper: --per-group 'tube.d': $tmp/m.yaml has no such parameter under 'fit:'" \
+  "$damper" fit m.yaml --group a --data data.csv --group b --data data_b.csv --per-group tube.d
+check "per-group with one group" 1 "damper: --per-group needs two --group of data or more" \
+  "$damper" fit m.yaml --data data.csv --per-group tube.mu
+check "an empty group" 1 "damper: --group 'b' has no --data file after it" \
+  "$damper" fit m.yaml --group a --data data.csv --group b
 expect_summary
