@@ -71,8 +71,8 @@ class Bench:
 
     States: p (rig pressure above the downstream, Pa), y (disc lift at the
     seat, m; negative = pressed into the seat), u (lift rate), s (disc
-    friction state, Dahl, in [-1, 1]), Vin, Vout (integrated volumes, for the
-    mass check), Ediss (unused here).
+    friction state, Dahl, in [-1, 1]), Vin, Vout (integrated volumes of the
+    pump and of valve + leak, for the volume check).
     """
 
     def __init__(self, rng, effects):
@@ -98,8 +98,8 @@ class Bench:
              + 0.5 * (r_s ** 2 - r_c ** 2))
         k_i = hoop * 2.0 * math.pi * E * t ** 3 / (12.0 * (1 - nu ** 2) * J)
         # the seed's stack: its disc thicknesses scaled together so that the
-        # stack's stiffness after opening (as a pressure per lift on the
-        # loaded annulus) is the drawn one, 80-200 bar/mm
+        # stack's linear stiffness (as a pressure per lift on the loaded
+        # annulus) is the drawn one, 80-200 bar/mm
         A_p = rng.uniform(0.90, 1.05) * math.pi * (r_s ** 2 - r_c ** 2)
         S = rng.uniform(80e5, 200e5) / 1e-3
         scale = (S * A_p / float(np.sum(k_i))) ** (1 / 3)
