@@ -296,6 +296,8 @@ class Bench:
             T, Z, Qp = self.simulate(tr)
             rng = np.random.default_rng([files_seed, i])
             Qm = Qp + g["q_noise"] * rng.standard_normal(len(T))
+            # the flow meter's low-flow cutoff: below 0.05 l/min it reads 0
+            Qm[Qm < 0.05 * LPM] = 0.0
             dpm = Z[0] + g["dp_off"] + g["dp_noise"] * rng.standard_normal(len(T))
             with open(os.path.join(outdir, "data_%d.csv" % i), "w") as f:
                 f.write("time,Q [l/min],dp [bar]\n")

@@ -133,6 +133,21 @@ def dyno_checks():
         rel = abs(W - E) / E
         check(rel < 0.005, "dyno %s seed %d: last cycle: integral F dx %.2f J, dissipated %.2f J"
               % (name, seed, W, E))
+        # every restriction flows from high to low pressure; friction takes
+        # energy out over the cycle
+        xdr = Z[12] if d.g["compliance"] else d.g["X"] * d.omega * np.cos(d.omega * t)
+        bad = 0
+        P_f = []
+        for j in range(0, len(t), 5):
+            dpj = Z[0, j] - Z[1, j]
+            mu = d.mu(Z[8, j]) if d.g["thermal"] else d.g["mu0"]
+            Qb, Ql, Qv = d._flows(dpj, mu, Z[2, j], Z[3, j], 0.0)
+            bad += (Qb * dpj < 0) + (Ql * dpj < 0) + (Qv * dpj < 0)
+            P_f.append(d.forces(Z[:, j], xr[j], xdr[j])[1] * xdr[j])
+        check(bad == 0, "dyno %s seed %d: bleed, leak and valves flow downhill (%d not)"
+              % (name, seed, bad))
+        check(np.mean(P_f) > 0, "dyno %s seed %d: friction dissipates %.1f W on average"
+              % (name, seed, np.mean(P_f)))
         v = np.gradient(x, t)
         n = len(t)
         late = np.arange(n) > n // 2
