@@ -309,14 +309,17 @@ class Bench:
     def truth(self, res):
         g = self.g
         lines = []
-        if "disc_friction" in self.effects:
-            lines.append("disc_friction disc_friction.mu_f %.6g" % g["mu_f"])
-        if "compressibility" in self.effects:
-            p_mean = float(np.mean(np.concatenate([r[1][0] for r in res])))
-            C = self.compliance(p_mean)
-            lines.append("compressibility compressibility.K %.6g" % (1e-4 / C))
-            g["p_mean"] = p_mean
-            g["C_mean"] = C
+        for e in self.effects:
+            if e == "disc_friction":
+                lines.append("disc_friction disc_friction.mu_f %.6g" % g["mu_f"])
+            elif e == "compressibility":
+                # the rig's compliance at the mean of the true rig pressure
+                # over every sample of the three files
+                p_mean = float(np.mean(np.concatenate([r[1][0] for r in res])))
+                C = self.compliance(p_mean)
+                lines.append("compressibility compressibility.K %.6g" % (1e-4 / C))
+                g["p_mean"] = p_mean
+                g["C_mean"] = C
         return lines
 
 
