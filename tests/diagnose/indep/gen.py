@@ -71,8 +71,8 @@ class Bench:
 
     States: p (rig pressure above the downstream, Pa), y (disc lift at the
     seat, m; negative = pressed into the seat), u (lift rate), s (disc
-    friction state, Dahl, in [-1, 1]), Vin, Vout (integrated volumes, for the
-    mass check), Ediss (unused here).
+    friction state, Dahl, in [-1, 1]), Vin, Vout (integrated volumes of the
+    pump and of valve + leak, for the volume check).
     """
 
     def __init__(self, rng, effects):
@@ -98,8 +98,8 @@ class Bench:
              + 0.5 * (r_s ** 2 - r_c ** 2))
         k_i = hoop * 2.0 * math.pi * E * t ** 3 / (12.0 * (1 - nu ** 2) * J)
         # the seed's stack: its disc thicknesses scaled together so that the
-        # stack's stiffness after opening (as a pressure per lift on the
-        # loaded annulus) is the drawn one, 80-200 bar/mm
+        # stack's linear stiffness (as a pressure per lift on the loaded
+        # annulus) is the drawn one, 80-200 bar/mm
         A_p = rng.uniform(0.90, 1.05) * math.pi * (r_s ** 2 - r_c ** 2)
         S = rng.uniform(80e5, 200e5) / 1e-3
         scale = (S * A_p / float(np.sum(k_i))) ** (1 / 3)
@@ -296,6 +296,8 @@ class Bench:
             T, Z, Qp = self.simulate(tr)
             rng = np.random.default_rng([files_seed, i])
             Qm = Qp + g["q_noise"] * rng.standard_normal(len(T))
+            # the flow meter's low-flow cutoff: below 0.05 l/min it reads 0
+            Qm[Qm < 0.05 * LPM] = 0.0
             dpm = Z[0] + g["dp_off"] + g["dp_noise"] * rng.standard_normal(len(T))
             with open(os.path.join(outdir, "data_%d.csv" % i), "w") as f:
                 f.write("time,Q [l/min],dp [bar]\n")
@@ -307,14 +309,17 @@ class Bench:
     def truth(self, res):
         g = self.g
         lines = []
-        if "disc_friction" in self.effects:
-            lines.append("disc_friction disc_friction.mu_f %.6g" % g["mu_f"])
-        if "compressibility" in self.effects:
-            p_mean = float(np.mean(np.concatenate([r[1][0] for r in res])))
-            C = self.compliance(p_mean)
-            lines.append("compressibility compressibility.K %.6g" % (1e-4 / C))
-            g["p_mean"] = p_mean
-            g["C_mean"] = C
+        for e in self.effects:
+            if e == "disc_friction":
+                lines.append("disc_friction disc_friction.mu_f %.6g" % g["mu_f"])
+            elif e == "compressibility":
+                # the rig's compliance at the mean of the true rig pressure
+                # over every sample of the three files
+                p_mean = float(np.mean(np.concatenate([r[1][0] for r in res])))
+                C = self.compliance(p_mean)
+                lines.append("compressibility compressibility.K %.6g" % (1e-4 / C))
+                g["p_mean"] = p_mean
+                g["C_mean"] = C
         return lines
 
 
