@@ -1,6 +1,7 @@
 #include "dm_signal.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,6 +185,8 @@ static int signal_make_smooth(const dm_ynode *map, const char *unit,
       return dm_yaml_error(err, nn, "'noise' must not be negative");
   } else {
     sigma = dm_smooth_noise(s->v, s->n);
+    if (isnan(sigma))
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
   if (s->n < 3)
     return DM_OK;
