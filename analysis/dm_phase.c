@@ -20,13 +20,11 @@ static const char *const phase_other[DM_PHASE_COUNT] = {
     "high drive rate, falling"};
 
 /* The excitation's level and direction per sample: on a dyno the stroke's
- * velocity (differences over +-w samples, so that the stroke sensor's
- * noise does not decide the phase), elsewhere the drive itself and its
- * rate. */
+ * velocity (of its reconstruction, so that the stroke sensor's noise does
+ * not decide the phase), elsewhere the drive itself and its rate. */
 static void phase_of_file(const dm_study *s, size_t f, unsigned char *ph) {
   const dm_data *d = &s->data[f];
-  const double *x = d->drive[0];
-  size_t n = d->n, w = n > 400 ? 5 : 1;
+  size_t n = d->n;
   double *lev = malloc(n * sizeof *lev), *dir = malloc(n * sizeof *dir);
   if (!lev || !dir) {
     memset(ph, 0, n);
@@ -34,17 +32,14 @@ static void phase_of_file(const dm_study *s, size_t f, unsigned char *ph) {
     free(dir);
     return;
   }
-  for (size_t i = 0; i < n; i++) {
-    size_t a = i >= w ? i - w : 0, b = i + w < n ? i + w : n - 1;
-    double rate = b > a ? (x[b] - x[a]) / (d->t[b] - d->t[a]) : 0.0;
-    if (s->e.kind == DM_EXP_BENCH) {
-      lev[i] = fabs(x[i]);
-      dir[i] = rate;
-    } else {
-      lev[i] = fabs(rate);
-      dir[i] = rate;
-    }
-  }
+  /* the drive as the model sees it (its reconstruction) and its rate */
+  const double *x = d->drive_fit ? d->drive_fit[0] : d->drive[0];
+  if (d->drive_fit)
+    dm_data_drive_rate(d, 0, dir);
+  else
+    dm_data_derivative(d, x, dir);
+  for (size_t i = 0; i < n; i++)
+    lev[i] = s->e.kind == DM_EXP_BENCH ? fabs(x[i]) : fabs(dir[i]);
   double peak = 0;
   for (size_t i = 0; i < n; i++)
     peak = fmax(peak, lev[i]);

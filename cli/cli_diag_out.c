@@ -15,7 +15,7 @@ double *cli_diag_excitation(const dm_diagnosis *dg, size_t f) {
   if (!x)
     return NULL;
   if (dg->s.e.kind == DM_EXP_DYNO)
-    dm_data_derivative(d, d->drive[0], x);
+    dm_data_drive_rate(d, 0, x); /* the stroke's velocity, noise smoothed */
   else
     memcpy(x, d->drive[0], d->n * sizeof *x);
   return x;
