@@ -52,17 +52,98 @@ typedef struct diag_ctx {
   const char *const *data;
   size_t n_data;
   double rtol;
+  double h_ref; /* the held-out RMS the screening must beat (0: none) */
   pthread_mutex_t lock;
   size_t next;
 } diag_ctx;
 
-/* Fits candidate c (its model file is written) on one thread. */
+/* Screening: the effect's own parameters (and the offsets) fitted with
+ * every baseline parameter held where the baseline fit left it. A cheap
+ * fit of one or two parameters; only a candidate whose effect alone
+ * lowers the held-out error is then fitted in full. Returns the held-out
+ * RMS, or NAN when the screening could not run (then the full fit
+ * decides). */
+static double diag_screen(const diag_ctx *cx, const dm_candidate *c,
+                          const dm_study *s) {
+  const dm_experiment *e = &s->e;
+  dm_experiment e1 = *e;
+  e1.free = calloc(e->n_free + 1, sizeof *e1.free);
+  size_t n_t = 0;
+  for (size_t k = 0; k < e->n_free; k++)
+    n_t += e->free[k].n_targets;
+  const char **sets = calloc(cx->o->n_sets + n_t + 1, sizeof *sets);
+  char *buf = calloc(n_t + 1, 320);
+  unsigned char scan[64];
+  double h = NAN;
+  if (!e1.free || !sets || !buf)
+    goto done;
+  size_t ns = 0, b = 0;
+  for (size_t i = 0; i < cx->o->n_sets; i++)
+    sets[ns++] = cx->o->sets[i];
+  e1.n_free = 0;
+  for (size_t k = 0; k < e->n_free; k++) {
+    const dm_fit_param *f = &e->free[k];
+    if (dm_diagnose_is_effect_param(c->effect_params, f->name)) {
+      scan[e1.n_free] = 1;
+      e1.free[e1.n_free++] = *f;
+      continue;
+    }
+    /* held at its initial value: the baseline's fit, as the candidate
+     * file says; a per-group copy only on its group's files would need
+     * per-file sets, so a grouped parameter ends the screening */
+    if (f->group1)
+      goto done;
+    for (size_t t = 0; t < f->n_targets; t++, b++) {
+      snprintf(buf + 320 * b, 320, "%s=%.17g", f->targets[t], f->initial);
+      sets[ns++] = buf + 320 * b;
+    }
+  }
+  if (e1.n_free > 64)
+    goto done;
+  dm_fit_problem pb = {.model = s->model,
+                       .scan = scan,
+                       .e = &e1,
+                       .data = s->data,
+                       .n_data = s->n_data,
+                       .train = s->train,
+                       .sets = sets,
+                       .n_sets = ns,
+                       .threads = 1,
+                       .max_iter = cx->o->max_iter,
+                       .rtol = cx->rtol};
+  dm_fit_result r;
+  dm_error err = {0};
+  if (!dm_fit_run(&pb, &r, &err)) {
+    h = r.rms_holdout;
+    dm_fit_result_free(&r, s->n_data * e->n_compare);
+  }
+done:
+  free(e1.free);
+  free(sets);
+  free(buf);
+  return h;
+}
+
+/* Fits candidate c (its model file is written) on one thread: screened
+ * first (diag_screen), then in full. */
 static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
   dm_error err = {0};
   dm_study s;
   int rc = diag_load(c->path, cx->data, cx->n_data, cx->o, &s, &err);
   if (!rc) {
     dm_study_holdout_auto(&s);
+    double h1 = cx->h_ref > 0 ? diag_screen(cx, c, &s) : NAN;
+    c->screen_rms = h1;
+    if (isfinite(h1) && !(h1 < cx->h_ref)) {
+      snprintf(c->reason, sizeof c->reason,
+               "screened out: with the baseline's parameters held, the "
+               "effect alone does not lower the held-out error (%.4g -> "
+               "%.4g)",
+               cx->h_ref, h1);
+      c->screened = 1;
+      dm_study_free(&s);
+      return;
+    }
     /* the effect's own parameters are scanned: their best start is not
      * known from the baseline */
     unsigned char scan[64] = {0};
@@ -106,10 +187,14 @@ static void *diag_worker(void *arg) {
 
 /* Fits the applicable candidates of a round, in parallel. */
 static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
-                           const char *const *data, size_t n_data,
-                           double rtol) {
-  diag_ctx cx = {
-      .cand = cand, .o = o, .data = data, .n_data = n_data, .rtol = rtol};
+                           const char *const *data, size_t n_data, double rtol,
+                           double h_ref) {
+  diag_ctx cx = {.cand = cand,
+                 .o = o,
+                 .data = data,
+                 .n_data = n_data,
+                 .rtol = rtol,
+                 .h_ref = h_ref};
   pthread_mutex_init(&cx.lock, NULL);
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
   pthread_t th[8];
@@ -245,7 +330,8 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
         snprintf(dg->second[k].reason, sizeof dg->second[k].reason,
                  "did not lower the held-out error on its own");
       }
-    diag_fit_round(dg->second, o, data, n_data, dg->rtol);
+    diag_fit_round(dg->second, o, data, n_data, dg->rtol,
+                   o->no_screen ? 0.0 : c1->fit.rms_holdout);
     int misfits = diag_misfits(&c1->fit, dg->noise_rms);
     dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
   }
@@ -306,7 +392,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     dm_diagnose_free(dg);
     return rc;
   }
-  diag_fit_round(dg->cand, o, data, n_data, dg->rtol);
+  diag_fit_round(dg->cand, o, data, n_data, dg->rtol,
+                 o->no_screen ? 0.0 : dg->base.rms_holdout);
   dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);

@@ -35,6 +35,10 @@ typedef struct dm_candidate {
   dm_experiment e;         /* its experiment (free parameters) */
   dm_fit_result fit;
   double gain; /* (h0 - h) / h0 */
+  /* the screening's held-out RMS (NAN: not screened); screened 1: it
+   * did not beat the model it extends, so no full fit (reason says so) */
+  double screen_rms;
+  int screened;
 } dm_candidate;
 
 typedef struct dm_diagnosis {
@@ -83,6 +87,7 @@ typedef struct dm_diagnose_opts {
                  dm_fit_default_starts */
   int single; /* 1: no forward selection of a second effect */
   const dm_groups *groups; /* NULL: one group */
+  int no_screen; /* 1: every candidate fitted in full, none screened */
 } dm_diagnose_opts;
 
 /* The candidate of the verdict (the pair of forward selection when a

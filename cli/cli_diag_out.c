@@ -206,7 +206,7 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     fputs(",\n      \"effect_params\": ", f);
     cli_json_str(f, c->effect_params);
     if (k && !c->fitted) {
-      fputs(",\n      \"error\": ", f);
+      fprintf(f, ",\n      \"%s\": ", c->screened ? "screened" : "error");
       cli_json_str(f, c->reason);
       fputs("\n    }", f);
       continue;

@@ -138,7 +138,9 @@ int cli_diag_report(const char *path, const dm_diagnosis *dg,
             k == dg->cause ? " (cause)" : "");
     if (k && !c->fitted) {
       fputs("<td colspan=\"5\">", f);
-      cli_xml_escape(f, c->applicable ? "fit failed: " : "does not apply: ");
+      cli_xml_escape(f, !c->applicable ? "does not apply: "
+                        : c->screened  ? ""
+                                       : "fit failed: ");
       cli_xml_escape(f, c->reason);
       fputs("</td></tr>\n", f);
       continue;

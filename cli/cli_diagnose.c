@@ -49,7 +49,9 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     const dm_fit_result *r = k ? &c->fit : &dg->base;
     if (k && !c->fitted) {
       printf("  %-18s %s\n", dm_effects[k].id,
-             c->applicable ? "fit failed" : "does not apply");
+             !c->applicable ? "does not apply"
+             : c->screened  ? "screened out (alone, no lower held-out error)"
+                            : "fit failed");
       continue;
     }
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", dm_effects[k].id,
