@@ -338,6 +338,80 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
   dm_study_free(&s1);
 }
 
+/* How much of the misfit the drive's reconstruction can explain: the
+ * fitted baseline driven through every sample (a spline) instead of by
+ * the smoothing spline, against its own prediction; the RMS of the
+ * difference (its mean per file removed: an offset) of compared signal 0
+ * over the files. NAN when no drive is smoothed, the data are grouped, or
+ * a run fails. */
+static double diag_drive_effect(const dm_diagnosis *dg,
+                                const dm_diagnose_opts *o) {
+  const dm_study *s = &dg->s;
+  dm_experiment e = s->e;
+  dm_exp_drive dr[16];
+  int smooth = 0;
+  if (e.n_drive > 16 || (o->groups && o->groups->n_groups > 1))
+    return NAN;
+  for (size_t i = 0; i < e.n_drive; i++) {
+    dr[i] = e.drive[i];
+    smooth |= dr[i].interp == DM_EXP_SMOOTH;
+    dr[i].interp = DM_EXP_SPLINE;
+  }
+  if (!smooth)
+    return NAN;
+  e.drive = dr;
+  size_t n_t = 0;
+  for (size_t k = 0; k < e.n_free; k++)
+    n_t += e.free[k].n_targets;
+  const char **sets = calloc(o->n_sets + n_t + 1, sizeof *sets);
+  char *buf = calloc(n_t + 1, 320);
+  double **pr = calloc(e.n_compare, sizeof *pr);
+  double ss = 0, n = 0;
+  int ok = sets && buf && pr;
+  size_t ns = 0, b = 0;
+  for (size_t i = 0; ok && i < o->n_sets; i++)
+    sets[ns++] = o->sets[i];
+  if (ok) {
+    snprintf(buf, 320, "solver.rtol=%.3g", dg->rtol);
+    sets[ns++] = buf;
+    b = 1;
+  }
+  for (size_t k = 0; ok && k < e.n_free; k++)
+    for (size_t t = 0; t < e.free[k].n_targets; t++, b++) {
+      snprintf(buf + 320 * b, 320, "%s=%.17g", e.free[k].targets[t],
+               dg->base.value[k]);
+      sets[ns++] = buf + 320 * b;
+    }
+  for (size_t f = 0; ok && f < s->n_data; f++) {
+    const dm_data *d = &s->data[f];
+    for (size_t c = 0; ok && c < e.n_compare; c++)
+      ok = (pr[c] = malloc(d->n * sizeof **pr)) != NULL;
+    dm_simexp_out out = {.pred = pr};
+    dm_error err = {0};
+    if (ok && dm_simexp_run(s->model, &e, d, sets, ns, &out, &err) == DM_OK) {
+      const double *p0 = dg->base.pred[f * e.n_compare];
+      double m = 0;
+      for (size_t i = 0; i < d->n; i++)
+        m += p0[i] - pr[0][i];
+      m /= (double)d->n;
+      for (size_t i = 0; i < d->n; i++) {
+        double dd = p0[i] - pr[0][i] - m;
+        ss += dd * dd;
+        n++;
+      }
+    } else
+      ok = 0;
+    for (size_t c = 0; pr && c < e.n_compare; c++) {
+      free(pr[c]);
+      pr[c] = NULL;
+    }
+  }
+  free(pr);
+  free(sets);
+  free(buf);
+  return ok && n > 0 ? sqrt(ss / n) : NAN;
+}
+
 int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     const dm_diagnose_opts *o, dm_diagnosis *dg,
                     dm_error *err) {
@@ -398,6 +472,7 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);
   dm_phase_analyze(s, &dg->base, dg->noise_rms, &dg->phases);
+  dg->drive_effect = diag_drive_effect(dg, o);
   /* a model is never exactly right: within twice the noise, a misfit no
    * candidate explains is not worth a verdict of its own */
   dg->verdict = dg->cause ? dm_effects[dg->cause].id

@@ -64,6 +64,10 @@ typedef struct dm_diagnosis {
    * noise). */
   const char *verdict;
   dm_phase_report phases; /* the baseline's residual by phase */
+  /* what the drive's reconstruction can explain of the misfit: the RMS
+   * change of the fitted baseline's output when driven through every
+   * sample instead of by the smoothing spline (NAN: not measured) */
+  double drive_effect;
   /* with data groups: each group's RMS error of the extended model (the
    * baseline's with no cause) and whether the per-group parameters explain
    * the groups' difference (dm_group_words); "" without groups */

@@ -139,6 +139,8 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     fprintf(f, ", \"explained\": %s}", dg->groups_explained ? "true" : "false");
   } else
     fputs("null", f);
+  fputs(",\n  \"drive_reconstruction_effect\": ", f);
+  cli_json_num(f, dg->drive_effect);
   fputs(",\n  \"misfit_by_phase\": {\"words\": ", f);
   cli_json_str(f, dg->phases.words);
   fputs(", \"drift_share\": ", f);

@@ -152,8 +152,8 @@ int cli_diag_report(const char *path, const dm_diagnosis *dg,
     for (size_t p = 0; p < r->n_par; p++) {
       cli_xml_escape(f, r->names[p]);
       if (r->at_bound[p])
-        fprintf(f, " = %.4g %s (on its %s bound)<br>", r->value[p],
-                r->units[p], r->at_bound[p] < 0 ? "lower" : "upper");
+        fprintf(f, " = %.4g %s (on its %s bound)<br>", r->value[p], r->units[p],
+                r->at_bound[p] < 0 ? "lower" : "upper");
       else
         fprintf(f, " = %.4g &plusmn; %.2g %s<br>", r->value[p],
                 1.96 * r->stderr_[p], r->units[p]);

@@ -124,6 +124,11 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     printf("  the baseline's held-out error %.4g %s is what the noise "
            "explains\n",
            dg->base.rms_holdout, u);
+  if (isfinite(dg->drive_effect))
+    printf("  drive reconstruction: driven through every sample instead of "
+           "its smoothing, the fitted baseline changes by %.3g %s RMS (at "
+           "most that much of the misfit can come from the drive)\n",
+           dg->drive_effect, u);
   if (dg->groups_words[0])
     printf("  %s\n", dg->groups_words);
   if (isfinite(sig[0].h_data))
