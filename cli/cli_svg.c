@@ -17,28 +17,58 @@ static double svg_step(double span) {
   return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
 }
 
+/* An axis range that can be drawn: finite, lo < hi, and wide enough that
+ * lo + k step is distinct for every tick (a constant 1e20 N force, or values
+ * equal to 15 digits, would otherwise give a zero step). */
+static void svg_range(double *lo, double *hi) {
+  double a = *lo, b = *hi;
+  if (!(a <= b)) { /* no finite point */
+    a = -1.0;
+    b = 1.0;
+  }
+  double mag = fmax(fabs(a), fabs(b));
+  if (!isfinite(b - a)) { /* -1e308 .. 1e308: the span overflows */
+    a /= 4.0;
+    b /= 4.0;
+    mag /= 4.0;
+  }
+  if (!(b - a > 1e-9 * mag) || b - a < 1e-280) { /* 1e-280: steps stay normal */
+    double mid = a / 2.0 + b / 2.0;
+    double half = fmax(fabs(mid) * 1e-3, 1.0);
+    a = mid - half;
+    b = mid + half;
+  }
+  *lo = a;
+  *hi = b;
+}
+
+/* A pixel coordinate, kept finite and near the plot (the points of a
+ * series may lie far outside a clamped range). */
+static double svg_px(double v) {
+  return v != v ? 0.0 : fmin(fmax(v, -1e5), 1e5);
+}
+
+/* At most this many grid lines per axis, whatever the values. */
+#define SVG_MAX_TICKS 40
+
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height) {
   double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
   for (size_t k = 0; k < n_series; k++)
     for (size_t i = 0; i < s[k].n; i++) {
+      if (!isfinite(s[k].x[i]) || !isfinite(s[k].y[i]))
+        continue; /* not drawn */
       x0 = fmin(x0, s[k].x[i]);
       x1 = fmax(x1, s[k].x[i]);
       y0 = fmin(y0, s[k].y[i]);
       y1 = fmax(y1, s[k].y[i]);
     }
-  if (!(x1 > x0)) {
-    x0 -= 1;
-    x1 += 1;
-  }
-  if (!(y1 > y0)) {
-    y0 -= 1;
-    y1 += 1;
-  }
+  svg_range(&x0, &x1);
+  svg_range(&y0, &y1);
   const double L = 70, R = 20, T = 40, B = 50;
   const double pw = width - L - R, ph = height - T - B;
-#define SX(v) (L + ((v)-x0) / (x1 - x0) * pw)
-#define SY(v) (T + (y1 - (v)) / (y1 - y0) * ph)
+#define SX(v) svg_px(L + ((v)-x0) / (x1 - x0) * pw)
+#define SY(v) svg_px(T + (y1 - (v)) / (y1 - y0) * ph)
   fprintf(f,
           "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
           "height=\"%d\" viewBox=\"0 0 %d %d\" font-family=\"sans-serif\" "
@@ -47,21 +77,32 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
           width, height, width, height, L);
   cli_xml_escape(f, title);
   fputs("</text>\n", f);
+  /* ticks at first + k step, k counted (never v += step, which stops
+   * advancing when step is below v's resolution) */
   double sx = svg_step(x1 - x0), sy = svg_step(y1 - y0);
-  for (double v = ceil(x0 / sx) * sx; v <= x1 + 1e-9 * sx; v += sx)
+  double fx = ceil(x0 / sx) * sx, fy = ceil(y0 / sy) * sy;
+  for (int k = 0; k < SVG_MAX_TICKS; k++) {
+    double v = fx + k * sx;
+    if (!(v <= x1 + 1e-9 * sx))
+      break;
     fprintf(f,
             "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
             "stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
             "text-anchor=\"middle\">%g</text>\n",
             SX(v), T, SX(v), T + ph, SX(v), T + ph + 16,
             fabs(v) < 1e-12 * sx ? 0.0 : v);
-  for (double v = ceil(y0 / sy) * sy; v <= y1 + 1e-9 * sy; v += sy)
+  }
+  for (int k = 0; k < SVG_MAX_TICKS; k++) {
+    double v = fy + k * sy;
+    if (!(v <= y1 + 1e-9 * sy))
+      break;
     fprintf(f,
             "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
             "stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
             "text-anchor=\"end\">%g</text>\n",
             L, SY(v), L + pw, SY(v), L - 6, SY(v) + 4,
             fabs(v) < 1e-12 * sy ? 0.0 : v);
+  }
   fprintf(f,
           "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
           "stroke=\"black\"/>\n<text x=\"%g\" y=\"%d\" "
@@ -82,12 +123,17 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
             "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" "
             "stroke-width=\"1.5\"%s points=\"",
             c, s[k].dashed ? " stroke-dasharray=\"6 4\"" : "");
-    for (size_t i = 0; i < s[k].n; i++)
-      fprintf(f, "%s%.1f,%.1f", i ? " " : "", SX(s[k].x[i]), SY(s[k].y[i]));
+    for (size_t i = 0, first = 1; i < s[k].n; i++)
+      if (isfinite(s[k].x[i]) && isfinite(s[k].y[i])) {
+        fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(s[k].x[i]),
+                SY(s[k].y[i]));
+        first = 0;
+      }
     fputs("\"/>\n", f);
     for (size_t i = 0; s[k].markers && i < s[k].n; i++)
-      fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
-              SX(s[k].x[i]), SY(s[k].y[i]), c);
+      if (isfinite(s[k].x[i]) && isfinite(s[k].y[i]))
+        fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
+                SX(s[k].x[i]), SY(s[k].y[i]), c);
     if (s[k].label) {
       fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"%s\">", L + 12,
               T + 16 + 15.0 * (double)n_legend++, c);
