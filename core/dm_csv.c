@@ -31,6 +31,22 @@ static int csv_quote_len(const char *s) {
   return n > CSV_MAX_QUOTE ? CSV_MAX_QUOTE : (int)n;
 }
 
+/* Whether text read from a file may be quoted in a message: only from a
+ * table (two columns or more: a model can point a CSV input at any file,
+ * such as /etc/shadow, whose first line must not end up on a terminal or
+ * in a log), and only what looks like a column name or a number. */
+static int csv_quotable(const dm_csv *csv, const char *s) {
+  if (csv->n_cols < 2 || strlen(s) > CSV_MAX_QUOTE)
+    return 0;
+  for (; *s; s++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                "0123456789 _.,;+-()[]/*^%#'",
+                *s))
+      return 0;
+  return 1;
+}
+#define CSV_SHOWN(csv, s) (csv_quotable(csv, s) ? (s) : "(not shown)")
+
 /* Blanks around fields are trimmed, except the separator itself. */
 static int csv_blank(char c, char sep) {
   return (c == ' ' || c == '\t') && c != sep;
@@ -254,14 +270,16 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
     case CSV_NUM_RANGE:
       return dm_error_set(
           err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is out of range",
-          path, lineno, j + 1, out->names[j], csv_quote_len(cell), cell);
+          path, lineno, j + 1, CSV_SHOWN(out, out->names[j]),
+          csv_quote_len(CSV_SHOWN(out, cell)), CSV_SHOWN(out, cell));
     case CSV_NUM_BAD:
       return dm_error_set(
           err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is not a number",
-          path, lineno, j + 1, out->names[j], csv_quote_len(cell), cell);
+          path, lineno, j + 1, CSV_SHOWN(out, out->names[j]),
+          csv_quote_len(CSV_SHOWN(out, cell)), CSV_SHOWN(out, cell));
     }
     return dm_error_set(err, DM_EINPUT, "%s:%zu: column %zu ('%s'): %s", path,
-                        lineno, j + 1, out->names[j], why);
+                        lineno, j + 1, CSV_SHOWN(out, out->names[j]), why);
   }
   out->line[out->n_rows++] = lineno;
   return DM_OK;
@@ -377,7 +395,7 @@ int dm_csv_find(const dm_csv *csv, const char *name, size_t *col,
   list[0] = '\0';
   for (size_t j = 0; j < csv->n_cols && used < sizeof list; j++)
     used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
-                             j ? ", " : "", csv->names[j]);
+                             j ? ", " : "", CSV_SHOWN(csv, csv->names[j]));
   return dm_error_set(err, DM_EINPUT, "%s: no column '%s'; columns are: %s",
                       csv->path, name, list);
 }
