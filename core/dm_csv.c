@@ -15,6 +15,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "dm_file.h"
 #include "dm_numfmt.h"
 #include "dm_units.h"
 
@@ -361,17 +362,12 @@ int dm_csv_read(const char *path, dm_csv *out, dm_error *err) {
   if (!path || !out)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_read: NULL argument");
   memset(out, 0, sizeof *out);
-  FILE *fp = fopen(path, "r");
-  if (!fp)
-    return dm_error_set(err, DM_EIO, "%s: cannot open: %s", path,
-                        strerror(errno));
-  /* Data files are regular files: a directory or /dev/zero is refused
-   * before it can exhaust memory. */
-  struct stat st;
-  if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-    fclose(fp);
-    return dm_error_set(err, DM_EIO, "%s: not a regular file", path);
-  }
+  /* Data files are regular files: a directory, /dev/zero or a FIFO is
+   * refused before it can exhaust memory or block. */
+  FILE *fp;
+  int orc = dm_file_open_input(path, &fp, NULL, err);
+  if (orc)
+    return orc;
   out->path = strdup(path);
   int rc = out->path ? csv_read_stream(fp, out, err) : csv_nomem(path, err);
   fclose(fp);
@@ -493,8 +489,9 @@ void dm_csv_free(dm_csv *csv) {
 }
 
 struct dm_csv_writer {
+  dm_file *h;
   FILE *fp;
-  char *path, *tmp;
+  char *path;
   size_t n_cols, n_rows;
   char **names;
 };
@@ -504,7 +501,6 @@ static void csv_writer_free(dm_csv_writer *w) {
     free(w->names[j]);
   free(w->names);
   free(w->path);
-  free(w->tmp);
   free(w);
 }
 
@@ -526,8 +522,9 @@ static void csv_write_name(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
-                       const char *const *names, dm_error *err) {
+static int csv_writer_start(dm_csv_writer **w, const char *path, FILE *stream,
+                            size_t n_cols, const char *const *names,
+                            dm_error *err) {
   if (!w || !path || !names || n_cols == 0)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_open: bad argument");
   *w = NULL;
@@ -539,39 +536,26 @@ int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
   dm_csv_writer *cw = calloc(1, sizeof *cw);
   if (!cw)
     return csv_nomem(path, err);
-  size_t pl = strlen(path);
   cw->path = strdup(path);
-  cw->tmp = malloc(pl + sizeof ".tmp.XXXXXX");
   cw->names = calloc(n_cols, sizeof *cw->names);
-  if (!cw->path || !cw->tmp || !cw->names) {
+  if (!cw->path || !cw->names) {
     csv_writer_free(cw);
     return csv_nomem(path, err);
   }
   cw->n_cols = n_cols;
-  /* A unique temporary name beside the target (same file system, so the
-   * rename is atomic; two runs writing one output do not collide). */
-  memcpy(cw->tmp, path, pl);
-  memcpy(cw->tmp + pl, ".tmp.XXXXXX", sizeof ".tmp.XXXXXX");
   for (size_t j = 0; j < n_cols; j++)
     if (!(cw->names[j] = strdup(names[j]))) {
       csv_writer_free(cw);
       return csv_nomem(path, err);
     }
-
-  int fd = mkstemp(cw->tmp);
-  if (fd >= 0)
-    (void)fchmod(fd, 0644); /* mkstemp makes it private; results are not */
-  cw->fp = fd >= 0 ? fdopen(fd, "w") : NULL;
-  if (fd >= 0 && !cw->fp) {
-    close(fd);
-    unlink(cw->tmp);
-  }
-  if (!cw->fp) {
-    int rc = dm_error_set(err, DM_EIO, "%s: cannot create: %s", cw->path,
-                          strerror(errno));
+  int rc = stream ? dm_file_open_stream(&cw->h, stream, path, err)
+                  : dm_file_open(&cw->h, &cw->fp, path, err);
+  if (rc) {
     csv_writer_free(cw);
     return rc;
   }
+  if (stream)
+    cw->fp = stream;
   for (size_t j = 0; j < n_cols; j++) {
     if (j)
       fputc(',', cw->fp);
@@ -579,11 +563,36 @@ int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
   }
   fputc('\n', cw->fp);
   if (ferror(cw->fp)) {
-    int rc = dm_error_set(err, DM_EIO, "%s: write error", cw->tmp);
+    rc = dm_error_set(err, DM_EIO, "%s: write error", cw->path);
     dm_csv_writer_abort(cw);
     return rc;
   }
   *w = cw;
+  return DM_OK;
+}
+
+int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
+                       const char *const *names, dm_error *err) {
+  return csv_writer_start(w, path, NULL, n_cols, names, err);
+}
+
+int dm_csv_writer_open_stream(dm_csv_writer **w, FILE *fp, const char *name,
+                              size_t n_cols, const char *const *names,
+                              dm_error *err) {
+  if (!fp)
+    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_open: NULL stream");
+  return csv_writer_start(w, name, fp, n_cols, names, err);
+}
+
+int dm_csv_writer_note(dm_csv_writer *w, const char *text, dm_error *err) {
+  if (!w || !text)
+    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_note: NULL argument");
+  fputs("# ", w->fp);
+  for (; *text; text++)
+    fputc(*text == '\n' || *text == '\r' ? ' ' : *text, w->fp);
+  if (fputc('\n', w->fp) == EOF)
+    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
+                        strerror(errno));
   return DM_OK;
 }
 
@@ -611,11 +620,11 @@ int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
       dm_numfmt_g10(buf, sizeof buf, v); /* "%.10g", faster */
     }
     if ((j && fputc(',', w->fp) == EOF) || fputs(buf, w->fp) == EOF)
-      return dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
+      return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
                           strerror(errno));
   }
   if (fputc('\n', w->fp) == EOF)
-    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
+    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
                         strerror(errno));
   w->n_rows++;
   return DM_OK;
@@ -624,21 +633,7 @@ int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
 int dm_csv_writer_close(dm_csv_writer *w, dm_error *err) {
   if (!w)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_close: NULL writer");
-  int rc = DM_OK;
-  if (ferror(w->fp))
-    rc = dm_error_set(err, DM_EIO, "%s: write error", w->tmp);
-  else if (fflush(w->fp) != 0)
-    rc = dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
-                      strerror(errno));
-  if (fclose(w->fp) != 0 && rc == DM_OK)
-    rc = dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
-                      strerror(errno));
-  if (rc == DM_OK && rename(w->tmp, w->path) != 0)
-    rc = dm_error_set(err, DM_EIO, "%s: cannot rename to %s: %s", w->tmp,
-                      w->path, strerror(errno));
-  /* Nobody can abort after this, so an incomplete file is removed here. */
-  if (rc != DM_OK)
-    remove(w->tmp);
+  int rc = dm_file_commit(w->h, err);
   csv_writer_free(w);
   return rc;
 }
@@ -646,8 +641,6 @@ int dm_csv_writer_close(dm_csv_writer *w, dm_error *err) {
 void dm_csv_writer_abort(dm_csv_writer *w) {
   if (!w)
     return;
-  if (w->fp)
-    fclose(w->fp);
-  remove(w->tmp);
+  dm_file_abort(w->h);
   csv_writer_free(w);
 }

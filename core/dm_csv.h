@@ -4,6 +4,7 @@
 #define DM_CSV_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "dm_error.h"
 
@@ -50,18 +51,28 @@ int dm_csv_check_increasing(const dm_csv *csv, size_t col, dm_error *err);
 /* Frees the contents and zeroes *csv; NULL and zeroed structs are fine. */
 void dm_csv_free(dm_csv *csv);
 
-/* Writer: writes to path.tmp and renames it to path on close, so that an
- * interrupted run never leaves a truncated file that looks complete. */
+/* Writer: writes to a temporary file renamed to path on close (dm_file),
+ * so that an interrupted run never leaves a truncated file that looks
+ * complete. */
 typedef struct dm_csv_writer dm_csv_writer;
 
-/* Creates path.tmp and writes the header (names are quoted if needed). */
+/* Creates the temporary file and writes the header (names are quoted if
+ * needed). */
 int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
                        const char *const *names, dm_error *err);
+/* The same on an open stream (standard output), flushed on close and
+ * never closed; name is for messages. */
+int dm_csv_writer_open_stream(dm_csv_writer **w, FILE *fp, const char *name,
+                              size_t n_cols, const char *const *names,
+                              dm_error *err);
+/* A comment line "# TEXT" (one line: line breaks become spaces), e.g. the
+ * mark of a partial file; readers skip it. */
+int dm_csv_writer_note(dm_csv_writer *w, const char *text, dm_error *err);
 /* Writes n_cols values with %.10g; NaN/inf are refused (DM_EINTERNAL) since
  * dm_csv_read would refuse them too. */
 int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err);
-/* fflush, fclose, rename; frees w even on error (the temp file is then
- * removed). */
+/* fflush, fsync, fclose, rename; frees w even on error (the temp file is
+ * then removed). */
 int dm_csv_writer_close(dm_csv_writer *w, dm_error *err);
 /* Closes and removes the temp file; frees w. NULL is fine. */
 void dm_csv_writer_abort(dm_csv_writer *w);

@@ -1,6 +1,10 @@
+#define _GNU_SOURCE /* O_TMPFILE, linkat */
 #include "dm_file.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -8,56 +12,315 @@
 
 struct dm_file {
   FILE *f;
-  char *path, *tmp;
+  int fd;     /* -1 for a stream */
+  char *path; /* the file renamed into place (a link's target) */
+  char *tmp;  /* its temporary name; NULL while unnamed (O_TMPFILE) */
+  char *name; /* as given, for messages */
+  int stream; /* dm_file_open_stream: flush only */
 };
 
-int dm_file_open(dm_file **out, FILE **f, const char *path, dm_error *err) {
-  *out = NULL;
-  *f = NULL;
-  dm_file *h = calloc(1, sizeof *h);
-  size_t n = strlen(path);
-  if (h) {
-    h->path = malloc(n + 1);
-    h->tmp = malloc(n + 16);
-  }
-  if (!h || !h->path || !h->tmp) {
-    if (h) {
-      free(h->path);
-      free(h->tmp);
+/* The inputs read so far (device, inode), for dm_file_is_input. */
+typedef struct file_id {
+  dev_t dev;
+  ino_t ino;
+} file_id;
+static pthread_mutex_t file_lock = PTHREAD_MUTEX_INITIALIZER;
+static file_id *file_inputs;
+static size_t file_n_inputs, file_cap_inputs;
+
+static void file_note_input(const struct stat *st) {
+  pthread_mutex_lock(&file_lock);
+  int seen = 0;
+  for (size_t i = 0; i < file_n_inputs && !seen; i++)
+    seen = file_inputs[i].dev == st->st_dev && file_inputs[i].ino == st->st_ino;
+  if (!seen && file_n_inputs == file_cap_inputs) {
+    size_t cap = file_cap_inputs ? 2 * file_cap_inputs : 16;
+    file_id *p = realloc(file_inputs, cap * sizeof *p);
+    if (p) {
+      file_inputs = p;
+      file_cap_inputs = cap;
     }
-    free(h);
+  }
+  if (!seen && file_n_inputs < file_cap_inputs)
+    file_inputs[file_n_inputs++] = (file_id){st->st_dev, st->st_ino};
+  pthread_mutex_unlock(&file_lock);
+}
+
+int dm_file_is_input(const char *path) {
+  struct stat st;
+  if (!path || stat(path, &st) != 0)
+    return 0;
+  pthread_mutex_lock(&file_lock);
+  int seen = 0;
+  for (size_t i = 0; i < file_n_inputs && !seen; i++)
+    seen = file_inputs[i].dev == st.st_dev && file_inputs[i].ino == st.st_ino;
+  pthread_mutex_unlock(&file_lock);
+  return seen;
+}
+
+/* open(O_NONBLOCK) does not wait for a FIFO's writer, fstat then tells
+ * what it is; only a regular file goes on (blocking again). */
+static int file_open_regular(const char *path, struct stat *st, dm_error *err) {
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0)
+    return -dm_error_set(err, DM_EIO, "%s: cannot open: %s", path,
+                         strerror(errno));
+  if (fstat(fd, st) != 0 || !S_ISREG(st->st_mode)) {
+    close(fd);
+    return -dm_error_set(err, DM_EIO, "%s: not a regular file", path);
+  }
+  int fl = fcntl(fd, F_GETFL);
+  if (fl >= 0)
+    (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  file_note_input(st);
+  return fd;
+}
+
+int dm_file_open_input(const char *path, FILE **f, long long *size,
+                       dm_error *err) {
+  *f = NULL;
+  struct stat st;
+  int fd = file_open_regular(path, &st, err);
+  if (fd < 0)
+    return -fd;
+  if (!(*f = fdopen(fd, "rb"))) {
+    close(fd);
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
-  memcpy(h->path, path, n + 1);
-  snprintf(h->tmp, n + 16, "%s.tmp.XXXXXX", path);
-  int fd = mkstemp(h->tmp);
-  if (fd < 0 || !(h->f = fdopen(fd, "w"))) {
-    int e = errno;
-    if (fd >= 0) {
-      close(fd);
-      unlink(h->tmp);
-    }
-    free(h->path);
-    free(h->tmp);
-    free(h);
-    return dm_error_set(err, DM_EIO, "%s: cannot create: %s", path,
-                        strerror(e));
+  if (size)
+    *size = (long long)st.st_size;
+  return DM_OK;
+}
+
+int dm_file_check_input(const char *path, dm_error *err) {
+  struct stat st;
+  int fd = file_open_regular(path, &st, err);
+  if (fd < 0)
+    return -fd;
+  close(fd);
+  return DM_OK;
+}
+
+/* The directory part of path ("." when there is none). */
+static char *file_dir_of(const char *path) {
+  const char *slash = strrchr(path, '/');
+  if (!slash)
+    return strdup(".");
+  if (slash == path)
+    return strdup("/");
+  return strndup(path, (size_t)(slash - path));
+}
+
+int dm_file_check_output(const char *path, dm_error *err) {
+  if (!path || !path[0])
+    return dm_error_set(err, DM_EIO, "output path is empty");
+  size_t n = strlen(path);
+  struct stat st;
+  if (path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
+    return dm_error_set(err, DM_EIO, "%s: is a directory, not an output file",
+                        path);
+  char *dir = file_dir_of(path);
+  if (!dir)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  struct stat ds;
+  int rc = DM_OK;
+  if (stat(dir, &ds) != 0)
+    rc = dm_error_set(err, DM_EIO, "%s: cannot write into %s: %s", path, dir,
+                      strerror(errno));
+  else if (!S_ISDIR(ds.st_mode))
+    rc = dm_error_set(err, DM_EIO, "%s: %s is not a directory", path, dir);
+  else if (access(dir, W_OK | X_OK) != 0)
+    rc = dm_error_set(err, DM_EIO, "%s: cannot write into %s: %s", path, dir,
+                      strerror(errno));
+  free(dir);
+  if (rc)
+    return rc;
+  if (stat(path, &st) == 0) {
+    if (!S_ISREG(st.st_mode))
+      return dm_error_set(err, DM_EIO,
+                          "%s: not a regular file; refusing to replace it "
+                          "(standard output is '-' where a command allows it)",
+                          path);
+    if (dm_file_is_input(path))
+      return dm_error_set(err, DM_EIO,
+                          "%s: is one of the inputs; refusing to overwrite it",
+                          path);
+  } else if (errno != ENOENT) {
+    return dm_error_set(err, DM_EIO, "%s: %s", path, strerror(errno));
   }
-  (void)fchmod(fd, 0644); /* mkstemp makes it private; results are not */
-  *out = h;
-  *f = h->f;
   return DM_OK;
 }
 
 static void file_free(dm_file *h) {
   free(h->path);
   free(h->tmp);
+  free(h->name);
   free(h);
 }
 
-int dm_file_commit(dm_file *h, dm_error *err) {
-  int bad = ferror(h->f) != 0;
+/* The process's umask, read without changing it for long: once, under
+ * the lock (umask() sets as it reads). */
+static mode_t file_umask(void) {
+  static int have;
+  static mode_t mask;
+  pthread_mutex_lock(&file_lock);
+  if (!have) {
+    mask = umask(077);
+    umask(mask);
+    have = 1;
+  }
+  pthread_mutex_unlock(&file_lock);
+  return mask;
+}
+
+/* A fresh name "PATH.tmp.XXXXXX" (XXXXXX from mkstemp's alphabet). */
+static char *file_tmp_name(const char *path) {
+  size_t n = strlen(path);
+  char *t = malloc(n + 16);
+  if (t)
+    snprintf(t, n + 16, "%s.tmp.XXXXXX", path);
+  return t;
+}
+
+int dm_file_open(dm_file **out, FILE **f, const char *path, dm_error *err) {
+  *out = NULL;
+  *f = NULL;
+  if (!path || !path[0])
+    return dm_error_set(err, DM_EIO, "output path is empty");
+  dm_file *h = calloc(1, sizeof *h);
+  if (!h)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  h->fd = -1;
+  h->name = strdup(path);
+  struct stat ls, st;
+  int exists = stat(path, &st) == 0;
+  if (exists && !S_ISREG(st.st_mode)) {
+    file_free(h);
+    return dm_error_set(err, DM_EIO,
+                        "%s: not a regular file; refusing to replace it", path);
+  }
+  /* a link is written through: its target is what gets replaced */
+  if (exists && lstat(path, &ls) == 0 && S_ISLNK(ls.st_mode))
+    h->path = realpath(path, NULL);
+  else
+    h->path = strdup(path);
+  char *dir = h->path ? file_dir_of(h->path) : NULL;
+  if (!h->name || !h->path || !dir) {
+    free(dir);
+    file_free(h);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  mode_t mode = exists ? (st.st_mode & 07777) : (0666 & ~file_umask());
+  int fd = -1;
+#ifdef O_TMPFILE
+  fd = open(dir, O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+#endif
   int e = errno;
+  if (fd < 0) { /* no O_TMPFILE here: a named temporary file */
+    if (!(h->tmp = file_tmp_name(h->path))) {
+      free(dir);
+      file_free(h);
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    }
+    fd = mkstemp(h->tmp);
+    e = errno;
+  }
+  free(dir);
+  if (fd < 0 || !(h->f = fdopen(fd, "w"))) {
+    if (fd >= 0) {
+      e = errno;
+      close(fd);
+      if (h->tmp)
+        unlink(h->tmp);
+    }
+    int rc =
+        dm_error_set(err, DM_EIO, "%s: cannot create: %s", path, strerror(e));
+    file_free(h);
+    return rc;
+  }
+  (void)fchmod(fd, mode);
+  h->fd = fd;
+  *out = h;
+  *f = h->f;
+  return DM_OK;
+}
+
+int dm_file_open_stream(dm_file **out, FILE *f, const char *name,
+                        dm_error *err) {
+  *out = NULL;
+  dm_file *h = calloc(1, sizeof *h);
+  if (!h || !(h->name = strdup(name))) {
+    free(h);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  h->f = f;
+  h->fd = -1;
+  h->stream = 1;
+  *out = h;
+  return DM_OK;
+}
+
+const char *dm_file_path(const dm_file *h) { return h->name; }
+
+void dm_file_sync_dir(const char *dir) {
+  int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    (void)fsync(fd);
+    close(fd);
+  }
+}
+
+/* Gives the unnamed file a temporary name beside the target (linkat cannot
+ * replace a file; rename can). */
+static int file_link_tmp(dm_file *h) {
+  char proc[64];
+  snprintf(proc, sizeof proc, "/proc/self/fd/%d", h->fd);
+  static const char az[] =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  unsigned long r = (unsigned long)getpid() * 2654435761u ^ (unsigned long)h;
+  for (int attempt = 0; attempt < 100; attempt++) {
+    free(h->tmp);
+    if (!(h->tmp = file_tmp_name(h->path)))
+      return ENOMEM;
+    char *x = h->tmp + strlen(h->tmp) - 6;
+    for (int i = 0; i < 6; i++) {
+      r = r * 6364136223846793005u + 1442695040888963407u + (unsigned)attempt;
+      x[i] = az[(r >> 33) % (sizeof az - 1)];
+    }
+    if (linkat(AT_FDCWD, proc, AT_FDCWD, h->tmp, AT_SYMLINK_FOLLOW) == 0)
+      return 0;
+    if (errno != EEXIST) {
+      int e = errno;
+      free(h->tmp);
+      h->tmp = NULL;
+      return e;
+    }
+  }
+  free(h->tmp);
+  h->tmp = NULL;
+  return EEXIST;
+}
+
+int dm_file_commit(dm_file *h, dm_error *err) {
+  if (h->stream) {
+    int bad = fflush(h->f) != 0 || ferror(h->f);
+    int rc = bad ? dm_error_set(err, DM_EIO, "%s: cannot write: %s", h->name,
+                                strerror(errno))
+                 : DM_OK;
+    file_free(h);
+    return rc;
+  }
+  int bad = ferror(h->f) != 0, e = EIO;
+  if (!bad && fflush(h->f) != 0) {
+    bad = 1;
+    e = errno;
+  }
+  if (!bad && fsync(h->fd) != 0 && errno != EINVAL && errno != EROFS) {
+    bad = 1;
+    e = errno;
+  }
+  if (!bad && !h->tmp && (e = file_link_tmp(h)) != 0)
+    bad = 1;
   if (fclose(h->f) != 0 && !bad) {
     bad = 1;
     e = errno;
@@ -68,9 +331,15 @@ int dm_file_commit(dm_file *h, dm_error *err) {
   }
   int rc = DM_OK;
   if (bad) {
-    unlink(h->tmp);
+    if (h->tmp)
+      unlink(h->tmp);
     rc =
-        dm_error_set(err, DM_EIO, "%s: cannot write: %s", h->path, strerror(e));
+        dm_error_set(err, DM_EIO, "%s: cannot write: %s", h->name, strerror(e));
+  } else {
+    char *dir = file_dir_of(h->path);
+    if (dir)
+      dm_file_sync_dir(dir);
+    free(dir);
   }
   file_free(h);
   return rc;
@@ -79,7 +348,10 @@ int dm_file_commit(dm_file *h, dm_error *err) {
 void dm_file_abort(dm_file *h) {
   if (!h)
     return;
-  fclose(h->f);
-  unlink(h->tmp);
+  if (!h->stream) {
+    fclose(h->f);
+    if (h->tmp)
+      unlink(h->tmp);
+  }
   file_free(h);
 }

@@ -1,6 +1,18 @@
-/* Text output written atomically: to a unique temporary file next to the
- * target, renamed over it on commit, so that an interrupted run never
- * leaves a truncated report that looks complete. */
+/* Files in and out.
+ *
+ * Inputs (models, `extends:` bases, CSV files, plugins) are opened only
+ * when they are regular files: opened with O_NONBLOCK and checked with
+ * fstat before anything reads them, so a FIFO or a device fails at once
+ * instead of blocking or flooding. Each input opened is remembered (device
+ * and inode) so that an output can be refused when it would replace one.
+ *
+ * Text output is written atomically: to an unnamed temporary file in the
+ * target's directory (O_TMPFILE; where the file system lacks it, a unique
+ * `NAME.tmp.XXXXXX`), flushed to disk (fsync) and renamed over the target
+ * on commit, so that an interrupted or killed run never leaves a truncated
+ * file that looks complete, and a SIGKILL leaves no temporary file behind
+ * (except in the instant of the rename, or with the fallback). New files
+ * get 0666 minus the umask; a replaced file keeps its permissions. */
 #ifndef DM_FILE_H
 #define DM_FILE_H
 
@@ -10,12 +22,40 @@
 
 typedef struct dm_file dm_file;
 
-/* Opens the temporary file; *f is the stream to write to. */
+/* Opens a regular file for reading (binary), refusing anything else with
+ * DM_EIO "PATH: not a regular file" before reading a byte; *size is its
+ * size (NULL: not wanted). Remembered as an input (dm_file_is_input). */
+int dm_file_open_input(const char *path, FILE **f, long long *size,
+                       dm_error *err);
+/* The same check without reading (a plugin, which dlopen opens itself). */
+int dm_file_check_input(const char *path, dm_error *err);
+/* 1 if path is (same device and inode) a file this process read as an
+ * input so far, else 0 (also when it does not exist). */
+int dm_file_is_input(const char *path);
+
+/* An output path checked before any work: not empty, not a directory (nor
+ * ending in '/'), in a directory that exists; if it exists, a regular file
+ * (a symbolic link is followed: its target must be one) that is not an
+ * input read so far. DM_EIO with a message naming the path otherwise. */
+int dm_file_check_output(const char *path, dm_error *err);
+
+/* Opens the temporary file for path (checked as dm_file_check_output); *f
+ * is the stream to write to. A symbolic link is written through: its
+ * target is replaced, the link stays. */
 int dm_file_open(dm_file **out, FILE **f, const char *path, dm_error *err);
-/* Flushes, closes and renames; frees h even on error (the temporary file
- * is then removed). */
+/* Writes to an existing stream (standard output) instead: commit flushes
+ * it, abort leaves it; neither closes it. name is for messages. */
+int dm_file_open_stream(dm_file **out, FILE *f, const char *name,
+                        dm_error *err);
+/* Flushes, syncs, closes and renames; frees h even on error (the temporary
+ * file is then removed). */
 int dm_file_commit(dm_file *h, dm_error *err);
 /* Closes and removes the temporary file; NULL is fine. */
 void dm_file_abort(dm_file *h);
+/* The path written to (for messages). */
+const char *dm_file_path(const dm_file *h);
+
+/* Syncs a directory (after renames into it); errors are ignored. */
+void dm_file_sync_dir(const char *dir);
 
 #endif

@@ -3,6 +3,7 @@
 #include "dm_composite.h"
 #include "dm_domain.h"
 #include "dm_eqtype.h"
+#include "dm_file.h"
 #include "dm_plugin.h"
 
 #include <ctype.h>
@@ -710,12 +711,21 @@ static int model_plugins(model_ctx *cx, const dm_ynode *list, dm_error *err) {
     const dm_ynode *p = list->items[i];
     if ((rc = dm_yaml_expect(p, DM_Y_SCALAR, "a plugin path", err)))
       break;
+    /* Relative to the model file, always: a bare name ("libfoo.so") must
+     * not reach dlopen's system search, which would load a library of the
+     * system instead (libc.so.6). Regular files only, as every input. */
     char path[4096];
-    if (p->str[0] == '/' || strcmp(cx->m->dir, ".") == 0)
+    if (p->str[0] == '/')
       snprintf(path, sizeof path, "%s", p->str);
     else
       snprintf(path, sizeof path, "%s/%s", cx->m->dir, p->str);
-    if ((rc = dm_plugin_load(cx->reg, path, err)))
+    dm_error ferr;
+    if (dm_file_check_input(path, &ferr))
+      rc = dm_error_set(err, DM_EINPUT, "cannot load plugin '%s': %s", path,
+                        ferr.msg);
+    else
+      rc = dm_plugin_load(cx->reg, path, err);
+    if (rc)
       dm_error_prefix(err, "%s:%d:%d: ", p->file, p->line, p->col);
   }
   return rc;

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <yaml.h>
 
+#include "dm_file.h"
 #include "dm_registry.h" /* dm_edit_distance */
 #include "dm_strmap.h"
 #include "dm_units.h"
@@ -335,21 +336,18 @@ int dm_yaml_load_string(const char *name, const char *text, size_t len,
 /* Reads a whole regular file (the model), so that reader errors can be
  * located and hostile inputs (a directory, /dev/zero) refused early. */
 int dm_yaml_load_file(const char *path, dm_ydoc **out, dm_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return dm_error_set(err, DM_EIO, "%s: cannot open: %s", path,
-                        strerror(errno));
-  struct stat st;
-  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-    fclose(f);
-    return dm_error_set(err, DM_EIO, "%s: not a regular file", path);
-  }
-  if (st.st_size > DM_YAML_MAX_BYTES) {
+  FILE *f;
+  long long size;
+  /* a FIFO or a device is refused before anything blocks on it */
+  int orc = dm_file_open_input(path, &f, &size, err);
+  if (orc)
+    return orc;
+  if (size > DM_YAML_MAX_BYTES) {
     fclose(f);
     return dm_error_set(err, DM_EINPUT, "%s: larger than %d MiB", path,
                         DM_YAML_MAX_BYTES >> 20);
   }
-  size_t len = (size_t)st.st_size;
+  size_t len = (size_t)size;
   char *text = malloc(len + 1);
   if (!text) {
     fclose(f);

@@ -418,8 +418,9 @@ static void test_writer(void) {
                              {0.25, 1.0 / 3.0, 2.0 / 3.0, 1e-300}};
   for (int i = 0; i < 3; i++)
     CHECK(dm_csv_writer_row(w, rows[i], &err) == DM_OK);
-  /* Until close the result exists only under the temp name. */
-  CHECK(!exists(path) && tmp_exists(path));
+  /* Until close the result exists only as an unnamed temporary file
+   * (O_TMPFILE), or under the temp name where the file system lacks it. */
+  CHECK(!exists(path));
 
   const double bad[4] = {1.0, NAN, 0.0, 0.0};
   int rc = dm_csv_writer_row(w, bad, &err);
@@ -454,7 +455,6 @@ static void test_writer(void) {
   /* Abort leaves neither file behind (the old result stays). */
   CHECK(dm_csv_writer_open(&w, path, 4, names, &err) == DM_OK);
   CHECK(dm_csv_writer_row(w, rows[0], &err) == DM_OK);
-  CHECK(tmp_exists(path));
   dm_csv_writer_abort(w);
   CHECK(!tmp_exists(path) && exists(path));
   remove(path);
@@ -463,19 +463,17 @@ static void test_writer(void) {
   CHECK(!tmp_exists(path) && !exists(path));
   dm_csv_writer_abort(NULL);
 
-  /* Rename failure (the target is a directory): error, temp removed. */
+  /* A directory (or any file that is not a regular file) as the target:
+   * refused at open, before anything is computed, and left alone. */
   char dpath[128];
   snprintf(dpath, sizeof dpath, "%s/isdir", dir);
   mkdir(dpath, 0700);
-  CHECK(dm_csv_writer_open(&w, dpath, 1, names, &err) == DM_OK);
-  CHECK(dm_csv_writer_row(w, rows[0], &err) == DM_OK);
-  rc = dm_csv_writer_close(w, &err);
-  char want[512];
-  snprintf(want, sizeof want, "%s.tmp.", dpath);
-  CHECK(rc == DM_EIO && strncmp(err.msg, want, strlen(want)) == 0);
-  snprintf(want, sizeof want, ": cannot rename to %s: ", dpath);
-  CHECK(strstr(err.msg, want) != NULL);
+  rc = dm_csv_writer_open(&w, dpath, 1, names, &err);
+  check_msg(__LINE__, &err, rc, DM_EIO, dpath,
+            ": not a regular file; refusing to replace it");
   CHECK(!tmp_exists(dpath));
+  struct stat dst;
+  CHECK(stat(dpath, &dst) == 0 && S_ISDIR(dst.st_mode));
   rmdir(dpath);
 
   /* Creation failure. */
