@@ -2,6 +2,7 @@
 #ifndef DM_CLI_H
 #define DM_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "dm_model.h"
@@ -69,9 +70,18 @@ int cli_number_list(const char *cmd, const char *text, const char *unit,
 int cli_over_split(const char *cmd, const char *over, char *buf, size_t size,
                    char **vals, size_t max, size_t *n);
 /* Runs task(ctx, k) for k = 0..n-1 on `jobs` threads, k handed out in
- * order, a progress bar on stderr when it is a terminal. Ctrl-C stops
- * handing out tasks (the running ones finish): returns 1 then, else 0. */
+ * order, a progress bar on stderr when it is a terminal. Ctrl-C (cli_stop)
+ * stops handing out tasks, and the running ones stop at their next solver
+ * step: returns 1 then, else 0. */
 int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
                  void *ctx);
+
+/* SIGINT/SIGTERM (cli_signal.c): cli_stop is the signal received, 0 if
+ * none; installed by main for every command. */
+extern volatile sig_atomic_t cli_stop;
+void cli_signals_install(void);
+/* rc, or 128 + the signal once one was received. */
+int cli_exit_status(int rc);
+const char *cli_signal_name(int sig);
 
 #endif

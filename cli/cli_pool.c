@@ -1,8 +1,8 @@
 /* The worker pool of the test programs (sweep, bench): tasks taken in
  * order by -j threads, a progress bar on a terminal, Ctrl-C stops handing
- * out new tasks and lets the running ones finish. */
+ * out new tasks, and the running ones stop at their next solver step
+ * (cli_stop, set by the handler of cli_signal.c). */
 #include <pthread.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -15,17 +15,11 @@ typedef struct pool {
   pthread_mutex_t lock;
 } pool;
 
-static volatile sig_atomic_t pool_stop;
-static void pool_sigint(int sig) {
-  (void)sig;
-  pool_stop = 1;
-}
-
 static void *pool_worker(void *arg) {
   pool *p = arg;
   for (;;) {
     pthread_mutex_lock(&p->lock);
-    size_t k = p->next < p->n && !pool_stop ? p->next++ : (size_t)-1;
+    size_t k = p->next < p->n && !cli_stop ? p->next++ : (size_t)-1;
     pthread_mutex_unlock(&p->lock);
     if (k == (size_t)-1)
       return NULL;
@@ -47,8 +41,6 @@ int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
                  void *ctx) {
   pool p = {.task = task, .ctx = ctx, .n = n, .tty = isatty(STDERR_FILENO)};
   pthread_mutex_init(&p.lock, NULL);
-  pool_stop = 0;
-  signal(SIGINT, pool_sigint);
   if (jobs < 1)
     jobs = 1;
   if ((size_t)jobs > n)
@@ -61,9 +53,8 @@ int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
     pool_worker(&p);
   for (long i = 0; i < started; i++)
     pthread_join(th[i], NULL);
-  signal(SIGINT, SIG_DFL);
   if (p.tty && n)
     fputc('\n', stderr);
   pthread_mutex_destroy(&p.lock);
-  return pool_stop ? 1 : 0;
+  return cli_stop ? 1 : 0;
 }

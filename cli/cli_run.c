@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "dm_csv.h"
+#include "dm_file.h"
 #include "dm_solver.h"
 
 static const char run_usage[] =
@@ -13,7 +14,10 @@ static const char run_usage[] =
     "Simulates the model from solver.t_start to solver.t_end and writes the\n"
     "model's outputs (every node and internal unknown if it lists none) at\n"
     "each output time as CSV: a 'time' column, then one column per path.\n"
-    "  -o OUT.csv    output file (default: MODEL's name with .csv, here)\n"
+    "  -o OUT.csv    output file (default: MODEL's name with .csv, here);\n"
+    "                '-' is standard output (the summary then goes to\n"
+    "                stderr). Refused: a directory, a file that is not a\n"
+    "                regular file, one of the model's own input files\n"
     "  --set A.B=V   override parameter B of component A (or solver.KEY)\n"
     "                with a value such as '35 bar'; may be repeated\n"
     "  --timeout T   stop after T of wall-clock time (e.g. '10 s'), as\n"
@@ -21,7 +25,9 @@ static const char run_usage[] =
     "  -q            no summary on stdout\n"
     "If the solver fails, the samples computed so far are still written and\n"
     "the exit code is 4; a run that fails before its first sample writes\n"
-    "no file.\n";
+    "no file. Ctrl-C (SIGINT) or SIGTERM stops the run at the next step and\n"
+    "writes the samples so far, exit code 130 or 143. A partial file ends\n"
+    "with a comment line '# partial: ...' saying why.\n";
 
 typedef struct run_out {
   dm_netlist *net;
@@ -119,6 +125,12 @@ int cli_run(int argc, char **argv) {
   }
   if (!rc && !out_path && !(out_path = def_out = run_default_out(model)))
     rc = dm_error_set(&err, DM_ENOMEM, "out of memory");
+  /* the output is checked before the integration (and against the files
+   * the model read: the model, its bases, its CSV inputs) */
+  int to_stdout = out_path && strcmp(out_path, "-") == 0;
+  if (!rc && !to_stdout)
+    rc = dm_file_check_output(out_path, &err);
+  FILE *info = to_stdout ? stderr : stdout;
   const char **cols = NULL;
   if (!rc) {
     ro.first = ro.row + n_paths + 1;
@@ -132,7 +144,10 @@ int cli_run(int argc, char **argv) {
     cols[0] = "time";
     for (size_t i = 0; i < n_paths; i++)
       cols[i + 1] = paths[i];
-    rc = dm_csv_writer_open(&ro.w, out_path, n_paths + 1, cols, &err);
+    rc = to_stdout
+             ? dm_csv_writer_open_stream(&ro.w, stdout, "standard output",
+                                         n_paths + 1, cols, &err)
+             : dm_csv_writer_open(&ro.w, out_path, n_paths + 1, cols, &err);
   }
   dm_solver_stats st = {0};
   if (!rc) {
@@ -149,7 +164,27 @@ int cli_run(int argc, char **argv) {
       dm_csv_writer_abort(ro.w);
       crc = -1;
     } else {
-      crc = dm_csv_writer_close(ro.w, &cerr);
+      if (rc) { /* the mark of a partial file, in the file itself */
+        char note[512];
+        const char *nl = strchr(err.msg, '\n');
+        if (rc == DM_EINTR)
+          snprintf(note, sizeof note,
+                   "partial: interrupted by %s; %zu samples up to t = %.9g s "
+                   "of t_end = %.9g s",
+                   cli_signal_name((int)cli_stop), st.n_samples, st.t_reached,
+                   m->opts.t_end);
+        else
+          snprintf(note, sizeof note,
+                   "partial: the run failed; %zu samples up to t = %.9g s of "
+                   "t_end = %.9g s; %.*s",
+                   st.n_samples, st.t_reached, m->opts.t_end,
+                   nl ? (int)(nl - err.msg) : (int)strlen(err.msg), err.msg);
+        crc = dm_csv_writer_note(ro.w, note, &cerr);
+      }
+      if (crc)
+        dm_csv_writer_abort(ro.w);
+      else
+        crc = dm_csv_writer_close(ro.w, &cerr);
     }
     if (crc > 0 && !rc) {
       rc = crc;
@@ -159,29 +194,36 @@ int cli_run(int argc, char **argv) {
       snprintf(err.msg + l, sizeof err.msg - l,
                "\n  the %zu sample%s computed up to t = %.9g s %s in %s",
                st.n_samples, st.n_samples == 1 ? "" : "s", st.t_reached,
-               st.n_samples == 1 ? "is" : "are", out_path);
+               st.n_samples == 1 ? "is" : "are",
+               to_stdout ? "standard output" : out_path);
     }
     double wall = (double)(t1.tv_sec - t0.tv_sec) +
                   1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     if (!quiet && !crc) {
-      printf("%s: %zu components, %zu nodes, %zu unknowns, %zu Jacobian "
-             "nonzeros\n",
-             m->name, m->n_comps, m->n_nodes, net->n, net->nnz);
-      printf("solver: %s, t = %g .. %g s, %ld steps, %ld residual and %ld "
-             "Jacobian evaluations, %.3f s wall\n",
-             m->opts.linsol == DM_LINSOL_KLU ? "IDA+KLU" : "IDA+dense",
-             m->opts.t0, st.t_reached, st.steps, st.res_evals, st.jac_evals,
-             wall);
+      fprintf(info,
+              "%s: %zu components, %zu nodes, %zu unknowns, %zu Jacobian "
+              "nonzeros\n",
+              m->name, m->n_comps, m->n_nodes, net->n, net->nnz);
+      fprintf(info,
+              "solver: %s, t = %g .. %g s, %ld steps, %ld residual and %ld "
+              "Jacobian evaluations, %.3f s wall\n",
+              m->opts.linsol == DM_LINSOL_KLU ? "IDA+KLU" : "IDA+dense",
+              m->opts.t0, st.t_reached, st.steps, st.res_evals, st.jac_evals,
+              wall);
       if (st.n_samples > 0) {
-        printf("%-28s %14s %14s  %s\n", "output", "at start", "at end", "unit");
+        fprintf(info, "%-28s %14s %14s  %s\n", "output", "at start", "at end",
+                "unit");
         for (size_t i = 0; i < n_paths && i < 20; i++)
-          printf("%-28s %14.6g %14.6g  %s\n", paths[i], ro.first[i + 1],
-                 ro.last[i + 1], ro.probes[i].unit);
+          fprintf(info, "%-28s %14.6g %14.6g  %s\n", paths[i], ro.first[i + 1],
+                  ro.last[i + 1], ro.probes[i].unit);
         if (n_paths > 20)
-          printf("... and %zu more columns\n", n_paths - 20);
+          fprintf(info, "... and %zu more columns\n", n_paths - 20);
       }
-      printf("wrote %zu rows x %zu columns to %s%s\n", st.n_samples,
-             n_paths + 1, out_path, rc ? " (partial: the run failed)" : "");
+      fprintf(info, "wrote %zu rows x %zu columns to %s%s\n", st.n_samples,
+              n_paths + 1, to_stdout ? "standard output" : out_path,
+              rc == DM_EINTR ? " (partial: interrupted)"
+              : rc           ? " (partial: the run failed)"
+                             : "");
     }
   }
   if (rc)

@@ -31,7 +31,9 @@ static const char main_usage[] =
     "\n"
     "exit codes: 0 ok, 1 usage, 2 bad input (YAML, CSV, units, values),\n"
     "  3 structural error, 4 solver failure (partial output written),\n"
-    "  5 Jacobian check failed, 6 file I/O, 7 out of memory, 8 internal.\n";
+    "  5 Jacobian check failed, 6 file I/O, 7 out of memory, 8 internal,\n"
+    "  130 / 143 stopped by SIGINT (Ctrl-C) / SIGTERM (what was computed is\n"
+    "  written, marked partial).\n";
 
 int main(int argc, char **argv) {
   if (argc < 2) {
@@ -43,24 +45,19 @@ int main(int argc, char **argv) {
     fputs(main_usage, stdout);
     return 0;
   }
-  if (strcmp(cmd, "run") == 0)
-    return cli_run(argc - 1, argv + 1);
-  if (strcmp(cmd, "check") == 0)
-    return cli_check(argc - 1, argv + 1);
-  if (strcmp(cmd, "sweep") == 0)
-    return cli_sweep(argc - 1, argv + 1);
-  if (strcmp(cmd, "bench") == 0)
-    return cli_bench(argc - 1, argv + 1);
-  if (strcmp(cmd, "regress") == 0)
-    return cli_regress(argc - 1, argv + 1);
-  if (strcmp(cmd, "list") == 0)
-    return cli_list(argc - 1, argv + 1);
-  if (strcmp(cmd, "stack") == 0)
-    return cli_stack(argc - 1, argv + 1);
-  if (strcmp(cmd, "fit") == 0)
-    return cli_fit(argc - 1, argv + 1);
-  if (strcmp(cmd, "diagnose") == 0)
-    return cli_diagnose(argc - 1, argv + 1);
+  static const struct {
+    const char *name;
+    int (*fn)(int, char **);
+  } cmds[] = {{"run", cli_run},          {"check", cli_check},
+              {"sweep", cli_sweep},      {"bench", cli_bench},
+              {"regress", cli_regress},  {"list", cli_list},
+              {"stack", cli_stack},      {"fit", cli_fit},
+              {"diagnose", cli_diagnose}};
+  for (size_t i = 0; i < sizeof cmds / sizeof *cmds; i++)
+    if (strcmp(cmd, cmds[i].name) == 0) {
+      cli_signals_install();
+      return cli_exit_status(cmds[i].fn(argc - 1, argv + 1));
+    }
   fprintf(stderr, "damper: unknown command '%s'\n\n%s", cmd, main_usage);
   return 1;
 }

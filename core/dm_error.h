@@ -8,14 +8,16 @@
 /* Codes double as the CLI's exit codes (see docs/cli.md). */
 enum dm_code {
   DM_OK = 0,
-  DM_EUSAGE = 1,   /* bad command line */
-  DM_EINPUT = 2,   /* YAML, CSV, units, parameter values */
-  DM_ESTRUCT = 3,  /* structural check of the netlist */
-  DM_ESOLVER = 4,  /* integration failed (partial output written) */
-  DM_ECHECK = 5,   /* Jacobian check failed */
-  DM_EIO = 6,      /* file could not be read or written */
-  DM_ENOMEM = 7,   /* allocation failed */
-  DM_EINTERNAL = 8 /* a bug: please report */
+  DM_EUSAGE = 1,    /* bad command line */
+  DM_EINPUT = 2,    /* YAML, CSV, units, parameter values */
+  DM_ESTRUCT = 3,   /* structural check of the netlist */
+  DM_ESOLVER = 4,   /* integration failed (partial output written) */
+  DM_ECHECK = 5,    /* Jacobian check failed */
+  DM_EIO = 6,       /* file could not be read or written */
+  DM_ENOMEM = 7,    /* allocation failed */
+  DM_EINTERNAL = 8, /* a bug: please report */
+  DM_EINTR = 9      /* stopped by a signal (dm_solver_set_interrupt); the
+                       CLI exits with 128 + the signal's number instead */
 };
 
 typedef struct dm_error {

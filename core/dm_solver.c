@@ -34,7 +34,14 @@ typedef struct solver_ctx {
   long last_nst;
   struct timespec wall0; /* when the run started (max_wall_time) */
   int timed_out;         /* the residual or Jacobian saw the limit passed */
+  int interrupted;       /* ... or the stop request: its signal */
 } solver_ctx;
+
+static const volatile sig_atomic_t *solver_stop;
+
+void dm_solver_set_interrupt(const volatile sig_atomic_t *flag) {
+  solver_stop = flag;
+}
 
 static double solver_wall_elapsed(const solver_ctx *cx) {
   struct timespec now;
@@ -50,6 +57,10 @@ static double solver_wall_elapsed(const solver_ctx *cx) {
 static int solver_out_of_time(solver_ctx *cx) {
   if (cx->timed_out)
     return 1;
+  if (solver_stop && *solver_stop) {
+    cx->interrupted = (int)*solver_stop;
+    return cx->timed_out = 1;
+  }
   if (cx->o->max_wall_time > 0 &&
       solver_wall_elapsed(cx) > cx->o->max_wall_time)
     cx->timed_out = 1;
@@ -404,6 +415,12 @@ static void solver_blame_rate(solver_ctx *cx, char *buf, size_t len) {
 static int solver_fail(solver_ctx *cx, int flag, const char *stage, double t,
                        dm_error *err) {
   char blame[512];
+  if (cx->interrupted)
+    return dm_error_set(err, DM_EINTR,
+                        "%s: %s interrupted at t = %.9g s of t_end = %.9g s "
+                        "(signal %d)",
+                        cx->net->model->file, stage, t, cx->o->t_end,
+                        cx->interrupted);
   if (cx->timed_out) {
     /* Not a component's failure: blame the unknown IDA struggled with. */
     cx->bad = -1;

@@ -4,6 +4,8 @@
 #ifndef DM_SOLVER_H
 #define DM_SOLVER_H
 
+#include <signal.h>
+
 #include "dm_model.h"
 #include "dm_netlist.h"
 
@@ -36,6 +38,13 @@ typedef struct dm_solver_stats {
  * Off, no timer is installed: the callbacks IDA calls are the plain ones,
  * so a run without profiling pays nothing. Set it before starting runs. */
 void dm_solver_set_profiling(int on);
+/* Process-wide stop request, for Ctrl-C: while *flag is non-zero (the
+ * number of the signal that set it), every run stops at its next residual,
+ * Jacobian or output time, as the wall-clock limit does, and returns
+ * DM_EINTR; the samples so far have been handed to the callback. NULL (the
+ * default) switches it off. The library installs no signal handler: the
+ * program's handler sets the flag. */
+void dm_solver_set_interrupt(const volatile sig_atomic_t *flag);
 /* Frees what a profiled run allocated in p (the blame counts). */
 void dm_solver_profile_free(dm_solver_profile *p);
 
