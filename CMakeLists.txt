@@ -100,7 +100,7 @@ target_link_libraries(damperlab_analysis PUBLIC damperlab_components
 add_executable(damper cli/main.c cli/cli_common.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
-               cli/cli_pool.c cli/cli_signal.c cli/cli_bench.c
+               cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c)
 target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)

@@ -336,11 +336,13 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
   if (ok) {
     dm_file *h;
     FILE *f;
-    if (!(rc = dm_file_open(&h, &f, path, err))) {
+    char rel[4096]; /* the model as seen from the candidate's file */
+    if (!(rc = dm_file_relative(s->model, path, rel, sizeof rel, err)) &&
+        !(rc = dm_file_open(&h, &f, path, err))) {
       fprintf(f, "# candidate '%s': %s\n# written by damper diagnose\n", id,
               dm_effects[k].physics);
       fprintf(f, "extends: \"");
-      for (const char *c = s->model; *c; c++)
+      for (const char *c = rel; *c; c++)
         fprintf(f, (*c == '"' || *c == '\\') ? "\\%c" : "%c", *c);
       fprintf(f, "\"\n");
       if (o->nc)

@@ -19,8 +19,15 @@ int dm_fit_write_yaml(const char *path, const char *model,
   for (size_t k = e->n_free; k < res->n_par; k++)
     fprintf(f, "# sensor %s = %.6g %s (not part of the model)\n", res->names[k],
             res->value[k], res->units[k]);
+  /* the model as seen from the written file (`extends:` is resolved
+   * relative to the file holding it, not to the working directory) */
+  char rel[4096];
+  if ((rc = dm_file_relative(model, path, rel, sizeof rel, err))) {
+    dm_file_abort(h);
+    return rc;
+  }
   fprintf(f, "extends: \"");
-  for (const char *s = model; *s; s++)
+  for (const char *s = rel; *s; s++)
     fprintf(f, (*s == '"' || *s == '\\') ? "\\%c" : "%c", *s);
   fprintf(f, "\"\ncomponents:\n");
   /* one mapping per component, in the order the targets first name it */

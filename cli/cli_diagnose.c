@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "cli_diag.h"
+#include "cli_resdir.h"
 #include "dm_file.h"
 
 static const char diag_usage[] =
@@ -94,23 +95,53 @@ int cli_diagnose(int argc, char **argv) {
   }
   const char *dir = a.dir ? a.dir : "diagnosis";
   dm_error err = {0};
-  if ((rc = cli_mkdir(dir, &err))) {
+  /* Everything is written into a staging directory inside DIR and moved
+   * in as a set at the end (cli_resdir.c): an interrupted or failed
+   * diagnosis leaves the previous results whole. */
+  static const char *const set[] = {"diagnosis.json",    "extended.yaml",
+                                    "baseline.yaml",     "report.html",
+                                    "candidates/*.yaml", NULL};
+  cli_resdir rd = {0};
+  const char **extra = calloc(a.n_data + 1, sizeof *extra);
+  if (!extra) {
+    cli_fit_args_free(&a);
+    fputs("damper: out of memory\n", stderr);
+    return DM_ENOMEM;
+  }
+  extra[0] = a.model;
+  for (size_t i = 0; i < a.n_data; i++)
+    extra[i + 1] = a.data[i];
+  rd.extra = extra;
+  rd.n_extra = a.n_data + 1;
+  if ((rc = cli_resdir_begin(&rd, dir, "diagnose", set, 1, &err))) {
+    free(extra);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
-  dm_diagnose_opts o = {.dir = dir,
+  const char *stage = cli_resdir_where(&rd);
+  dm_diagnose_opts o = {.dir = stage,
                         .sets = a.sets,
                         .n_sets = a.n_sets,
                         .threads = a.threads,
                         .max_iter = a.max_iter};
   dm_diagnosis dg;
   rc = dm_diagnose_run(a.model, a.data, a.n_data, &o, &dg, &err);
+  if (!rc && cli_stop) { /* fits stopped half way decide nothing */
+    dm_diagnose_free(&dg);
+    rc = dm_error_set(&err, DM_EINTR,
+                      "diagnose interrupted by %s; %s left as it was",
+                      cli_signal_name((int)cli_stop), dir);
+  }
   if (rc) {
+    cli_resdir_abort(&rd);
+    free(extra);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
   cli_diag_sig *sig = calloc(dg.s.n_data, sizeof *sig);
   if (!sig) {
+    cli_resdir_abort(&rd);
+    free(extra);
     dm_diagnose_free(&dg);
     cli_fit_args_free(&a);
     fputs("damper: out of memory\n", stderr);
@@ -120,11 +151,11 @@ int cli_diagnose(int argc, char **argv) {
   if (!a.quiet)
     diag_print(&dg, sig);
   char path[4096];
-  snprintf(path, sizeof path, "%s/diagnosis.json", dir);
+  snprintf(path, sizeof path, "%s/diagnosis.json", stage);
   rc = cli_diag_json(path, &dg, sig, &err);
   const dm_candidate *c = &dg.cand[dg.cause];
   if (!rc) {
-    snprintf(path, sizeof path, "%s/baseline.yaml", dir);
+    snprintf(path, sizeof path, "%s/baseline.yaml", stage);
     rc = dm_fit_write_yaml(path, dg.s.model, &dg.s.e, &dg.base,
                            "the baseline, fitted", &err);
   }
@@ -132,7 +163,7 @@ int cli_diagnose(int argc, char **argv) {
     char note[300];
     snprintf(note, sizeof note, "the model extended with '%s', fitted",
              dm_effects[dg.cause].id);
-    snprintf(path, sizeof path, "%s/extended.yaml", dir);
+    snprintf(path, sizeof path, "%s/extended.yaml", stage);
     rc = dg.cause
              ? dm_fit_write_yaml(path, c->path,
                                  dg.final_ok ? &dg.final_e : &c->e,
@@ -141,9 +172,18 @@ int cli_diagnose(int argc, char **argv) {
                                  "no cause found: the fitted baseline", &err);
   }
   if (!rc) {
-    snprintf(path, sizeof path, "%s/report.html", dir);
+    snprintf(path, sizeof path, "%s/report.html", stage);
     rc = cli_diag_report(path, &dg, sig, &err);
   }
+  if (!rc && cli_stop)
+    rc = dm_error_set(&err, DM_EINTR,
+                      "diagnose interrupted by %s; %s left as it was",
+                      cli_signal_name((int)cli_stop), dir);
+  if (!rc)
+    rc = cli_resdir_commit(&rd, &err);
+  else
+    cli_resdir_abort(&rd);
+  free(extra);
   if (!rc && !a.quiet)
     printf("wrote %s/diagnosis.json, extended.yaml, baseline.yaml, "
            "report.html\n",

@@ -262,6 +262,56 @@ int dm_file_open_stream(dm_file **out, FILE *f, const char *name,
 
 const char *dm_file_path(const dm_file *h) { return h->name; }
 
+int dm_file_relative(const char *target, const char *from, char *out,
+                     size_t len, dm_error *err) {
+  if (target[0] == '/') {
+    if ((size_t)snprintf(out, len, "%s", target) >= len)
+      return dm_error_set(err, DM_EINPUT, "%s: path too long", target);
+    return DM_OK;
+  }
+  const char *base = strrchr(target, '/');
+  base = base ? base + 1 : target;
+  char *tdir = file_dir_of(target), *fdir = file_dir_of(from);
+  char *rt = tdir ? realpath(tdir, NULL) : NULL;
+  char *rf = fdir ? realpath(fdir, NULL) : NULL;
+  int rc = DM_OK;
+  if (!rt || !rf) {
+    rc = dm_error_set(err, DM_EIO, "%s: cannot resolve the directory: %s",
+                      !rt ? target : from, strerror(errno));
+    goto done;
+  }
+  /* the longest common prefix of whole components */
+  size_t c = 0, i = 0;
+  for (;; i++) {
+    int et = rt[i] == '\0' || rt[i] == '/', ef = rf[i] == '\0' || rf[i] == '/';
+    if (et && ef)
+      c = i;
+    if (rt[i] != rf[i] || rt[i] == '\0')
+      break;
+  }
+  size_t used = 0;
+  out[0] = '\0';
+  /* one ".." per component of from's directory below the common part */
+  for (const char *q = strcmp(rf, "/") == 0 ? "" : rf + c; *q; q++)
+    if (*q == '/' && used + 4 < len) {
+      memcpy(out + used, "../", 4);
+      used += 3;
+    }
+  const char *rest = rt + c;
+  while (*rest == '/')
+    rest++;
+  int n =
+      snprintf(out + used, len - used, "%s%s%s", rest, *rest ? "/" : "", base);
+  if (n < 0 || (size_t)n >= len - used)
+    rc = dm_error_set(err, DM_EINPUT, "%s: path too long", target);
+done:
+  free(tdir);
+  free(fdir);
+  free(rt);
+  free(rf);
+  return rc;
+}
+
 void dm_file_sync_dir(const char *dir) {
   int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd >= 0) {

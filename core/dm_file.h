@@ -55,6 +55,15 @@ void dm_file_abort(dm_file *h);
 /* The path written to (for messages). */
 const char *dm_file_path(const dm_file *h);
 
+/* The path that names `target` (a path as the user gave it, relative to
+ * the working directory) from inside a file written at `from` (how
+ * `extends:` and CSV paths are resolved: relative to the file holding
+ * them). An absolute target stays as it is; otherwise both directories are
+ * resolved (realpath) and the result climbs with "..". DM_EIO when a
+ * directory cannot be resolved, DM_EINPUT when out is too small. */
+int dm_file_relative(const char *target, const char *from, char *out,
+                     size_t len, dm_error *err);
+
 /* Syncs a directory (after renames into it); errors are ignored. */
 void dm_file_sync_dir(const char *dir);
 
