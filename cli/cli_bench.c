@@ -230,7 +230,8 @@ static void bench_one(void *ctx, size_t k) {
   r->steps = st.steps;
   if (rc)
     snprintf(r->msg, sizeof r->msg, "%s", err.msg);
-  r->done = 1;
+  /* stopped by Ctrl-C: not done, and not a failure of the model */
+  r->done = !(rc == DM_EINTR || (rc && cli_stop));
   pthread_mutex_unlock(&cx->lock);
 }
 
@@ -406,6 +407,13 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
                       (double)r->steps,
                       ok ? 1.0 : 0.0};
     rc = dm_csv_writer_row(w, row, err);
+  }
+  if (w && !rc && cli_stop) {
+    char note[256];
+    snprintf(note, sizeof note,
+             "partial: interrupted by %s; %zu of %zu runs done",
+             cli_signal_name((int)cli_stop), *done, cx->n_runs);
+    rc = dm_csv_writer_note(w, note, err);
   }
   if (w && !rc)
     return dm_csv_writer_close(w, err);

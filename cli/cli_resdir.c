@@ -144,6 +144,11 @@ int cli_resdir_begin(cli_resdir *rd, const char *dir, const char *cmd,
   rd->set = set;
   if (!dir || !dir[0])
     return dm_error_set(err, DM_EUSAGE, "-o: the directory name is empty");
+  if (strcmp(dir, "-") == 0)
+    return dm_error_set(err, DM_EUSAGE,
+                        "-o -: damper %s writes a directory of files, which "
+                        "standard output cannot hold",
+                        cmd);
   if (strlen(dir) > sizeof rd->dir - 64)
     return dm_error_set(err, DM_EIO, "%s: path too long", dir);
   snprintf(rd->dir, sizeof rd->dir, "%s", dir);

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_resdir.h"
 #include "cli_svg.h"
 #include "dm_csv.h"
 #include "dm_solver.h"
@@ -29,7 +30,12 @@ static const char sweep_usage[] =
     "DIR/fv.svg and DIR/loops.svg and DIR/report.html. Default\n"
     "velocities: the thesis stencil 20,50,75,100,150,200,250,300 mm/s.\n"
     "Runs in parallel on -j threads (default: all cores); a failing run is\n"
-    "reported and the others go on; Ctrl-C keeps the runs that finished.\n"
+    "reported and the others go on. Ctrl-C (or SIGTERM) stops the runs at\n"
+    "their next step and writes the runs that finished, marked partial\n"
+    "(a last line '# partial: ...' in sweep.csv, a note in report.html),\n"
+    "exit code 130 (143). The files of DIR are replaced as a set: an earlier\n"
+    "sweep's loop_K.csv, sweep.csv, plots and report are removed first, and\n"
+    "DIR/INCOMPLETE exists while the new ones are written.\n"
     "--timeout T (e.g. '30 s') bounds each run's wall-clock time, as\n"
     "solver.max_wall_time; a run that reaches it is reported as failed.\n";
 
@@ -39,6 +45,8 @@ typedef struct sweep_run {
   int done, rc;
   double f_reb, f_comp;
   long steps;
+  double *loop; /* the last cycle: rows of time, x, v, F */
+  size_t loop_n, loop_cap;
   char msg[sizeof(((dm_error *)0)->msg)];
 } sweep_run;
 
@@ -49,6 +57,7 @@ typedef struct sweep_ctx {
   int cycles;
   sweep_run *runs;
   size_t n_runs;
+  int partial; /* interrupted before every run was done */
   pthread_mutex_t lock;
 } sweep_ctx;
 
@@ -57,7 +66,7 @@ typedef struct sweep_loop {
   dm_probe pr[3]; /* x, v, F */
   double t_keep, t_last_cycle;
   double fmax, fmin;
-  dm_csv_writer *w;
+  sweep_run *r; /* the loop is kept in memory, written with the set */
 } sweep_loop;
 
 static int sweep_sample(void *user, double t, const double *y, const double *yp,
@@ -70,8 +79,18 @@ static int sweep_sample(void *user, double t, const double *y, const double *yp,
     s->fmax = fmax(s->fmax, row[3]);
     s->fmin = fmin(s->fmin, row[3]);
   }
-  if (t >= s->t_last_cycle && s->w)
-    return dm_csv_writer_row(s->w, row, err);
+  if (t >= s->t_last_cycle) {
+    sweep_run *r = s->r;
+    if (r->loop_n == r->loop_cap) {
+      size_t cap = r->loop_cap ? 2 * r->loop_cap : 512;
+      double *p = realloc(r->loop, cap * 4 * sizeof *p);
+      if (!p)
+        return dm_error_set(err, DM_ENOMEM, "out of memory");
+      r->loop = p;
+      r->loop_cap = cap;
+    }
+    memcpy(r->loop + 4 * r->loop_n++, row, sizeof row);
+  }
   return 0;
 }
 
@@ -97,9 +116,8 @@ static void sweep_one(void *ctx, size_t k) {
   dm_registry *reg;
   dm_model *m;
   dm_netlist *net;
-  sweep_loop s = {.fmax = -HUGE_VAL, .fmin = HUGE_VAL};
+  sweep_loop s = {.fmax = -HUGE_VAL, .fmin = HUGE_VAL, .r = r};
   int rc = cli_load(cx->model, sets, n_sets, &reg, &m, &net, &err);
-  char path[4096];
   if (!rc) {
     s.net = net;
     s.t_keep = T * (1.0 - 1e-9);
@@ -114,29 +132,24 @@ static void sweep_one(void *ctx, size_t k) {
     if (!rc)
       rc = dm_probe_resolve(net, cx->force, NULL, &s.pr[2], &err);
   }
-  if (!rc) {
-    static const char *const cols[] = {"time", "x", "v", "F"};
-    snprintf(path, sizeof path, "%s/loop_%zu.csv", cx->dir, k + 1);
-    rc = dm_csv_writer_open(&s.w, path, 4, cols, &err);
-  }
   dm_solver_stats st = {0};
   if (!rc)
     rc = dm_solver_run(net, &m->opts, sweep_sample, &s, &st, &err);
-  if (s.w) {
-    if (rc)
-      dm_csv_writer_abort(s.w);
-    else
-      rc = dm_csv_writer_close(s.w, &err);
-  }
   cli_unload(reg, m, net);
   pthread_mutex_lock(&cx->lock);
+  if (rc) { /* only a run that finished keeps its loop */
+    free(r->loop);
+    r->loop = NULL;
+    r->loop_n = 0;
+  }
   r->rc = rc;
   r->f_reb = s.fmax;
   r->f_comp = s.fmin;
   r->steps = st.steps;
   if (rc)
     snprintf(r->msg, sizeof r->msg, "%s", err.msg);
-  r->done = 1;
+  /* stopped by Ctrl-C: not done, and not a failure of the model */
+  r->done = !(rc == DM_EINTR || (rc && cli_stop));
   pthread_mutex_unlock(&cx->lock);
 }
 
@@ -190,27 +203,23 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       svg_plot_file(path, "Force-velocity (peak force per stroke velocity)",
                     "velocity [m/s] (compression < 0 < rebound)", "force [N]",
                     sr, ns, 720, 440);
-  /* loops of the first --over value, read back from the loop files */
-  dm_csv loops[64];
+  /* loops of the first --over value (at most 64) */
   size_t nl = 0;
   for (size_t b = 0; !rc && b < n_vel && nl < 64; b++) {
     const sweep_run *r = &cx->runs[b];
-    dm_error err = {0};
-    snprintf(path, sizeof path, "%s/loop_%zu.csv", cx->dir, b + 1);
-    if (!r->done || r->rc || dm_csv_read(path, &loops[nl], &err))
+    if (!r->done || r->rc || !r->loop_n)
       continue;
     /* x and F columns, copied into contiguous arrays */
-    size_t rows = loops[nl].n_rows;
+    size_t rows = r->loop_n;
     double *lx = malloc(rows * sizeof *lx), *lf = malloc(rows * sizeof *lf);
     if (!lx || !lf) {
       free(lx);
       free(lf);
-      dm_csv_free(&loops[nl]);
       continue;
     }
     for (size_t i = 0; i < rows; i++) {
-      lx[i] = loops[nl].data[i * 4 + 1];
-      lf[i] = loops[nl].data[i * 4 + 3];
+      lx[i] = r->loop[i * 4 + 1];
+      lf[i] = r->loop[i * 4 + 3];
     }
     snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
     sr[nl] = (svg_series){lx, lf, rows, labels[n_over + nl], 0, 0, 0};
@@ -223,7 +232,6 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   for (size_t i = 0; i < nl; i++) {
     free((double *)sr[i].x);
     free((double *)sr[i].y);
-    dm_csv_free(&loops[i]);
   }
   free(x);
   free(y);
@@ -237,6 +245,11 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 2, &h);
   if (!f)
     return DM_EIO;
+  if (cx->partial)
+    fprintf(f,
+            "<p><b>Partial</b>: interrupted by %s; only the runs that "
+            "finished are shown.</p>\n",
+            cli_signal_name((int)cli_stop));
   fprintf(f,
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th>"
           "<th>%s</th><th>v [m/s]</th><th>F rebound [N]</th>"
@@ -312,8 +325,21 @@ int cli_sweep(int argc, char **argv) {
     fputs(sweep_usage, stderr);
     return DM_EUSAGE;
   }
+  /* DIR and its files checked before any run: the model's own files
+   * (read once here) must not be among the outputs */
+  static const char *const set[] = {"loop_*.csv", "sweep.csv",   "fv.svg",
+                                    "loops.svg",  "report.html", NULL};
+  const char *extra[] = {cx.model};
+  cli_resdir rd = {.extra = extra, .n_extra = 1};
   dm_error derr = {0};
-  if (cli_mkdir(cx.dir, &derr))
+  {
+    dm_registry *reg;
+    dm_model *m;
+    dm_netlist *net;
+    if (!cli_load(cx.model, NULL, 0, &reg, &m, &net, &derr))
+      cli_unload(reg, m, net); /* a model that fails is reported per run */
+  }
+  if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr))
     return cli_fail(&derr);
   double *vels;
   size_t n_vel;
@@ -347,16 +373,38 @@ int cli_sweep(int argc, char **argv) {
     }
   free(vels);
   pthread_mutex_init(&cx.lock, NULL);
-  int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx);
+  int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx) || cli_stop;
+  for (size_t k = 0; k < cx.n_runs; k++)
+    cx.partial |= !cx.runs[k].done;
+  /* The new set replaces the old one from here: marked incomplete until
+   * every file is written. */
+  dm_error err = {0};
+  int rc = cli_resdir_mark(&rd, &err);
+  for (size_t k = 0; !rc && k < cx.n_runs; k++) {
+    sweep_run *r = &cx.runs[k];
+    if (!r->done || r->rc)
+      continue;
+    static const char *const lcols[] = {"time", "x", "v", "F"};
+    char lpath[4096];
+    snprintf(lpath, sizeof lpath, "%s/loop_%zu.csv", cx.dir, k + 1);
+    dm_csv_writer *lw = NULL;
+    rc = dm_csv_writer_open(&lw, lpath, 4, lcols, &err);
+    for (size_t i = 0; !rc && i < r->loop_n; i++)
+      rc = dm_csv_writer_row(lw, r->loop + 4 * i, &err);
+    if (!rc)
+      rc = dm_csv_writer_close(lw, &err);
+    else if (lw)
+      dm_csv_writer_abort(lw);
+  }
   /* One tidy row per run that finished, in run order (deterministic
    * whatever the number of threads). */
   char path[4096];
   snprintf(path, sizeof path, "%s/sweep.csv", cx.dir);
   const char *cols[] = {"run",           "over",  "v", "F_rebound",
                         "F_compression", "steps", "ok"};
-  dm_error err = {0};
   dm_csv_writer *w = NULL;
-  int rc = dm_csv_writer_open(&w, path, 7, cols, &err);
+  if (!rc)
+    rc = dm_csv_writer_open(&w, path, 7, cols, &err);
   size_t failed = 0, done = 0;
   for (size_t k = 0; !rc && k < cx.n_runs; k++) {
     sweep_run *r = &cx.runs[k];
@@ -379,12 +427,21 @@ int cli_sweep(int argc, char **argv) {
                      r->rc ? 0.0 : 1.0};
     rc = dm_csv_writer_row(w, row, &err);
   }
+  if (w && !rc && cx.partial) {
+    char note[256];
+    snprintf(note, sizeof note,
+             "partial: interrupted by %s; %zu of %zu runs done",
+             cli_signal_name((int)cli_stop), done, cx.n_runs);
+    rc = dm_csv_writer_note(w, note, &err);
+  }
   if (w && !rc)
     rc = dm_csv_writer_close(w, &err);
   else if (w)
     dm_csv_writer_abort(w);
   if (!rc && (rc = sweep_report(&cx, n_over, n_vel)))
     dm_error_set(&err, rc, "%s: cannot write the plots and report", cx.dir);
+  if (!rc)
+    rc = cli_resdir_commit(&rd, &err);
   if (rc) {
     fprintf(stderr, "damper: %s\n", err.msg);
   } else {
@@ -398,6 +455,8 @@ int cli_sweep(int argc, char **argv) {
         printf("%-10s %-12g %12.1f %14.1f\n", cx.runs[k].over_text,
                cx.runs[k].v, cx.runs[k].f_reb, cx.runs[k].f_comp);
   }
+  for (size_t k = 0; k < cx.n_runs; k++)
+    free(cx.runs[k].loop);
   free(cx.runs);
   pthread_mutex_destroy(&cx.lock);
   if (rc)

@@ -110,7 +110,9 @@ wait $pid
 expect "Ctrl-C exits 130" [ $? -eq 130 ]
 rows=$(awk -F, 'NR > 1 && $11 == 1' "$tmp/int/bench.csv" | wc -l)
 expect "Ctrl-C keeps the finished runs ($rows of 6)" [ "$rows" -ge 1 -a "$rows" -lt 6 ]
-expect "Ctrl-C: no unfinished run in the table" [ "$(awk 'END { print NR - 1 }' "$tmp/int/bench.csv")" -eq "$rows" ]
+expect "Ctrl-C: no unfinished run in the table" [ "$(grep -v '^#' "$tmp/int/bench.csv" | awk 'END { print NR - 1 }')" -eq "$rows" ]
+expect "Ctrl-C: the table is marked partial in its last line" \
+  [ "$(tail -n 1 "$tmp/int/bench.csv")" = "# partial: interrupted by SIGINT; $rows of 6 runs done" ]
 
 # bad input
 "$damper" bench >/dev/null 2>&1
