@@ -100,7 +100,13 @@ void cli_fit_args_free(cli_fit_args *a) {
 }
 
 int cli_mkdir(const char *dir, dm_error *err) {
-  if (mkdir(dir, 0755) != 0) {
+  if (!dir[0])
+    return dm_error_set(err, DM_EUSAGE, "-o: the directory name is empty");
+  if (strcmp(dir, "-") == 0)
+    return dm_error_set(err, DM_EUSAGE,
+                        "-o -: the command writes a directory of files, "
+                        "which standard output cannot hold");
+  if (mkdir(dir, 0777) != 0) {
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
       return dm_error_set(err, DM_EIO, "%s: cannot create the directory", dir);
@@ -227,14 +233,31 @@ int cli_fit(int argc, char **argv) {
                        .n_sets = a.n_sets,
                        .threads = a.threads,
                        .max_iter = a.max_iter};
-  if (!(rc = cli_mkdir(dir, &err)))
+  /* DIR and its two files checked before the fit: neither may be one of
+   * the inputs just read (refitting DIR/fitted.yaml into DIR would replace
+   * the model being fitted) */
+  char path[4096];
+  if (!(rc = cli_mkdir(dir, &err))) {
+    snprintf(path, sizeof path, "%s/fit.json", dir);
+    rc = dm_file_check_output(path, &err);
+  }
+  if (!rc) {
+    snprintf(path, sizeof path, "%s/fitted.yaml", dir);
+    rc = dm_file_check_output(path, &err);
+  }
+  if (!rc)
     rc = dm_fit_run(&pb, &r, &err);
+  if (!rc && cli_stop) { /* a fit stopped half way is no result */
+    dm_fit_result_free(&r, s.n_data * s.e.n_compare);
+    rc =
+        dm_error_set(&err, DM_EINTR, "fit interrupted by %s; %s left as it was",
+                     cli_signal_name((int)cli_stop), dir);
+  }
   if (rc) {
     dm_study_free(&s);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
-  char path[4096];
   const char *u = s.e.n_compare == 1 ? s.e.compare[0].unit : "(scaled)";
   if (!a.quiet) {
     printf("fit: %s on %zu file%s, %zu samples (%zu held out)\n", a.model,
