@@ -192,3 +192,13 @@ dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_common.
 target_link_libraries(test_svg_ticks PRIVATE damperlab_analysis)
 target_include_directories(test_svg_ticks PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 set_tests_properties(test_svg_ticks PROPERTIES TIMEOUT 20)
+
+# Files in and out (issue 11): each test named after what it guards.
+add_test(NAME io_fifo_inputs
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_fifo.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:plugin_conductance>)
+set_tests_properties(io_fifo_inputs PROPERTIES TIMEOUT 120)
+add_test(NAME io_output_refusals
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_outputs.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
