@@ -46,7 +46,25 @@ static int csv_quotable(const dm_csv *csv, const char *s) {
       return 0;
   return 1;
 }
-#define CSV_SHOWN(csv, s) (csv_quotable(csv, s) ? (s) : "(not shown)")
+
+/* "column 3 ('x')", or "column 3" when the name is not to be shown. */
+static const char *csv_col(const dm_csv *csv, size_t j, char *buf, size_t len) {
+  if (csv_quotable(csv, csv->names[j]))
+    snprintf(buf, len, "column %zu ('%s')", j + 1, csv->names[j]);
+  else
+    snprintf(buf, len, "column %zu", j + 1);
+  return buf;
+}
+
+/* "'1,5' is", or "the field is" when it is not to be shown. */
+static const char *csv_cell(const dm_csv *csv, const char *cell, char *buf,
+                            size_t len) {
+  if (csv_quotable(csv, cell))
+    snprintf(buf, len, "'%.*s' is", csv_quote_len(cell), cell);
+  else
+    snprintf(buf, len, "the field is");
+  return buf;
+}
 
 /* Blanks around fields are trimmed, except the separator itself. */
 static int csv_blank(char c, char sep) {
@@ -256,6 +274,7 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
     *rows_cap = cap;
   }
   double *row = out->data + out->n_rows * nc;
+  char cb[CSV_MAX_QUOTE + 64], vb[CSV_MAX_QUOTE + 64];
   for (size_t j = 0; j < nc; j++) {
     const char *cell = f->v[j];
     const char *why = NULL;
@@ -269,18 +288,16 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
       why = "NaN/inf not allowed";
       break;
     case CSV_NUM_RANGE:
-      return dm_error_set(
-          err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is out of range",
-          path, lineno, j + 1, CSV_SHOWN(out, out->names[j]),
-          csv_quote_len(CSV_SHOWN(out, cell)), CSV_SHOWN(out, cell));
+      return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s out of range", path,
+                          lineno, csv_col(out, j, cb, sizeof cb),
+                          csv_cell(out, cell, vb, sizeof vb));
     case CSV_NUM_BAD:
-      return dm_error_set(
-          err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is not a number",
-          path, lineno, j + 1, CSV_SHOWN(out, out->names[j]),
-          csv_quote_len(CSV_SHOWN(out, cell)), CSV_SHOWN(out, cell));
+      return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s not a number", path,
+                          lineno, csv_col(out, j, cb, sizeof cb),
+                          csv_cell(out, cell, vb, sizeof vb));
     }
-    return dm_error_set(err, DM_EINPUT, "%s:%zu: column %zu ('%s'): %s", path,
-                        lineno, j + 1, CSV_SHOWN(out, out->names[j]), why);
+    return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s", path, lineno,
+                        csv_col(out, j, cb, sizeof cb), why);
   }
   out->line[out->n_rows++] = lineno;
   return DM_OK;
@@ -390,8 +407,9 @@ int dm_csv_find(const dm_csv *csv, const char *name, size_t *col,
   size_t used = 0;
   list[0] = '\0';
   for (size_t j = 0; j < csv->n_cols && used < sizeof list; j++)
-    used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
-                             j ? ", " : "", CSV_SHOWN(csv, csv->names[j]));
+    used += (size_t)snprintf(
+        list + used, sizeof list - used, "%s%s", j ? ", " : "",
+        csv_quotable(csv, csv->names[j]) ? csv->names[j] : "(not shown)");
   return dm_error_set(err, DM_EINPUT, "%s: no column '%s'; columns are: %s",
                       csv->path, name, list);
 }

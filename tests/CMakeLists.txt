@@ -202,3 +202,8 @@ set_tests_properties(io_fifo_inputs PROPERTIES TIMEOUT 120)
 add_test(NAME io_output_refusals
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_outputs.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+add_test(NAME io_paths_extends_plugin_quote
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_paths.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:plugin_conductance>)
+set_tests_properties(io_paths_extends_plugin_quote PROPERTIES TIMEOUT 120)
