@@ -207,3 +207,11 @@ add_test(NAME io_paths_extends_plugin_quote
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
                  $<TARGET_FILE:plugin_conductance>)
 set_tests_properties(io_paths_extends_plugin_quote PROPERTIES TIMEOUT 120)
+add_test(NAME io_result_sets
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_resultsets.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(io_result_sets PROPERTIES TIMEOUT 120)
+add_test(NAME io_interrupt
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_interrupt.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(io_interrupt PROPERTIES TIMEOUT 120)
