@@ -215,3 +215,8 @@ add_test(NAME io_interrupt
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_interrupt.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(io_interrupt PROPERTIES TIMEOUT 120)
+# SIGINT and SIGKILL at 20 random points of run, sweep and diagnose each.
+add_test(NAME io_signals
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_signals.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 20)
+set_tests_properties(io_signals PROPERTIES TIMEOUT 180)
