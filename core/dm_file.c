@@ -273,11 +273,14 @@ int dm_file_relative(const char *target, const char *from, char *out,
   base = base ? base + 1 : target;
   char *tdir = file_dir_of(target), *fdir = file_dir_of(from);
   char *rt = tdir ? realpath(tdir, NULL) : NULL;
-  char *rf = fdir ? realpath(fdir, NULL) : NULL;
+  int e = errno;
+  char *rf = rt && fdir ? realpath(fdir, NULL) : NULL;
+  if (rt)
+    e = errno;
   int rc = DM_OK;
   if (!rt || !rf) {
     rc = dm_error_set(err, DM_EIO, "%s: cannot resolve the directory: %s",
-                      !rt ? target : from, strerror(errno));
+                      !rt ? target : from, strerror(e));
     goto done;
   }
   /* the longest common prefix of whole components */

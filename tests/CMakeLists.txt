@@ -188,6 +188,7 @@ add_test(NAME fit_cli
 dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
 # The SVG plots end and stay small whatever the data (issue 11, item 1).
+dm_test(test_file unit/test_file.c)
 dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_common.c)
 target_link_libraries(test_svg_ticks PRIVATE damperlab_analysis)
 target_include_directories(test_svg_ticks PRIVATE ${CMAKE_SOURCE_DIR}/cli)
