@@ -19,30 +19,33 @@ struct dm_file {
   int stream; /* dm_file_open_stream: flush only */
 };
 
-/* The inputs read so far (device, inode), for dm_file_is_input. */
+/* The inputs read so far (device, inode), for dm_file_is_input: the last
+ * FILE_MAX_INPUTS distinct ones (a ring, so that a process reading
+ * millions of files, such as a fuzzer, neither grows nor slows down). */
+enum { FILE_MAX_INPUTS = 4096 };
 typedef struct file_id {
   dev_t dev;
   ino_t ino;
 } file_id;
 static pthread_mutex_t file_lock = PTHREAD_MUTEX_INITIALIZER;
-static file_id *file_inputs;
-static size_t file_n_inputs, file_cap_inputs;
+static file_id file_inputs[FILE_MAX_INPUTS];
+static size_t file_n_inputs, file_next_input;
+
+static int file_seen(dev_t dev, ino_t ino) {
+  for (size_t i = 0; i < file_n_inputs; i++)
+    if (file_inputs[i].dev == dev && file_inputs[i].ino == ino)
+      return 1;
+  return 0;
+}
 
 static void file_note_input(const struct stat *st) {
   pthread_mutex_lock(&file_lock);
-  int seen = 0;
-  for (size_t i = 0; i < file_n_inputs && !seen; i++)
-    seen = file_inputs[i].dev == st->st_dev && file_inputs[i].ino == st->st_ino;
-  if (!seen && file_n_inputs == file_cap_inputs) {
-    size_t cap = file_cap_inputs ? 2 * file_cap_inputs : 16;
-    file_id *p = realloc(file_inputs, cap * sizeof *p);
-    if (p) {
-      file_inputs = p;
-      file_cap_inputs = cap;
-    }
+  if (!file_seen(st->st_dev, st->st_ino)) {
+    file_inputs[file_next_input] = (file_id){st->st_dev, st->st_ino};
+    file_next_input = (file_next_input + 1) % FILE_MAX_INPUTS;
+    if (file_n_inputs < FILE_MAX_INPUTS)
+      file_n_inputs++;
   }
-  if (!seen && file_n_inputs < file_cap_inputs)
-    file_inputs[file_n_inputs++] = (file_id){st->st_dev, st->st_ino};
   pthread_mutex_unlock(&file_lock);
 }
 
@@ -51,9 +54,7 @@ int dm_file_is_input(const char *path) {
   if (!path || stat(path, &st) != 0)
     return 0;
   pthread_mutex_lock(&file_lock);
-  int seen = 0;
-  for (size_t i = 0; i < file_n_inputs && !seen; i++)
-    seen = file_inputs[i].dev == st.st_dev && file_inputs[i].ino == st.st_ino;
+  int seen = file_seen(st.st_dev, st.st_ino);
   pthread_mutex_unlock(&file_lock);
   return seen;
 }

@@ -30,7 +30,8 @@ int dm_file_open_input(const char *path, FILE **f, long long *size,
 /* The same check without reading (a plugin, which dlopen opens itself). */
 int dm_file_check_input(const char *path, dm_error *err);
 /* 1 if path is (same device and inode) a file this process read as an
- * input so far, else 0 (also when it does not exist). */
+ * input so far (the last 4096 distinct ones), else 0 (also when it does
+ * not exist). */
 int dm_file_is_input(const char *path);
 
 /* An output path checked before any work: not empty, not a directory (nor
