@@ -197,8 +197,7 @@ set_tests_properties(test_svg_ticks PROPERTIES TIMEOUT 20)
 # Files in and out (issue 11): each test named after what it guards.
 add_test(NAME io_fifo_inputs
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_fifo.sh
-                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
-                 $<TARGET_FILE:plugin_conductance>)
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(io_fifo_inputs PROPERTIES TIMEOUT 120)
 add_test(NAME io_output_refusals
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_outputs.sh

@@ -6,7 +6,6 @@
 set -u
 damper=$1
 src=$2
-plugin=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$src/tests/lib/expect.sh"
