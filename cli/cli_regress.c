@@ -182,6 +182,12 @@ int cli_regress(int argc, char **argv) {
     goto usage;
   if (!refs)
     refs = dir;
+  /* a JUnit path that cannot be written is found before the models run */
+  dm_error jerr;
+  if (junit && dm_file_check_output(junit, &jerr)) {
+    fprintf(stderr, "damper: --junit: %s\n", jerr.msg);
+    return DM_EIO;
+  }
   DIR *d = opendir(dir);
   if (!d) {
     fprintf(stderr, "damper: %s: cannot open the suite directory\n", dir);
@@ -226,7 +232,11 @@ int cli_regress(int argc, char **argv) {
     dm_file *h;
     FILE *f;
     dm_error ferr;
-    if (dm_file_open(&h, &f, junit, &ferr)) {
+    /* again, now that the models and references were read: none of them */
+    if (dm_file_check_output(junit, &ferr)) {
+      fprintf(stderr, "damper: --junit: %s\n", ferr.msg);
+      rc = DM_EIO;
+    } else if (dm_file_open(&h, &f, junit, &ferr)) {
       fprintf(stderr, "damper: %s: cannot write the JUnit report\n", junit);
       rc = DM_EIO;
     } else {

@@ -125,4 +125,17 @@ expect "sweep: the model as DIR/loop_1.csv: exit 6" [ $? -eq 6 ]
 expect "sweep: the model unchanged" cmp -s sw/loop_1.csv "$src/models/monotube.yaml"
 "$damper" sweep "$src/models/monotube.yaml" -o - --velocities 0.1 --cycles 2 2>err >/dev/null
 expect "sweep -o -: exit 1" [ $? -eq 1 ]
+
+# regress --junit: checked before the models run
+mkdir suite
+cp csv_input.yaml flow_ramp.csv suite/
+"$damper" regress suite --junit "" >out 2>err
+expect "regress --junit '': exit 6" [ $? -eq 6 ]
+expect "regress --junit '': message" [ "$(cat err)" = "damper: --junit: output path is empty" ]
+expect "regress --junit '': no model ran" [ ! -s out ]
+"$damper" regress suite --junit suite/csv_input.yaml >out 2>err
+expect "regress --junit a model of the suite: exit 6" [ $? -eq 6 ] || cat err
+expect "regress --junit a model of the suite: message" \
+  [ "$(cat err)" = "damper: --junit: suite/csv_input.yaml: is one of the inputs; refusing to overwrite it" ]
+expect "regress --junit a model of the suite: the model unchanged" cmp -s suite/csv_input.yaml csv_input.yaml
 expect_summary
