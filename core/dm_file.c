@@ -1,10 +1,12 @@
 #define _GNU_SOURCE /* O_TMPFILE, linkat */
 #include "dm_file.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -174,13 +176,46 @@ static mode_t file_umask(void) {
   return mask;
 }
 
-/* A fresh name "PATH.tmp.XXXXXX" (XXXXXX from mkstemp's alphabet). */
+/* A fresh name "PATH.tmp.PID.XXXXXX" (XXXXXX for mkstemp): the PID tells
+ * a later writer of PATH whether the process that left it is gone. */
 static char *file_tmp_name(const char *path) {
-  size_t n = strlen(path);
-  char *t = malloc(n + 16);
+  size_t n = strlen(path) + 48;
+  char *t = malloc(n);
   if (t)
-    snprintf(t, n + 16, "%s.tmp.XXXXXX", path);
+    snprintf(t, n, "%s.tmp.%ld.XXXXXX", path, (long)getpid());
   return t;
+}
+
+/* Removes "PATH.tmp.PID.XXXXXX" files of processes that no longer exist
+ * (killed in the instant between naming and renaming, or where there is
+ * no O_TMPFILE): what a SIGKILL can leave, cleaned by the next writer. */
+static void file_clean_stale(const char *path) {
+  char *dir = file_dir_of(path);
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  DIR *d = dir ? opendir(dir) : NULL;
+  size_t bl = strlen(base);
+  for (struct dirent *e; d && (e = readdir(d));) {
+    if (strncmp(e->d_name, base, bl) != 0 ||
+        strncmp(e->d_name + bl, ".tmp.", 5) != 0)
+      continue;
+    char *end;
+    long pid = strtol(e->d_name + bl + 5, &end, 10);
+    if (*end != '.' || strlen(end) != 7 || pid <= 0 || pid == (long)getpid())
+      continue;
+    if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+      continue;
+    size_t n = strlen(dir) + strlen(e->d_name) + 2;
+    char *p = malloc(n);
+    if (p) {
+      snprintf(p, n, "%s/%s", dir, e->d_name);
+      unlink(p);
+      free(p);
+    }
+  }
+  if (d)
+    closedir(d);
+  free(dir);
 }
 
 int dm_file_open(dm_file **out, FILE **f, const char *path, dm_error *err) {
@@ -212,6 +247,7 @@ int dm_file_open(dm_file **out, FILE **f, const char *path, dm_error *err) {
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
   mode_t mode = exists ? (st.st_mode & 07777) : (0666 & ~file_umask());
+  file_clean_stale(h->path);
   int fd = -1;
 #ifdef O_TMPFILE
   fd = open(dir, O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
@@ -324,11 +360,19 @@ void dm_file_sync_dir(const char *dir) {
   }
 }
 
-/* Gives the unnamed file a temporary name beside the target (linkat cannot
- * replace a file; rename can). */
-static int file_link_tmp(dm_file *h) {
+/* Names the unnamed file: directly as the target when there is none (no
+ * temporary name ever exists: *done is set), else a temporary name beside
+ * it, renamed over it after (linkat cannot replace a file; rename can). */
+static int file_link_tmp(dm_file *h, int *done) {
   char proc[64];
   snprintf(proc, sizeof proc, "/proc/self/fd/%d", h->fd);
+  *done = 0;
+  if (linkat(AT_FDCWD, proc, AT_FDCWD, h->path, AT_SYMLINK_FOLLOW) == 0) {
+    *done = 1;
+    return 0;
+  }
+  if (errno != EEXIST)
+    return errno;
   static const char az[] =
       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
   unsigned long r = (unsigned long)getpid() * 2654435761u ^ (unsigned long)h;
@@ -373,13 +417,14 @@ int dm_file_commit(dm_file *h, dm_error *err) {
     bad = 1;
     e = errno;
   }
-  if (!bad && !h->tmp && (e = file_link_tmp(h)) != 0)
+  int linked = 0;
+  if (!bad && !h->tmp && (e = file_link_tmp(h, &linked)) != 0)
     bad = 1;
   if (fclose(h->f) != 0 && !bad) {
     bad = 1;
     e = errno;
   }
-  if (!bad && rename(h->tmp, h->path) != 0) {
+  if (!bad && !linked && rename(h->tmp, h->path) != 0) {
     bad = 1;
     e = errno;
   }
@@ -387,6 +432,8 @@ int dm_file_commit(dm_file *h, dm_error *err) {
   if (bad) {
     if (h->tmp)
       unlink(h->tmp);
+    if (linked) /* there was no file: there is none again */
+      unlink(h->path);
     rc =
         dm_error_set(err, DM_EIO, "%s: cannot write: %s", h->name, strerror(e));
   } else {

@@ -8,11 +8,13 @@
  *
  * Text output is written atomically: to an unnamed temporary file in the
  * target's directory (O_TMPFILE; where the file system lacks it, a unique
- * `NAME.tmp.XXXXXX`), flushed to disk (fsync) and renamed over the target
- * on commit, so that an interrupted or killed run never leaves a truncated
- * file that looks complete, and a SIGKILL leaves no temporary file behind
- * (except in the instant of the rename, or with the fallback). New files
- * get 0666 minus the umask; a replaced file keeps its permissions. */
+ * `NAME.tmp.PID.XXXXXX`), flushed to disk (fsync), and on commit linked as
+ * the target when there is none, else named `NAME.tmp.PID.XXXXXX` and
+ * renamed over it. An interrupted or killed run never leaves a truncated
+ * file that looks complete; a SIGKILL leaves a temporary file only in the
+ * instant between link and rename (or with the fallback), which the next
+ * writer of NAME removes once its process is gone. New files get 0666
+ * minus the umask; a replaced file keeps its permissions. */
 #ifndef DM_FILE_H
 #define DM_FILE_H
 

@@ -3,9 +3,11 @@
 # (issue 11): N times each (default 20), then every output must be
 # complete, marked partial (SIGINT), or absent, a result directory either
 # one whole set or marked INCOMPLETE (only a SIGKILL in the instant of the
-# replacement can leave that), and no temporary file may remain (a
-# diagnose killed by SIGKILL leaves its staging directory, which the next
-# one removes: at most one at any time, none at the end).
+# replacement can leave that), and no temporary file may remain. A SIGKILL
+# can leave one thing, which the next writer removes: a diagnose's staging
+# directory, or a temporary file named OUT.tmp.PID.XXXXXX when it lands
+# between the two system calls that replace an existing file (link, then
+# rename); at most one at any time, of a dead process, none at the end.
 #   test_signals.sh DAMPER SRC [N] [SEED]
 set -u
 damper=$1
@@ -22,6 +24,16 @@ data=$src/tests/io/bench_small.csv
 # the k-th random delay in [0, max) s, from the seed
 delay() { awk -v s="$seed" -v k="$1" -v m="$2" 'BEGIN { srand(s); for (i = 0; i < k; i++) r = rand(); printf "%.3f", m * r }'; }
 no_tmp() { [ -z "$(find "$1" -name '*.tmp.*' 2>/dev/null)" ]; }
+# after a SIGKILL: at most one temporary file, of a process that is gone
+dead_tmp() {
+  l=$(find "$1" -name '*.tmp.*' 2>/dev/null)
+  [ -z "$l" ] && return 0
+  [ "$(echo "$l" | wc -l)" -eq 1 ] || return 1
+  p=$(echo "$l" | sed 's/.*\.tmp\.\([0-9]*\)\.......$/\1/')
+  case $p in '' | *[!0-9]*) return 1 ;; esac
+  ! kill -0 "$p" 2>/dev/null
+}
+tmp_ok() { if [ "$1" = INT ]; then no_tmp "$2"; else dead_tmp "$2"; fi; }
 
 # run: the CSV is absent, complete (its last row at t_end = 1.5 s, no
 # comment) or marked partial in its last line
@@ -120,9 +132,9 @@ for cmd in run sweep diagnose; do
         ;;
       esac
       case $cmd in
-      run) check_run $sig "$tmp/run/out.csv" && no_tmp "$tmp/run" ;;
-      sweep) check_sweep $sig "$tmp/sw" && no_tmp "$tmp/sw" ;;
-      diagnose) check_diagnose $sig "$tmp/dg" && no_tmp "$tmp/dg" ;;
+      run) check_run $sig "$tmp/run/out.csv" && tmp_ok $sig "$tmp/run" ;;
+      sweep) check_sweep $sig "$tmp/sw" && tmp_ok $sig "$tmp/sw" ;;
+      diagnose) check_diagnose $sig "$tmp/dg" && tmp_ok $sig "$tmp/dg" ;;
       esac || {
         echo "  $cmd, SIG$sig after $t s: outputs not complete, partial or absent"
         ls -la "$tmp/run" "$tmp/sw" "$tmp/dg" 2>/dev/null | sed 's/^/    /'
@@ -133,9 +145,16 @@ for cmd in run sweep diagnose; do
     expect "$cmd: SIG$sig at $n random points" [ $bad -eq 0 ]
   done
 done
-# after the last SIGKILL: a complete diagnose leaves no staging directory
+# after the last SIGKILL: complete runs leave nothing temporary
+"$damper" run "$mono" -q -o "$tmp/run/out.csv"
+expect "run after the kills: exit 0" [ $? -eq 0 ]
+expect "... complete, no temporary file" check_run INT "$tmp/run/out.csv" && no_tmp "$tmp/run"
+"$damper" sweep "$mono" -o "$tmp/sw" --velocities 0.1,0.2,0.3,0.4 --cycles 2 -j 2 >/dev/null
+expect "sweep after the kills: exit 0" [ $? -eq 0 ]
+expect "... the whole set, no temporary file" check_sweep INT "$tmp/sw" && no_tmp "$tmp/sw"
+expect "... not marked INCOMPLETE" [ ! -e "$tmp/sw/INCOMPLETE" ]
 "$damper" diagnose "$model" --data "$data" -o "$tmp/dg" -q --max-iter 1 -j 2
 expect "diagnose after the kills: exit 0" [ $? -eq 0 ]
 expect "... no staging directory left" [ -z "$(ls -a "$tmp/dg" | grep damper-stage)" ]
-expect "... the whole set" check_diagnose INT "$tmp/dg"
+expect "... the whole set, no temporary file" check_diagnose INT "$tmp/dg" && no_tmp "$tmp/dg"
 expect_summary
