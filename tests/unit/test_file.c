@@ -105,6 +105,22 @@ int main(void) {
   CHECK(dm_file_commit(h, &err) == 0, "%s", err.msg);
   CHECK(stat(at("out.txt"), &st) == 0 && (st.st_mode & 0777) == 0604,
         "a replaced file's mode %o", st.st_mode & 0777);
+  /* what a SIGKILL between link and rename left: removed by the next
+   * writer when its process is gone, kept while it runs */
+  FILE *t = fopen(at("out.txt.tmp.999999999.abcdef"), "w");
+  if (t)
+    fclose(t);
+  char alive[64];
+  snprintf(alive, sizeof alive, "out.txt.tmp.%ld.abcdef", (long)getppid());
+  t = fopen(at(alive), "w");
+  if (t)
+    fclose(t);
+  CHECK(dm_file_open(&h, &f, at("out.txt"), &err) == 0, "%s", err.msg);
+  dm_file_abort(h);
+  CHECK(access(at("out.txt.tmp.999999999.abcdef"), F_OK) != 0,
+        "a dead process's temporary file kept");
+  CHECK(access(at(alive), F_OK) == 0, "a live process's temporary file gone");
+  unlink(at(alive));
   /* a link is written through */
   CHECK(symlink("out.txt", at("link.txt")) == 0, "symlink");
   CHECK(dm_file_open(&h, &f, at("link.txt"), &err) == 0, "%s", err.msg);
