@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "cli_diag.h"
+#include "cli_resdir.h"
 #include "dm_file.h"
 #include "dm_ident.h"
 
@@ -149,13 +150,33 @@ int cli_diagnose(int argc, char **argv) {
   }
   const char *dir = a.dir ? a.dir : "diagnosis";
   dm_error err = {0};
-  if ((rc = cli_mkdir(dir, &err))) {
+  /* Everything is written into a staging directory inside DIR and moved
+   * in as a set at the end (cli_resdir.c): an interrupted or failed
+   * diagnosis leaves the previous results whole. */
+  static const char *const set[] = {"diagnosis.json",    "extended.yaml",
+                                    "baseline.yaml",     "report.html",
+                                    "candidates/*.yaml", NULL};
+  cli_resdir rd = {0};
+  const char **extra = calloc(a.n_data + 1, sizeof *extra);
+  if (!extra) {
+    cli_fit_args_free(&a);
+    fputs("damper: out of memory\n", stderr);
+    return DM_ENOMEM;
+  }
+  extra[0] = a.model;
+  for (size_t i = 0; i < a.n_data; i++)
+    extra[i + 1] = a.data[i];
+  rd.extra = extra;
+  rd.n_extra = a.n_data + 1;
+  if ((rc = cli_resdir_begin(&rd, dir, "diagnose", set, 1, &err))) {
+    free(extra);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
   dm_groups grp;
   cli_fit_groups(&a, &grp);
-  dm_diagnose_opts o = {.dir = dir,
+  const char *stage = cli_resdir_where(&rd);
+  dm_diagnose_opts o = {.dir = stage,
                         .sets = a.sets,
                         .n_sets = a.n_sets,
                         .threads = a.threads,
@@ -164,12 +185,22 @@ int cli_diagnose(int argc, char **argv) {
                         .groups = &grp};
   dm_diagnosis dg;
   rc = dm_diagnose_run(a.model, a.data, a.n_data, &o, &dg, &err);
+  if (!rc && cli_stop) { /* fits stopped half way decide nothing */
+    dm_diagnose_free(&dg);
+    rc = dm_error_set(&err, DM_EINTR,
+                      "diagnose interrupted by %s; %s left as it was",
+                      cli_signal_name((int)cli_stop), dir);
+  }
   if (rc) {
+    cli_resdir_abort(&rd);
+    free(extra);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
   cli_diag_sig *sig = calloc(dg.s.n_data, sizeof *sig);
   if (!sig) {
+    cli_resdir_abort(&rd);
+    free(extra);
     dm_diagnose_free(&dg);
     cli_fit_args_free(&a);
     fputs("damper: out of memory\n", stderr);
@@ -179,11 +210,11 @@ int cli_diagnose(int argc, char **argv) {
   if (!a.quiet)
     diag_print(&dg, sig);
   char path[4096];
-  snprintf(path, sizeof path, "%s/diagnosis.json", dir);
+  snprintf(path, sizeof path, "%s/diagnosis.json", stage);
   rc = cli_diag_json(path, &dg, sig, &err);
   const dm_candidate *c = dm_diagnose_extended(&dg);
   if (!rc) {
-    snprintf(path, sizeof path, "%s/baseline.yaml", dir);
+    snprintf(path, sizeof path, "%s/baseline.yaml", stage);
     rc = dm_fit_write_yaml(path, dg.s.model, &dg.s.e, &dg.base,
                            "the baseline, fitted", &err);
   }
@@ -192,7 +223,7 @@ int cli_diagnose(int argc, char **argv) {
     snprintf(note, sizeof note, "the model extended with '%s%s%s', fitted",
              dm_effects[dg.cause].id, dg.cause2 ? "' and '" : "",
              dg.cause2 ? dm_effects[dg.cause2].id : "");
-    snprintf(path, sizeof path, "%s/extended.yaml", dir);
+    snprintf(path, sizeof path, "%s/extended.yaml", stage);
     rc = dg.cause
              ? dm_fit_write_yaml(path, c->path,
                                  dg.final_ok ? &dg.final_e : &c->e,
@@ -201,9 +232,18 @@ int cli_diagnose(int argc, char **argv) {
                                  "no cause found: the fitted baseline", &err);
   }
   if (!rc) {
-    snprintf(path, sizeof path, "%s/report.html", dir);
+    snprintf(path, sizeof path, "%s/report.html", stage);
     rc = cli_diag_report(path, &dg, sig, &err);
   }
+  if (!rc && cli_stop)
+    rc = dm_error_set(&err, DM_EINTR,
+                      "diagnose interrupted by %s; %s left as it was",
+                      cli_signal_name((int)cli_stop), dir);
+  if (!rc)
+    rc = cli_resdir_commit(&rd, &err);
+  else
+    cli_resdir_abort(&rd);
+  free(extra);
   if (!rc && !a.quiet)
     printf("wrote %s/diagnosis.json, extended.yaml, baseline.yaml, "
            "report.html\n",

@@ -15,6 +15,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "dm_file.h"
 #include "dm_numfmt.h"
 #include "dm_units.h"
 
@@ -29,6 +30,40 @@ typedef struct csv_fields {
 static int csv_quote_len(const char *s) {
   size_t n = strlen(s);
   return n > CSV_MAX_QUOTE ? CSV_MAX_QUOTE : (int)n;
+}
+
+/* Whether text read from a file may be quoted in a message: only from a
+ * table (two columns or more: a model can point a CSV input at any file,
+ * such as /etc/shadow, whose first line must not end up on a terminal or
+ * in a log), and only what looks like a column name or a number. */
+static int csv_quotable(const dm_csv *csv, const char *s) {
+  if (csv->n_cols < 2 || strlen(s) > CSV_MAX_QUOTE)
+    return 0;
+  for (; *s; s++)
+    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                "0123456789 _.,;+-()[]/*^%#'",
+                *s))
+      return 0;
+  return 1;
+}
+
+/* "column 3 ('x')", or "column 3" when the name is not to be shown. */
+static const char *csv_col(const dm_csv *csv, size_t j, char *buf, size_t len) {
+  if (csv_quotable(csv, csv->names[j]))
+    snprintf(buf, len, "column %zu ('%s')", j + 1, csv->names[j]);
+  else
+    snprintf(buf, len, "column %zu", j + 1);
+  return buf;
+}
+
+/* "'1,5' is", or "the field is" when it is not to be shown. */
+static const char *csv_cell(const dm_csv *csv, const char *cell, char *buf,
+                            size_t len) {
+  if (csv_quotable(csv, cell))
+    snprintf(buf, len, "'%.*s' is", csv_quote_len(cell), cell);
+  else
+    snprintf(buf, len, "the field is");
+  return buf;
 }
 
 /* Blanks around fields are trimmed, except the separator itself. */
@@ -239,6 +274,7 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
     *rows_cap = cap;
   }
   double *row = out->data + out->n_rows * nc;
+  char cb[CSV_MAX_QUOTE + 64], vb[CSV_MAX_QUOTE + 64];
   for (size_t j = 0; j < nc; j++) {
     const char *cell = f->v[j];
     const char *why = NULL;
@@ -252,16 +288,16 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
       why = "NaN/inf not allowed";
       break;
     case CSV_NUM_RANGE:
-      return dm_error_set(
-          err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is out of range",
-          path, lineno, j + 1, out->names[j], csv_quote_len(cell), cell);
+      return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s out of range", path,
+                          lineno, csv_col(out, j, cb, sizeof cb),
+                          csv_cell(out, cell, vb, sizeof vb));
     case CSV_NUM_BAD:
-      return dm_error_set(
-          err, DM_EINPUT, "%s:%zu: column %zu ('%s'): '%.*s' is not a number",
-          path, lineno, j + 1, out->names[j], csv_quote_len(cell), cell);
+      return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s not a number", path,
+                          lineno, csv_col(out, j, cb, sizeof cb),
+                          csv_cell(out, cell, vb, sizeof vb));
     }
-    return dm_error_set(err, DM_EINPUT, "%s:%zu: column %zu ('%s'): %s", path,
-                        lineno, j + 1, out->names[j], why);
+    return dm_error_set(err, DM_EINPUT, "%s:%zu: %s: %s", path, lineno,
+                        csv_col(out, j, cb, sizeof cb), why);
   }
   out->line[out->n_rows++] = lineno;
   return DM_OK;
@@ -343,17 +379,12 @@ int dm_csv_read(const char *path, dm_csv *out, dm_error *err) {
   if (!path || !out)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_read: NULL argument");
   memset(out, 0, sizeof *out);
-  FILE *fp = fopen(path, "r");
-  if (!fp)
-    return dm_error_set(err, DM_EIO, "%s: cannot open: %s", path,
-                        strerror(errno));
-  /* Data files are regular files: a directory or /dev/zero is refused
-   * before it can exhaust memory. */
-  struct stat st;
-  if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-    fclose(fp);
-    return dm_error_set(err, DM_EIO, "%s: not a regular file", path);
-  }
+  /* Data files are regular files: a directory, /dev/zero or a FIFO is
+   * refused before it can exhaust memory or block. */
+  FILE *fp;
+  int orc = dm_file_open_input(path, &fp, NULL, err);
+  if (orc)
+    return orc;
   out->path = strdup(path);
   int rc = out->path ? csv_read_stream(fp, out, err) : csv_nomem(path, err);
   fclose(fp);
@@ -376,8 +407,9 @@ int dm_csv_find(const dm_csv *csv, const char *name, size_t *col,
   size_t used = 0;
   list[0] = '\0';
   for (size_t j = 0; j < csv->n_cols && used < sizeof list; j++)
-    used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
-                             j ? ", " : "", csv->names[j]);
+    used += (size_t)snprintf(
+        list + used, sizeof list - used, "%s%s", j ? ", " : "",
+        csv_quotable(csv, csv->names[j]) ? csv->names[j] : "(not shown)");
   return dm_error_set(err, DM_EINPUT, "%s: no column '%s'; columns are: %s",
                       csv->path, name, list);
 }
@@ -475,8 +507,9 @@ void dm_csv_free(dm_csv *csv) {
 }
 
 struct dm_csv_writer {
+  dm_file *h;
   FILE *fp;
-  char *path, *tmp;
+  char *path;
   size_t n_cols, n_rows;
   char **names;
 };
@@ -486,7 +519,6 @@ static void csv_writer_free(dm_csv_writer *w) {
     free(w->names[j]);
   free(w->names);
   free(w->path);
-  free(w->tmp);
   free(w);
 }
 
@@ -508,8 +540,9 @@ static void csv_write_name(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
-                       const char *const *names, dm_error *err) {
+static int csv_writer_start(dm_csv_writer **w, const char *path, FILE *stream,
+                            size_t n_cols, const char *const *names,
+                            dm_error *err) {
   if (!w || !path || !names || n_cols == 0)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_open: bad argument");
   *w = NULL;
@@ -521,39 +554,26 @@ int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
   dm_csv_writer *cw = calloc(1, sizeof *cw);
   if (!cw)
     return csv_nomem(path, err);
-  size_t pl = strlen(path);
   cw->path = strdup(path);
-  cw->tmp = malloc(pl + sizeof ".tmp.XXXXXX");
   cw->names = calloc(n_cols, sizeof *cw->names);
-  if (!cw->path || !cw->tmp || !cw->names) {
+  if (!cw->path || !cw->names) {
     csv_writer_free(cw);
     return csv_nomem(path, err);
   }
   cw->n_cols = n_cols;
-  /* A unique temporary name beside the target (same file system, so the
-   * rename is atomic; two runs writing one output do not collide). */
-  memcpy(cw->tmp, path, pl);
-  memcpy(cw->tmp + pl, ".tmp.XXXXXX", sizeof ".tmp.XXXXXX");
   for (size_t j = 0; j < n_cols; j++)
     if (!(cw->names[j] = strdup(names[j]))) {
       csv_writer_free(cw);
       return csv_nomem(path, err);
     }
-
-  int fd = mkstemp(cw->tmp);
-  if (fd >= 0)
-    (void)fchmod(fd, 0644); /* mkstemp makes it private; results are not */
-  cw->fp = fd >= 0 ? fdopen(fd, "w") : NULL;
-  if (fd >= 0 && !cw->fp) {
-    close(fd);
-    unlink(cw->tmp);
-  }
-  if (!cw->fp) {
-    int rc = dm_error_set(err, DM_EIO, "%s: cannot create: %s", cw->path,
-                          strerror(errno));
+  int rc = stream ? dm_file_open_stream(&cw->h, stream, path, err)
+                  : dm_file_open(&cw->h, &cw->fp, path, err);
+  if (rc) {
     csv_writer_free(cw);
     return rc;
   }
+  if (stream)
+    cw->fp = stream;
   for (size_t j = 0; j < n_cols; j++) {
     if (j)
       fputc(',', cw->fp);
@@ -561,11 +581,36 @@ int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
   }
   fputc('\n', cw->fp);
   if (ferror(cw->fp)) {
-    int rc = dm_error_set(err, DM_EIO, "%s: write error", cw->tmp);
+    rc = dm_error_set(err, DM_EIO, "%s: write error", cw->path);
     dm_csv_writer_abort(cw);
     return rc;
   }
   *w = cw;
+  return DM_OK;
+}
+
+int dm_csv_writer_open(dm_csv_writer **w, const char *path, size_t n_cols,
+                       const char *const *names, dm_error *err) {
+  return csv_writer_start(w, path, NULL, n_cols, names, err);
+}
+
+int dm_csv_writer_open_stream(dm_csv_writer **w, FILE *fp, const char *name,
+                              size_t n_cols, const char *const *names,
+                              dm_error *err) {
+  if (!fp)
+    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_open: NULL stream");
+  return csv_writer_start(w, name, fp, n_cols, names, err);
+}
+
+int dm_csv_writer_note(dm_csv_writer *w, const char *text, dm_error *err) {
+  if (!w || !text)
+    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_note: NULL argument");
+  fputs("# ", w->fp);
+  for (; *text; text++)
+    fputc(*text == '\n' || *text == '\r' ? ' ' : *text, w->fp);
+  if (fputc('\n', w->fp) == EOF)
+    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
+                        strerror(errno));
   return DM_OK;
 }
 
@@ -593,11 +638,11 @@ int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
       dm_numfmt_g10(buf, sizeof buf, v); /* "%.10g", faster */
     }
     if ((j && fputc(',', w->fp) == EOF) || fputs(buf, w->fp) == EOF)
-      return dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
+      return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
                           strerror(errno));
   }
   if (fputc('\n', w->fp) == EOF)
-    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
+    return dm_error_set(err, DM_EIO, "%s: write error: %s", w->path,
                         strerror(errno));
   w->n_rows++;
   return DM_OK;
@@ -606,21 +651,7 @@ int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
 int dm_csv_writer_close(dm_csv_writer *w, dm_error *err) {
   if (!w)
     return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_close: NULL writer");
-  int rc = DM_OK;
-  if (ferror(w->fp))
-    rc = dm_error_set(err, DM_EIO, "%s: write error", w->tmp);
-  else if (fflush(w->fp) != 0)
-    rc = dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
-                      strerror(errno));
-  if (fclose(w->fp) != 0 && rc == DM_OK)
-    rc = dm_error_set(err, DM_EIO, "%s: write error: %s", w->tmp,
-                      strerror(errno));
-  if (rc == DM_OK && rename(w->tmp, w->path) != 0)
-    rc = dm_error_set(err, DM_EIO, "%s: cannot rename to %s: %s", w->tmp,
-                      w->path, strerror(errno));
-  /* Nobody can abort after this, so an incomplete file is removed here. */
-  if (rc != DM_OK)
-    remove(w->tmp);
+  int rc = dm_file_commit(w->h, err);
   csv_writer_free(w);
   return rc;
 }
@@ -628,8 +659,6 @@ int dm_csv_writer_close(dm_csv_writer *w, dm_error *err) {
 void dm_csv_writer_abort(dm_csv_writer *w) {
   if (!w)
     return;
-  if (w->fp)
-    fclose(w->fp);
-  remove(w->tmp);
+  dm_file_abort(w->h);
   csv_writer_free(w);
 }

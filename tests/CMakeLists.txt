@@ -221,3 +221,36 @@ add_test(NAME indep_generator_selfcheck
          COMMAND ${DM_INDEP_PYTHON} -W ignore
                  ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep/selfcheck.py)
 set_tests_properties(indep_generator_selfcheck PROPERTIES TIMEOUT 300)
+# The SVG plots end and stay small whatever the data (issue 11, item 1).
+dm_test(test_file unit/test_file.c)
+dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_common.c)
+target_link_libraries(test_svg_ticks PRIVATE damperlab_analysis)
+target_include_directories(test_svg_ticks PRIVATE ${CMAKE_SOURCE_DIR}/cli)
+set_tests_properties(test_svg_ticks PROPERTIES TIMEOUT 20)
+
+# Files in and out (issue 11): each test named after what it guards.
+add_test(NAME io_fifo_inputs
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_fifo.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(io_fifo_inputs PROPERTIES TIMEOUT 120)
+add_test(NAME io_output_refusals
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_outputs.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+add_test(NAME io_paths_extends_plugin_quote
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_paths.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:plugin_conductance>)
+set_tests_properties(io_paths_extends_plugin_quote PROPERTIES TIMEOUT 120)
+add_test(NAME io_result_sets
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_resultsets.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(io_result_sets PROPERTIES TIMEOUT 120)
+add_test(NAME io_interrupt
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_interrupt.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(io_interrupt PROPERTIES TIMEOUT 120)
+# SIGINT and SIGKILL at 20 random points of run, sweep and diagnose each.
+add_test(NAME io_signals
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_signals.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 20)
+set_tests_properties(io_signals PROPERTIES TIMEOUT 180)
