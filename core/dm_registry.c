@@ -1,6 +1,9 @@
 #include "dm_registry.h"
 
+#include <ctype.h>
 #include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,20 +43,243 @@ int dm_registry_keep_handle(dm_registry *reg, void *handle, dm_error *err) {
   return DM_OK;
 }
 
+/* What a table may hold: enough for any real type, small enough that a
+ * corrupt count or size is caught before anything is read or allocated. */
+#define REGISTRY_MAX_ENTRIES 4096
+#define REGISTRY_MAX_NAME 128
+#define REGISTRY_MAX_INSTANCE (64u << 20)
+
+/* An identifier, as in a model file: a letter or '_', then letters,
+ * digits and '_', at most REGISTRY_MAX_NAME characters; NULL if it is one,
+ * else what is wrong. */
+static const char *registry_name_problem(const char *s) {
+  if (!s)
+    return "has no name (NULL)";
+  if (!*s)
+    return "has an empty name";
+  if (strnlen(s, REGISTRY_MAX_NAME + 1) > REGISTRY_MAX_NAME)
+    return "has a name longer than 128 characters";
+  if (!(isalpha((unsigned char)*s) || *s == '_'))
+    return "has a name that does not start with a letter or '_'";
+  for (; *s; s++)
+    if (!(isalnum((unsigned char)*s) || *s == '_'))
+      return "has a name with characters other than letters, digits and "
+             "'_'";
+  return NULL;
+}
+
+/* A name as a message may quote it: the first 40 characters of a
+ * printable name, in quotes, or a mark. */
+static void registry_quote(char *out, size_t size, const char *s) {
+  if (!s) {
+    snprintf(out, size, "(NULL)");
+    return;
+  }
+  size_t n = strnlen(s, 41);
+  for (size_t i = 0; i < n && i < 40; i++)
+    if (!isprint((unsigned char)s[i])) {
+      snprintf(out, size, "(not printable)");
+      return;
+    }
+  snprintf(out, size, "'%.40s%s'", s, n > 40 ? "..." : "");
+}
+
+/* "type 'T': port 2 ('a-b') has a name with characters other than ..." */
+static int registry_check_name(const char *type, const char *what, size_t i,
+                               const char *name, dm_error *err) {
+  const char *why = registry_name_problem(name);
+  if (!why)
+    return DM_OK;
+  if (!name || !*name)
+    return dm_error_set(err, DM_EINPUT, "type '%s': %s %zu %s", type, what,
+                        i + 1, why);
+  char q[64];
+  registry_quote(q, sizeof q, name);
+  return dm_error_set(err, DM_EINPUT, "type '%s': %s %zu (%s) %s", type, what,
+                      i + 1, q, why);
+}
+
 static int registry_check_unit(const dm_component_type *t, const char *what,
-                               const char *name, const char *unit,
+                               size_t i, const char *name, const char *unit,
                                dm_error *err) {
   if (!unit)
-    return dm_error_set(err, DM_EINPUT, "type '%s': %s '%s' has no unit",
-                        t->name, what, name ? name : "?");
+    return dm_error_set(err, DM_EINPUT, "type '%s': %s %zu ('%s') has no unit",
+                        t->name, what, i + 1, name);
+  if (strnlen(unit, 257) > 256)
+    return dm_error_set(err, DM_EINPUT,
+                        "type '%s': %s %zu ('%s') has a unit longer than 256 "
+                        "characters",
+                        t->name, what, i + 1, name);
   if (dm_units_valid(unit, err) != DM_OK)
-    return dm_error_prefix(err, "type '%s': %s '%s': ", t->name, what, name);
+    return dm_error_prefix(err, "type '%s': %s %zu ('%s'): ", t->name, what,
+                           i + 1, name);
   return DM_OK;
 }
 
+/* A count and its table: the table is there when the count says so, and
+ * the count is not absurd. */
+static int registry_check_table(const dm_component_type *t, const char *field,
+                                size_t n, const void *table, dm_error *err) {
+  if (n > REGISTRY_MAX_ENTRIES)
+    return dm_error_set(err, DM_EINPUT,
+                        "type '%s': n_%s is %zu, at most %d are allowed",
+                        t->name, field, n, REGISTRY_MAX_ENTRIES);
+  if (n > 0 && !table)
+    return dm_error_set(err, DM_EINPUT, "type '%s': n_%s is %zu but %s is NULL",
+                        t->name, field, n, field);
+  return DM_OK;
+}
+
+/* Names of one table, and names two tables share: "type 'T': two
+ * parameters are named 'x' (1 and 4)". Quadratic, as the tables are
+ * bounded and small. */
+static int registry_check_unique(const dm_component_type *t, const char *what,
+                                 const char *other, const char *a, size_t ia,
+                                 const char *b, size_t ib, dm_error *err) {
+  if (strcmp(a, b) != 0)
+    return DM_OK;
+  if (!other)
+    return dm_error_set(err, DM_EINPUT,
+                        "type '%s': two %ss are named '%s' (%zu and %zu)",
+                        t->name, what, a, ia + 1, ib + 1);
+  return dm_error_set(err, DM_EINPUT,
+                      "type '%s': %s %zu ('%s') has the name of %s %zu",
+                      t->name, what, ib + 1, b, other, ia + 1);
+}
+
+static int registry_check_ports(const dm_component_type *t, dm_error *err) {
+  const unsigned known = DM_PORT_STATE | DM_PORT_PRESCRIBES | DM_PORT_DERIV;
+  for (size_t i = 0; i < t->n_ports; i++) {
+    const dm_port_def *p = &t->ports[i];
+    int rc = registry_check_name(t->name, "port", i, p->name, err);
+    if (rc)
+      return rc;
+    if (!dm_domain_valid((int)p->domain))
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': port %zu ('%s') has an unknown domain "
+                          "%d",
+                          t->name, i + 1, p->name, (int)p->domain);
+    if (p->flags & ~known)
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': port %zu ('%s') has unknown flags 0x%x",
+                          t->name, i + 1, p->name, p->flags & ~known);
+    for (size_t k = 0; k < i; k++)
+      if ((rc = registry_check_unique(t, "port", NULL, t->ports[k].name, k,
+                                      p->name, i, err)))
+        return rc;
+  }
+  return DM_OK;
+}
+
+static int registry_check_params(const dm_component_type *t, dm_error *err) {
+  const unsigned known =
+      DM_PARAM_REQUIRED | DM_PARAM_MIN_OPEN | DM_PARAM_INTEGER;
+  for (size_t i = 0; i < t->n_params; i++) {
+    const dm_param_def *p = &t->params[i];
+    int rc = registry_check_name(t->name, "parameter", i, p->name, err);
+    if (rc)
+      return rc;
+    for (size_t k = 0; k < i; k++)
+      if ((rc = registry_check_unique(t, "parameter", NULL, t->params[k].name,
+                                      k, p->name, i, err)))
+        return rc;
+    if (p->kind != DM_PARAM_REAL && p->kind != DM_PARAM_SIGNAL &&
+        p->kind != DM_PARAM_TEXT)
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': parameter %zu ('%s') has an unknown "
+                          "kind %d",
+                          t->name, i + 1, p->name, (int)p->kind);
+    if (p->flags & ~known)
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': parameter %zu ('%s') has unknown flags "
+                          "0x%x",
+                          t->name, i + 1, p->name, p->flags & ~known);
+    if (p->kind == DM_PARAM_TEXT)
+      continue;
+    if ((rc = registry_check_unit(t, "parameter", i, p->name, p->unit, err)))
+      return rc;
+    if (!(p->min <= p->max))
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': parameter '%s' has min > max, or a NaN "
+                          "bound",
+                          t->name, p->name);
+    int req = (p->flags & DM_PARAM_REQUIRED) != 0;
+    int open = (p->flags & DM_PARAM_MIN_OPEN) != 0;
+    if (!req && isnan(p->def))
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': default of parameter '%s' is NaN",
+                          t->name, p->name);
+    if (!req &&
+        (p->def > p->max || p->def < p->min || (open && p->def <= p->min)))
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': default of parameter '%s' is outside "
+                          "its range",
+                          t->name, p->name);
+  }
+  return DM_OK;
+}
+
+/* Variables and outputs, unique among their kind and not named like a
+ * port: output paths resolve COMP.NAME, a name may not mean two things
+ * (an output may report a variable of its name, as pressure_source's Q
+ * does). */
+static int registry_check_vars_outputs(const dm_component_type *t,
+                                       dm_error *err) {
+  int rc;
+  for (size_t i = 0; i < t->n_vars; i++) {
+    const dm_var_def *v = &t->vars[i];
+    if ((rc = registry_check_name(t->name, "variable", i, v->name, err)) ||
+        (rc = registry_check_unit(t, "variable", i, v->name, v->unit, err)))
+      return rc;
+    if (!(v->nominal > 0) || !isfinite(v->nominal))
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': variable '%s' needs a positive, finite "
+                          "nominal",
+                          t->name, v->name);
+    if (v->differential != 0 && v->differential != 1)
+      return dm_error_set(err, DM_EINPUT,
+                          "type '%s': variable '%s': differential must be 0 "
+                          "or 1, not %d",
+                          t->name, v->name, v->differential);
+    for (size_t k = 0; k < t->n_ports; k++)
+      if ((rc = registry_check_unique(t, "variable", "port", t->ports[k].name,
+                                      k, v->name, i, err)))
+        return rc;
+    for (size_t k = 0; k < i; k++)
+      if ((rc = registry_check_unique(t, "variable", NULL, t->vars[k].name, k,
+                                      v->name, i, err)))
+        return rc;
+  }
+  for (size_t i = 0; i < t->n_outputs; i++) {
+    const dm_output_def *o = &t->outputs[i];
+    if ((rc = registry_check_name(t->name, "output", i, o->name, err)) ||
+        (rc = registry_check_unit(t, "output", i, o->name, o->unit, err)))
+      return rc;
+    for (size_t k = 0; k < t->n_ports; k++)
+      if ((rc = registry_check_unique(t, "output", "port", t->ports[k].name, k,
+                                      o->name, i, err)))
+        return rc;
+    for (size_t k = 0; k < i; k++)
+      if ((rc = registry_check_unique(t, "output", NULL, t->outputs[k].name, k,
+                                      o->name, i, err)))
+        return rc;
+  }
+  return DM_OK;
+}
+
+/* Every field before any is used: a plugin's table is whatever its author
+ * wrote, and a NULL where a count promises entries would crash later. */
 static int registry_validate(const dm_component_type *t, dm_error *err) {
-  if (!t->name || !*t->name)
-    return dm_error_set(err, DM_EINPUT, "component type without a name");
+  if (!t)
+    return dm_error_set(err, DM_EINPUT, "a component type is NULL");
+  const char *why = registry_name_problem(t->name);
+  if (why && (!t->name || !*t->name))
+    return dm_error_set(err, DM_EINPUT, "a component type %s", why);
+  if (why) {
+    char q[64];
+    registry_quote(q, sizeof q, t->name);
+    return dm_error_set(err, DM_EINPUT, "component type %s %s", q, why);
+  }
   if (t->abi_version != DM_ABI_VERSION)
     return dm_error_set(err, DM_EINPUT,
                         "type '%s' was built for component ABI %d, this "
@@ -62,66 +288,29 @@ static int registry_validate(const dm_component_type *t, dm_error *err) {
   if (!t->residual)
     return dm_error_set(err, DM_EINPUT, "type '%s' has no residual function",
                         t->name);
+  int rc;
+  if ((rc = registry_check_table(t, "ports", t->n_ports, t->ports, err)) ||
+      (rc = registry_check_table(t, "params", t->n_params, t->params, err)) ||
+      (rc = registry_check_table(t, "vars", t->n_vars, t->vars, err)) ||
+      (rc = registry_check_table(t, "outputs", t->n_outputs, t->outputs, err)))
+    return rc;
+  if (t->n_roots < 0 || t->n_roots > REGISTRY_MAX_ENTRIES)
+    return dm_error_set(err, DM_EINPUT,
+                        "type '%s': n_roots is %d, it must be in [0, %d]",
+                        t->name, t->n_roots, REGISTRY_MAX_ENTRIES);
   if (t->n_roots > 0 && !t->roots)
     return dm_error_set(err, DM_EINPUT,
                         "type '%s' declares %d roots but no root function",
                         t->name, t->n_roots);
-  for (size_t i = 0; i < t->n_ports; i++)
-    if (!t->ports[i].name || !dm_domain_valid((int)t->ports[i].domain))
-      return dm_error_set(err, DM_EINPUT, "type '%s': port %zu is invalid",
-                          t->name, i);
-  for (size_t i = 0; i < t->n_params; i++) {
-    const dm_param_def *p = &t->params[i];
-    if (!p->name)
-      return dm_error_set(err, DM_EINPUT,
-                          "type '%s': parameter %zu has no name", t->name, i);
-    if (p->kind == DM_PARAM_TEXT)
-      continue;
-    int rc = registry_check_unit(t, "parameter", p->name, p->unit, err);
-    if (rc)
-      return rc;
-    if (!(p->min <= p->max))
-      return dm_error_set(err, DM_EINPUT,
-                          "type '%s': parameter '%s' has min > max", t->name,
-                          p->name);
-    int req = (p->flags & DM_PARAM_REQUIRED) != 0;
-    int open = (p->flags & DM_PARAM_MIN_OPEN) != 0;
-    if (!req && p->kind == DM_PARAM_REAL &&
-        (p->def > p->max || p->def < p->min || (open && p->def <= p->min)))
-      return dm_error_set(err, DM_EINPUT,
-                          "type '%s': default of parameter '%s' is outside "
-                          "its range",
-                          t->name, p->name);
-  }
-  for (size_t i = 0; i < t->n_vars; i++) {
-    int rc = registry_check_unit(t, "variable", t->vars[i].name,
-                                 t->vars[i].unit, err);
-    if (rc)
-      return rc;
-    if (!(t->vars[i].nominal > 0))
-      return dm_error_set(err, DM_EINPUT,
-                          "type '%s': variable '%s' needs a positive nominal",
-                          t->name, t->vars[i].name);
-  }
-  for (size_t i = 0; i < t->n_outputs; i++) {
-    int rc = registry_check_unit(t, "output", t->outputs[i].name,
-                                 t->outputs[i].unit, err);
-    if (rc)
-      return rc;
-  }
-  /* Output paths resolve COMP.NAME: a name may not mean two things. */
-  for (size_t i = 0; i < t->n_ports; i++) {
-    for (size_t k = 0; k < t->n_outputs; k++)
-      if (strcmp(t->outputs[k].name, t->ports[i].name) == 0)
-        return dm_error_set(err, DM_EINPUT,
-                            "type '%s': output '%s' has the name of a port",
-                            t->name, t->ports[i].name);
-    for (size_t k = 0; k < t->n_vars; k++)
-      if (strcmp(t->vars[k].name, t->ports[i].name) == 0)
-        return dm_error_set(err, DM_EINPUT,
-                            "type '%s': variable '%s' has the name of a port",
-                            t->name, t->ports[i].name);
-  }
+  if (t->instance_size > REGISTRY_MAX_INSTANCE)
+    return dm_error_set(err, DM_EINPUT,
+                        "type '%s': instance_size is %zu bytes, at most %u "
+                        "are allowed",
+                        t->name, t->instance_size, REGISTRY_MAX_INSTANCE);
+  if ((rc = registry_check_ports(t, err)) ||
+      (rc = registry_check_params(t, err)) ||
+      (rc = registry_check_vars_outputs(t, err)))
+    return rc;
   if (t->n_outputs > 0 && !t->output)
     return dm_error_set(err, DM_EINPUT,
                         "type '%s' declares outputs but no output function",

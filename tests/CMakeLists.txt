@@ -56,6 +56,12 @@ add_test(NAME plugins
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_conductance>
                  $<TARGET_FILE:plugin_bad_abi>)
 
+add_library(plugin_bad_tables MODULE plugin/plugin_bad_tables.c)
+target_include_directories(plugin_bad_tables PRIVATE ${CMAKE_SOURCE_DIR}/core)
+add_test(NAME plugin_tables_validated
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin_tables.sh
+                 $<TARGET_FILE:damper> $<TARGET_FILE:plugin_bad_tables>)
+
 # The example plugin, built like a user would: against the installed
 # package (find_package(damperlab)), then loaded from YAML.
 add_test(NAME example_custom_valve
