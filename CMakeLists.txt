@@ -97,7 +97,7 @@ target_include_directories(damperlab_analysis PUBLIC analysis)
 target_link_libraries(damperlab_analysis PUBLIC damperlab_components
                       PkgConfig::GSL Threads::Threads)
 
-add_executable(damper cli/main.c cli/cli_common.c cli/cli_run.c
+add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
                cli/cli_pool.c cli/cli_bench.c

@@ -57,17 +57,9 @@ int cli_mkdir(const char *dir, dm_error *err);
 struct dm_fit_result;
 void cli_fit_print(FILE *o, const struct dm_fit_result *r);
 void cli_fit_json(FILE *f, const struct dm_fit_result *r, const char *ind);
-/* "20,50 mm/s" or "0.02,0.05": numbers with one optional unit after the
- * last, converted to `unit`; a message naming `damper CMD` on stderr and
- * DM_EUSAGE for a bad or empty list. Free *out. */
-int cli_number_list(const char *cmd, const char *text, const char *unit,
-                    double **out, size_t *n);
-/* --over COMP.PARAM=V1,V2,...: copies it into buf (size bytes), which then
- * holds the key as a string; vals[0..n-1] point at the values (text, they
- * may carry units) inside buf. At most max values. DM_EUSAGE with a
- * message on stderr when malformed. */
-int cli_over_split(const char *cmd, const char *over, char *buf, size_t size,
-                   char **vals, size_t max, size_t *n);
+/* "damper CMD: MESSAGE" on stderr for a bad command-line value (parsed by
+ * cli_args.h); returns the error's code. */
+int cli_usage_error(const char *cmd, const dm_error *err);
 /* Runs task(ctx, k) for k = 0..n-1 on `jobs` threads, k handed out in
  * order, a progress bar on stderr when it is a terminal. Ctrl-C stops
  * handing out tasks (the running ones finish): returns 1 then, else 0. */

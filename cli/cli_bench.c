@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_args.h"
 #include "cli_svg.h"
 #include "dm_csv.h"
 #include "dm_hyst.h"
@@ -308,7 +309,7 @@ static int bench_plot_h(const bench_ctx *cx, size_t n_over, size_t n_q) {
              cx->runs[b].qmax * 60000.0);
     sr[ns++] = (svg_series){xs, ys, m, labels[b], 1, 0, 0};
   }
-  char path[4096], xl[200];
+  char path[4096], xl[CLI_MAX_PATH + 32];
   snprintf(path, sizeof path, "%s/h.svg", cx->dir);
   snprintf(xl, sizeof xl, "%s (as written)", cx->over_key);
   if (!rc)
@@ -426,6 +427,10 @@ static int bench_quantity(const char *opt, const char *text, const char *unit,
   return 0;
 }
 
+/* A bare peak flow above this is a mistake for l/min (30 means
+ * 30 m^3/s). */
+#define BENCH_BARE_MAX_Q 0.01
+
 int cli_bench(int argc, char **argv) {
   bench_ctx cx = {.input = "pump.Q",
                   .flow = "pump.Q",
@@ -436,8 +441,15 @@ int cli_bench(int argc, char **argv) {
                   .ramps = 1};
   const char *qlist = "30 l/min", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+  dm_error aerr = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (v &&
+        (strcmp(a, "--input") == 0 || strcmp(a, "--flow") == 0 ||
+         strcmp(a, "--dp") == 0 ||
+         (strcmp(a, "--lift") == 0 && strcmp(v, "none") != 0)) &&
+        cli_path_parse(a, v, &aerr))
+      return cli_usage_error("bench", &aerr);
     if (cli_is_help(a)) {
       fputs(bench_usage, stdout);
       return 0;
@@ -463,9 +475,13 @@ int cli_bench(int argc, char **argv) {
     } else if (v && strcmp(a, "-o") == 0) {
       cx.dir = argv[++i];
     } else if (v && strcmp(a, "-j") == 0) {
-      jobs = atol(argv[++i]);
+      if (cli_count_parse(a, argv[++i], 1, 1024, &jobs, &aerr))
+        return cli_usage_error("bench", &aerr);
     } else if (v && strcmp(a, "--ramps") == 0) {
-      cx.ramps = atoi(argv[++i]);
+      long r;
+      if (cli_count_parse(a, argv[++i], 1, 50, &r, &aerr))
+        return cli_usage_error("bench", &aerr);
+      cx.ramps = (int)r;
     } else if (v && strcmp(a, "--ramp-time") == 0) {
       if (bench_quantity(a, argv[++i], "s", &cx.t_ramp))
         return DM_EUSAGE;
@@ -485,10 +501,12 @@ int cli_bench(int argc, char **argv) {
     fputs(bench_usage, stderr);
     return DM_EUSAGE;
   }
+  /* Peak flows with units; bare numbers are m^3/s, up to 0.01 (600 l/min). */
   double *qs;
   size_t n_q;
-  if (cli_number_list("bench", qlist, "m^3/s", &qs, &n_q))
-    return DM_EUSAGE;
+  if (cli_numbers_parse("--qmax", qlist, "m^3/s", BENCH_BARE_MAX_Q,
+                        "30,60 l/min", &qs, &n_q, &aerr))
+    return cli_usage_error("bench", &aerr);
   for (size_t b = 0; b < n_q; b++)
     if (!(qs[b] > 0)) {
       fprintf(stderr, "damper bench: --qmax: %g m^3/s is not positive\n",
@@ -496,21 +514,33 @@ int cli_bench(int argc, char **argv) {
       free(qs);
       return DM_EUSAGE;
     }
-  char over_buf[1024] = "";
-  char *overs[256] = {NULL};
+  char *over_key = NULL, **over_vals = NULL, *no_over[1] = {NULL};
+  char **overs = no_over;
   size_t n_over = 1;
   if (over) {
-    if (cli_over_split("bench", over, over_buf, sizeof over_buf, overs, 256,
-                       &n_over)) {
+    if (cli_over_parse("--over", over, &over_key, &over_vals, &n_over, &aerr)) {
       free(qs);
-      return DM_EUSAGE;
+      return cli_usage_error("bench", &aerr);
     }
-    cx.over_key = over_buf;
+    cx.over_key = over_key;
+    overs = over_vals;
+  }
+  if (n_over * n_q > CLI_MAX_RUNS) {
+    fprintf(stderr,
+            "damper bench: %zu peak flows x %zu --over values = %zu runs, at "
+            "most %d are allowed\n",
+            n_q, n_over, n_over * n_q, CLI_MAX_RUNS);
+    free(qs);
+    free(over_key);
+    free(over_vals);
+    return DM_EUSAGE;
   }
   cx.n_runs = n_over * n_q;
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
   if (!cx.runs) {
     free(qs);
+    free(over_key);
+    free(over_vals);
     return DM_ENOMEM;
   }
   for (size_t a = 0; a < n_over; a++)
@@ -520,7 +550,7 @@ int cli_bench(int argc, char **argv) {
       snprintf(r->over_text, sizeof r->over_text, "%s",
                overs[a] ? overs[a] : "");
     }
-  free(qs);
+  free(over_vals);
   /* The output directory, the model, the flow input and the output paths
    * checked once, before any run: a mistake there would fail every run
    * the same way. */
@@ -528,6 +558,8 @@ int cli_bench(int argc, char **argv) {
   if (stat(cx.dir, &sb) || !S_ISDIR(sb.st_mode) || access(cx.dir, W_OK)) {
     fprintf(stderr, "damper: -o %s: not a writable directory\n", cx.dir);
     free(cx.runs);
+    free(qs);
+    free(over_key);
     return DM_EIO;
   }
   {
@@ -540,6 +572,8 @@ int cli_bench(int argc, char **argv) {
     cli_unload(reg, m, net);
     if (rc) {
       free(cx.runs);
+      free(qs);
+      free(over_key);
       return cli_fail(&err);
     }
   }
@@ -557,6 +591,7 @@ int cli_bench(int argc, char **argv) {
     printf("%zu of %zu runs done, %zu failed; wrote %s/bench.csv, dpq.svg%s "
            "and report.html\n",
            done, cx.n_runs, failed, cx.dir, cx.over_key ? ", h.svg" : "");
+    cli_values_print(stdout, "peak flows", qs, n_q, 60000.0, "l/min");
     printf("%-12s %12s %9s %13s %11s %12s %10s\n",
            cx.over_key ? cx.over_key : "", "Qmax [l/min]", "H [%]",
            "p_open [bar]", "knee [bar]", "p_max [bar]", "area [W]");
@@ -577,6 +612,8 @@ int cli_bench(int argc, char **argv) {
     free(cx.runs[k].lift);
   }
   free(cx.runs);
+  free(qs);
+  free(over_key);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;

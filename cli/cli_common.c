@@ -111,61 +111,7 @@ void cli_json_num(FILE *f, double v) {
     fputs("null", f);
 }
 
-int cli_number_list(const char *cmd, const char *text, const char *unit,
-                    double **out, size_t *n) {
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s", text);
-  const char *u =
-      strpbrk(buf, " abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ");
-  char suffix[64] = "";
-  if (u && strcmp(unit, "1") != 0) {
-    snprintf(suffix, sizeof suffix, "%s", u);
-    buf[u - buf] = '\0';
-  }
-  *n = 0;
-  *out = NULL;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf, ",", &save); tok;
-       tok = strtok_r(NULL, ",", &save)) {
-    char q[128];
-    snprintf(q, sizeof q, "%s %s", tok, suffix);
-    double v;
-    dm_error err = {0};
-    if (dm_units_convert(q, unit, &v, &err)) {
-      fprintf(stderr, "damper %s: '%s': %s\n", cmd, tok, err.msg);
-      free(*out);
-      *out = NULL;
-      return DM_EUSAGE;
-    }
-    double *o = realloc(*out, (*n + 1) * sizeof *o);
-    if (!o) {
-      free(*out);
-      *out = NULL;
-      return DM_ENOMEM;
-    }
-    *out = o;
-    (*out)[(*n)++] = v;
-  }
-  return *n ? 0 : DM_EUSAGE;
-}
-
-int cli_over_split(const char *cmd, const char *over, char *buf, size_t size,
-                   char **vals, size_t max, size_t *n) {
-  const char *eq = strchr(over, '=');
-  if (!eq || eq == over || strlen(over) >= size) {
-    fprintf(stderr, "damper %s: --over wants COMP.PARAM=V1,V2,...\n", cmd);
-    return DM_EUSAGE;
-  }
-  memcpy(buf, over, strlen(over) + 1);
-  buf[eq - over] = '\0';
-  *n = 0;
-  char *save = NULL;
-  for (char *tok = strtok_r(buf + (eq - over) + 1, ",", &save); tok && *n < max;
-       tok = strtok_r(NULL, ",", &save))
-    vals[(*n)++] = tok;
-  if (!*n) {
-    fprintf(stderr, "damper %s: --over %s: no values\n", cmd, buf);
-    return DM_EUSAGE;
-  }
-  return 0;
+int cli_usage_error(const char *cmd, const dm_error *err) {
+  fprintf(stderr, "damper %s: %s\n", cmd, err->msg);
+  return err->code ? err->code : DM_EUSAGE;
 }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_args.h"
 #include "cli_svg.h"
 #include "dm_csv.h"
 #include "dm_solver.h"
@@ -79,7 +80,8 @@ static void sweep_one(void *ctx, size_t k) {
   sweep_ctx *cx = ctx;
   sweep_run *r = &cx->runs[k];
   double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
-  char drive[256], tend[64], dt[64], over[128];
+  char drive[512], tend[64], dt[64],
+      over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
   snprintf(drive, sizeof drive,
            "%s={type: sine, amplitude: %.17g, frequency: %.17g}", cx->drive,
            cx->stroke, f);
@@ -104,7 +106,7 @@ static void sweep_one(void *ctx, size_t k) {
     s.net = net;
     s.t_keep = T * (1.0 - 1e-9);
     s.t_last_cycle = (cx->cycles - 1) * T * (1.0 - 1e-9);
-    char px[256], pv[256];
+    char px[CLI_MAX_PATH + 8], pv[CLI_MAX_PATH + 8];
     const char *dot = strrchr(cx->drive, '.');
     snprintf(px, sizeof px, "%.*s.a.x", (int)(dot - cx->drive), cx->drive);
     snprintf(pv, sizeof pv, "%.*s.a.v", (int)(dot - cx->drive), cx->drive);
@@ -261,6 +263,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   return svg_report_close(h, f);
 }
 
+/* A bare velocity above this is a mistake for mm/s (50 means 50 m/s). */
+#define SWEEP_BARE_MAX_V 10.0
+
 int cli_sweep(int argc, char **argv) {
   sweep_ctx cx = {.drive = "dyno.x",
                   .force = "dyno.F",
@@ -270,15 +275,16 @@ int cli_sweep(int argc, char **argv) {
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   char timeout[256];
+  dm_error aerr = {0};
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (cli_is_help(a)) {
       fputs(sweep_usage, stdout);
       return 0;
-    } else if (v && strcmp(a, "--drive") == 0) {
-      cx.drive = argv[++i];
-    } else if (v && strcmp(a, "--force") == 0) {
-      cx.force = argv[++i];
+    } else if (v && (strcmp(a, "--drive") == 0 || strcmp(a, "--force") == 0)) {
+      if (cli_path_parse(a, v, &aerr))
+        return cli_usage_error("sweep", &aerr);
+      *(a[2] == 'd' ? &cx.drive : &cx.force) = argv[++i];
     } else if (v && strcmp(a, "--velocities") == 0) {
       vel = argv[++i];
     } else if (v && strcmp(a, "--over") == 0) {
@@ -286,12 +292,16 @@ int cli_sweep(int argc, char **argv) {
     } else if (v && strcmp(a, "-o") == 0) {
       cx.dir = argv[++i];
     } else if (v && strcmp(a, "-j") == 0) {
-      jobs = atol(argv[++i]);
+      if (cli_count_parse(a, argv[++i], 1, 1024, &jobs, &aerr))
+        return cli_usage_error("sweep", &aerr);
     } else if (v && strcmp(a, "--timeout") == 0) {
       snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
       cx.timeout = timeout;
     } else if (v && strcmp(a, "--cycles") == 0) {
-      cx.cycles = atoi(argv[++i]);
+      long c;
+      if (cli_count_parse(a, argv[++i], 2, 10000, &c, &aerr))
+        return cli_usage_error("sweep", &aerr);
+      cx.cycles = (int)c;
     } else if (v && strcmp(a, "--stroke") == 0) {
       dm_error err = {0};
       if (dm_units_convert(argv[++i], "m", &cx.stroke, &err) ||
@@ -315,27 +325,40 @@ int cli_sweep(int argc, char **argv) {
   dm_error derr = {0};
   if (cli_mkdir(cx.dir, &derr))
     return cli_fail(&derr);
+  /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
   double *vels;
   size_t n_vel;
-  if (cli_number_list("sweep", vel, "m/s", &vels, &n_vel))
-    return DM_EUSAGE;
+  if (cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
+                        "50,100 mm/s", &vels, &n_vel, &aerr))
+    return cli_usage_error("sweep", &aerr);
   /* --over comp.param=v1,v2: values kept as text (they may carry units). */
-  char over_buf[1024] = "";
-  char *overs[256];
+  char *over_key = NULL, **over_vals = NULL, *no_over[1] = {NULL};
+  char **overs = no_over;
   size_t n_over = 1;
-  overs[0] = NULL;
   if (over) {
-    if (cli_over_split("sweep", over, over_buf, sizeof over_buf, overs, 256,
-                       &n_over)) {
+    if (cli_over_parse("--over", over, &over_key, &over_vals, &n_over, &aerr)) {
       free(vels);
-      return DM_EUSAGE;
+      return cli_usage_error("sweep", &aerr);
     }
-    cx.over_key = over_buf;
+    cx.over_key = over_key;
+    overs = over_vals;
+  }
+  if (n_over * n_vel > CLI_MAX_RUNS) {
+    fprintf(stderr,
+            "damper sweep: %zu velocities x %zu --over values = %zu runs, "
+            "at most %d are allowed\n",
+            n_vel, n_over, n_over * n_vel, CLI_MAX_RUNS);
+    free(vels);
+    free(over_key);
+    free(over_vals);
+    return DM_EUSAGE;
   }
   cx.n_runs = n_over * n_vel;
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
   if (!cx.runs) {
     free(vels);
+    free(over_key);
+    free(over_vals);
     return DM_ENOMEM;
   }
   for (size_t a = 0; a < n_over; a++)
@@ -345,7 +368,7 @@ int cli_sweep(int argc, char **argv) {
       snprintf(r->over_text, sizeof r->over_text, "%s",
                overs[a] ? overs[a] : "");
     }
-  free(vels);
+  free(over_vals);
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx);
   /* One tidy row per run that finished, in run order (deterministic
@@ -391,6 +414,7 @@ int cli_sweep(int argc, char **argv) {
     printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, loops.svg "
            "and report.html\n",
            done, cx.n_runs, failed, path);
+    cli_values_print(stdout, "velocities", vels, n_vel, 1.0, "m/s");
     printf("%-10s %-12s %12s %14s\n", cx.over_key ? cx.over_key : "", "v [m/s]",
            "F_reb [N]", "F_comp [N]");
     for (size_t k = 0; k < cx.n_runs; k++)
@@ -399,6 +423,8 @@ int cli_sweep(int argc, char **argv) {
                cx.runs[k].v, cx.runs[k].f_reb, cx.runs[k].f_comp);
   }
   free(cx.runs);
+  free(vels);
+  free(over_key);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;

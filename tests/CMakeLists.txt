@@ -167,6 +167,10 @@ add_test(NAME bench_instructions
 set_tests_properties(bench_instructions PROPERTIES LABELS bench)
 # The wall-clock bound (solver.max_wall_time, --timeout) on run, sweep and
 # regress; unbounded, its crawling runs would take minutes each.
+add_test(NAME cli_number_lists
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_lists.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
 add_test(NAME timeout_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_timeout.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
