@@ -1,5 +1,6 @@
 #include "dm_data.h"
 
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,6 +8,14 @@
 #include <string.h>
 
 #include "dm_csv.h"
+
+/* The largest magnitude (SI) a value of a file of n rows may have: the fit
+ * sums n squares of differences of such values (and the noise and spread
+ * estimates n squares of them), so that even 16 n times the square of the
+ * bound stays finite. About 1e153 for 10 rows, 1e150 for a million. */
+double dm_data_max_abs(size_t n) {
+  return sqrt(DBL_MAX / (16.0 * (double)(n ? n : 1)));
+}
 
 static int data_column(const dm_csv *csv, const char *name, const char *unit,
                        const char *role, double **out, dm_error *err) {
@@ -17,7 +26,18 @@ static int data_column(const dm_csv *csv, const char *name, const char *unit,
   if (!(*out = malloc(csv->n_rows * sizeof **out)))
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   rc = dm_csv_column_si(csv, col, unit, *out, err);
-  return rc ? dm_error_prefix(err, "%s: ", role) : DM_OK;
+  if (rc)
+    return dm_error_prefix(err, "%s: ", role);
+  double bound = dm_data_max_abs(csv->n_rows);
+  for (size_t i = 0; i < csv->n_rows; i++)
+    if (!(fabs((*out)[i]) <= bound))
+      return dm_error_set(err, DM_EINPUT,
+                          "%s:%zu: column %zu ('%s'): %s: %.6g %s is beyond "
+                          "what the fit's sums of squares can hold (at most "
+                          "%.3g %s in magnitude for %zu rows)",
+                          csv->path, csv->line[i], col + 1, name, role,
+                          (*out)[i], unit, bound, unit, csv->n_rows);
+  return DM_OK;
 }
 
 int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,

@@ -20,9 +20,13 @@ typedef struct dm_data {
 /* Errors name the file, and the row and column where there is one:
  * missing or unknown columns, non-numeric cells, NaN/inf, time not
  * increasing, too few samples, units not understood or of the wrong
- * dimension. */
+ * dimension, a value (in SI) beyond dm_data_max_abs(rows): one whose
+ * squares would overflow the fit's sums. */
 int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
                  dm_error *err);
+/* sqrt(DBL_MAX / (16 n)): the largest magnitude a value of a file of n
+ * rows may have. */
+double dm_data_max_abs(size_t n);
 void dm_data_free(dm_data *d);
 
 /* The standard deviation of compared signal c over n files (1 when the

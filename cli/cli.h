@@ -56,6 +56,12 @@ void cli_fit_args_free(cli_fit_args *a);
 int cli_mkdir(const char *dir, dm_error *err);
 struct dm_fit_result;
 void cli_fit_print(FILE *o, const struct dm_fit_result *r);
+/* A result that is not finite is no result: DM_ESOLVER naming the first
+ * value that is not (a parameter's value or standard error, an RMS error,
+ * the noise estimate), and fit prints and writes nothing. Data within
+ * dm_data's bound make this a numerical failure. */
+int cli_fit_check_finite(const struct dm_fit_result *r, double noise,
+                         dm_error *err);
 void cli_fit_json(FILE *f, const struct dm_fit_result *r, const char *ind);
 /* "damper CMD: MESSAGE" on stderr for a bad command-line value (parsed by
  * cli_args.h); returns the error's code. */

@@ -200,6 +200,38 @@ static int fit_write_json(const char *path, const dm_study *s,
   return dm_file_commit(h, err);
 }
 
+int cli_fit_check_finite(const dm_fit_result *r, double noise, dm_error *err) {
+  const char *what = NULL, *name = "";
+  double bad = 0;
+  for (size_t k = 0; !what && k < r->n_par; k++) {
+    name = r->names[k];
+    if (!isfinite(r->value[k]))
+      what = "the value of", bad = r->value[k];
+    else if (!isfinite(r->stderr_[k]))
+      what = "the standard error of", bad = r->stderr_[k];
+  }
+  if (!what) {
+    name = "";
+    if (!isfinite(r->rms_train0))
+      what = "the RMS error at the initial values", bad = r->rms_train0;
+    else if (!isfinite(r->rms_train))
+      what = "the RMS error", bad = r->rms_train;
+    else if (r->n_holdout && !isfinite(r->rms_holdout0))
+      what = "the held-out RMS error at the initial values",
+      bad = r->rms_holdout0;
+    else if (r->n_holdout && !isfinite(r->rms_holdout))
+      what = "the held-out RMS error", bad = r->rms_holdout;
+    else if (!isfinite(noise))
+      what = "the noise estimate", bad = noise;
+  }
+  if (!what)
+    return DM_OK;
+  return dm_error_set(err, DM_ESOLVER,
+                      "fit: %s%s%s%s is %g: the result is not finite, nothing "
+                      "is written",
+                      what, *name ? " '" : "", name, *name ? "'" : "", bad);
+}
+
 int cli_fit(int argc, char **argv) {
   cli_fit_args a;
   int rc = cli_fit_opts(argc, argv, fit_usage, &a);
@@ -230,6 +262,14 @@ int cli_fit(int argc, char **argv) {
   if (!(rc = cli_mkdir(dir, &err)))
     rc = dm_fit_run(&pb, &r, &err);
   if (rc) {
+    dm_study_free(&s);
+    cli_fit_args_free(&a);
+    return cli_fail(&err);
+  }
+  if (!rc)
+    rc = cli_fit_check_finite(&r, s.noise[0], &err);
+  if (rc) {
+    dm_fit_result_free(&r, s.n_data * s.e.n_compare);
     dm_study_free(&s);
     cli_fit_args_free(&a);
     return cli_fail(&err);

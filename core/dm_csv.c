@@ -182,10 +182,55 @@ static int csv_nomem(const char *path, dm_error *err) {
   return dm_error_set(err, DM_ENOMEM, "%s: out of memory", path);
 }
 
+typedef struct csv_named {
+  const char *name;
+  size_t col;
+} csv_named;
+
+static int csv_named_cmp(const void *a, const void *b) {
+  const csv_named *x = a, *y = b;
+  int c = strcmp(x->name, y->name);
+  if (c)
+    return c;
+  return x->col < y->col ? -1 : x->col > y->col;
+}
+
+/* Duplicate column names in O(n log n) (sorted by name, then column): the
+ * pair reported is the one a left-to-right scan meets first, the earliest
+ * second occurrence with the first occurrence of its name. */
+static int csv_duplicates(const dm_csv *out, dm_error *err) {
+  size_t n = out->n_cols;
+  if (n < 2)
+    return DM_OK;
+  csv_named *v = malloc(n * sizeof *v);
+  if (!v)
+    return csv_nomem(out->path, err);
+  for (size_t j = 0; j < n; j++)
+    v[j] = (csv_named){out->names[j], j};
+  qsort(v, n, sizeof *v, csv_named_cmp);
+  size_t first = 0, second = SIZE_MAX;
+  for (size_t k = 1; k < n; k++)
+    if (strcmp(v[k - 1].name, v[k].name) == 0 &&
+        (k < 2 || strcmp(v[k - 2].name, v[k].name) != 0) && v[k].col < second) {
+      first = v[k - 1].col;
+      second = v[k].col;
+    }
+  free(v);
+  if (second == SIZE_MAX)
+    return DM_OK;
+  return dm_error_set(err, DM_EINPUT,
+                      "%s: duplicate column name '%s' (columns %zu and %zu)",
+                      out->path, out->names[second], first + 1, second + 1);
+}
+
 static int csv_header(dm_csv *out, const csv_fields *f, size_t lineno,
                       dm_error *err) {
   const char *path = out->path;
   int numeric = 1;
+  if (f->n > DM_CSV_MAX_COLS)
+    return dm_error_set(err, DM_EINPUT,
+                        "%s:%zu: %zu columns, at most %d are allowed", path,
+                        lineno, f->n, DM_CSV_MAX_COLS);
   out->names = calloc(f->n, sizeof *out->names);
   out->units = calloc(f->n, sizeof *out->units);
   if (!out->names || !out->units)
@@ -206,14 +251,7 @@ static int csv_header(dm_csv *out, const csv_fields *f, size_t lineno,
                         "%s:%zu: expected a header row with column names, "
                         "found numbers",
                         path, lineno);
-  for (size_t j = 1; j < f->n; j++)
-    for (size_t i = 0; i < j; i++)
-      if (strcmp(out->names[i], out->names[j]) == 0)
-        return dm_error_set(err, DM_EINPUT,
-                            "%s: duplicate column name '%s' (columns %zu and "
-                            "%zu)",
-                            path, out->names[j], i + 1, j + 1);
-  return DM_OK;
+  return csv_duplicates(out, err);
 }
 
 static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
@@ -224,6 +262,17 @@ static int csv_row(dm_csv *out, const csv_fields *f, size_t lineno,
     return dm_error_set(err, DM_EINPUT,
                         "%s:%zu: expected %zu fields, found %zu", path, lineno,
                         nc, f->n);
+  /* Bounded before the memory is taken, not when it has run out. */
+  if (out->n_rows == DM_CSV_MAX_ROWS)
+    return dm_error_set(err, DM_EINPUT,
+                        "%s:%zu: more than %d data rows, the most a file may "
+                        "have",
+                        path, lineno, DM_CSV_MAX_ROWS);
+  if ((out->n_rows + 1) * nc > DM_CSV_MAX_VALUES)
+    return dm_error_set(err, DM_EINPUT,
+                        "%s:%zu: more than %d values (rows x %zu columns), "
+                        "the most a file may have",
+                        path, lineno, DM_CSV_MAX_VALUES, nc);
   if (out->n_rows == *rows_cap) {
     size_t cap = *rows_cap ? 2 * *rows_cap : 64;
     if (cap > SIZE_MAX / nc / sizeof(double))

@@ -7,6 +7,13 @@
 
 #include "dm_error.h"
 
+/* Bounds of a file, checked while it is read (before the memory is
+ * taken): columns, data rows, and values (rows x columns, 8 bytes each:
+ * 256 MiB). */
+#define DM_CSV_MAX_COLS 1024
+#define DM_CSV_MAX_ROWS 4000000
+#define DM_CSV_MAX_VALUES 32000000
+
 typedef struct dm_csv {
   char *path;
   size_t n_rows, n_cols; /* data rows (header excluded) */
@@ -27,6 +34,8 @@ typedef struct dm_csv {
  *   data.csv:9: expected 4 fields, found 3
  *   data.csv: no data rows
  *   data.csv: duplicate column name 'x' (columns 2 and 5)
+ *   data.csv:1: 20000 columns, at most 1024 are allowed
+ *   data.csv:4000002: more than 4000000 data rows, the most a file may have
  *   data.csv: cannot open: No such file or directory       (DM_EIO)
  * Returns DM_OK, DM_EINPUT, DM_EIO or DM_ENOMEM; on error *out is empty and
  * need not be freed (freeing it is harmless). */

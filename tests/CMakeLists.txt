@@ -191,6 +191,11 @@ if(DM_VALGRIND)
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
 endif()
+# damper fit refuses a result that is not finite (issue 11, item 8).
+dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
+        ../cli/cli_common.c ../cli/cli_args.c)
+target_include_directories(fit_refuses_nonfinite PRIVATE ../cli)
+target_link_libraries(fit_refuses_nonfinite PRIVATE damperlab_analysis)
 # damper fit: a linear regression in closed form, and bad data/sections.
 add_test(NAME fit_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_fit.sh
