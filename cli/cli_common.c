@@ -37,6 +37,11 @@ int cli_probes(dm_netlist *net, char ***paths, dm_probe **probes, size_t *n,
   const dm_model *m = net->model;
   size_t cnt = m->n_outputs ? m->n_outputs : net->n;
   *n = 0;
+  *paths = NULL;
+  *probes = NULL;
+  int rc = dm_model_check_output(m, cnt, err);
+  if (rc)
+    return rc;
   *paths = calloc(cnt, sizeof **paths);
   *probes = calloc(cnt, sizeof **probes);
   if (!*paths || !*probes)
@@ -59,7 +64,7 @@ int cli_probes(dm_netlist *net, char ***paths, dm_probe **probes, size_t *n,
     if (!(*paths)[i])
       return dm_error_set(err, DM_ENOMEM, "out of memory");
     *n = i + 1;
-    int rc = dm_probe_resolve(net, buf, where, &(*probes)[i], err);
+    rc = dm_probe_resolve(net, buf, where, &(*probes)[i], err);
     if (rc)
       return rc;
   }

@@ -923,3 +923,20 @@ fail:
   dm_model_free(m);
   return rc;
 }
+
+int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err) {
+  const dm_solver_opts *o = &m->opts;
+  /* t_start, every dt_out, and t_end itself */
+  double samples = floor((o->t_end - o->t0) / o->dt_out) + 2.0;
+  double values = samples * (double)(n_cols + 1);
+  if (values <= DM_MODEL_MAX_OUTPUT_VALUES)
+    return DM_OK;
+  return dm_error_set(err, DM_EINPUT,
+                      "%s: solver: %.0f output samples x %zu columns (time "
+                      "and %zu outputs) = %.3g values, more than the %.0e a "
+                      "run may write (about %d MB of CSV); raise "
+                      "solver.dt_out, shorten t_end or list fewer outputs",
+                      m->file, samples, n_cols + 1, n_cols, values,
+                      (double)DM_MODEL_MAX_OUTPUT_VALUES,
+                      (int)(DM_MODEL_MAX_OUTPUT_VALUES * 17.0 / 1e6));
+}

@@ -84,6 +84,13 @@ typedef struct dm_model {
 int dm_model_load(const char *path, dm_registry *reg, const char *const *sets,
                   size_t n_sets, dm_model **out, dm_error *err);
 void dm_model_free(dm_model *m);
+/* The values a run may write (samples x columns, time included): about
+ * 17 bytes each as CSV text, so 850 MB. */
+#define DM_MODEL_MAX_OUTPUT_VALUES 50000000
+/* Refuses, before the run, output of more than DM_MODEL_MAX_OUTPUT_VALUES
+ * values: the samples from t_start to t_end at dt_out times n_cols output
+ * columns plus time. */
+int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err);
 /* Index of a component by name, or -1. */
 long dm_model_find_comp(const dm_model *m, const char *name);
 long dm_model_find_node(const dm_model *m, const char *name);

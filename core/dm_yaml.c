@@ -256,10 +256,112 @@ static void yaml_offset_pos(const char *text, size_t len, size_t off, int *line,
   }
 }
 
+/* One open collection of the pre-scan: its entries so far, where it
+ * starts and the key it is the value of. */
+typedef struct yaml_frame {
+  size_t n;
+  int map, line, col;
+  char name[48]; /* the key this collection is the value of, or "" */
+  char key[48];  /* a mapping's current key */
+} yaml_frame;
+
+static int yaml_bound_error(const char *file, const yaml_frame *f,
+                            dm_error *err) {
+  char what[80];
+  if (f->name[0])
+    snprintf(what, sizeof what, "'%s'", f->name);
+  else
+    snprintf(what, sizeof what, "a %s", f->map ? "mapping" : "list");
+  return dm_error_set(err, DM_EINPUT,
+                      "%s:%d:%d: %s has more than %d entries: at most %d are "
+                      "allowed",
+                      file, f->line, f->col, what, DM_YAML_MAX_ENTRIES,
+                      DM_YAML_MAX_ENTRIES);
+}
+
+/* The bounds on a model's size, checked while the text is read as a
+ * stream of events, before libyaml builds its document and before the
+ * tree: at most DM_YAML_MAX_NODES nodes and DM_YAML_MAX_ENTRIES entries
+ * in one mapping or list (the components, the connections). A file past
+ * them is refused where it passes them, in time and memory proportional
+ * to that point. Errors of the YAML itself are left to the loader (its
+ * messages), except running out of memory. */
+static int yaml_prescan(const char *file, const char *text, size_t len,
+                        dm_error *err) {
+  yaml_parser_t p;
+  if (!yaml_parser_initialize(&p))
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
+  yaml_frame st[DM_YAML_MAX_DEPTH + 1];
+  size_t depth = 0, nodes = 0;
+  int rc = DM_OK, done = 0;
+  while (!rc && !done) {
+    yaml_event_t ev;
+    if (!yaml_parser_parse(&p, &ev)) {
+      if (p.error == YAML_MEMORY_ERROR)
+        rc = dm_error_set(err, DM_ENOMEM, "%s: out of memory reading YAML",
+                          file);
+      break;
+    }
+    int node = ev.type == YAML_SCALAR_EVENT || ev.type == YAML_ALIAS_EVENT ||
+               ev.type == YAML_SEQUENCE_START_EVENT ||
+               ev.type == YAML_MAPPING_START_EVENT;
+    if (node && ++nodes > DM_YAML_MAX_NODES)
+      rc = dm_error_set(err, DM_EINPUT,
+                        "%s:%d:%d: more than %d YAML nodes (values, lists "
+                        "and mappings): at most %d are allowed in a model",
+                        file, (int)ev.start_mark.line + 1,
+                        (int)ev.start_mark.column + 1, DM_YAML_MAX_NODES,
+                        DM_YAML_MAX_NODES);
+    yaml_frame *top =
+        depth > 0 && depth <= DM_YAML_MAX_DEPTH + 1 ? &st[depth - 1] : NULL;
+    if (!rc && node && top) {
+      /* a mapping counts key and value: one entry per two nodes */
+      if (top->map && top->n % 2 == 0 && ev.type == YAML_SCALAR_EVENT)
+        snprintf(top->key, sizeof top->key, "%.40s",
+                 (const char *)ev.data.scalar.value);
+      else if (top->map && top->n % 2 == 0)
+        top->key[0] = '\0';
+      top->n++;
+      if ((top->map ? top->n / 2 : top->n) > DM_YAML_MAX_ENTRIES)
+        rc = yaml_bound_error(file, top, err);
+    }
+    if (!rc && (ev.type == YAML_SEQUENCE_START_EVENT ||
+                ev.type == YAML_MAPPING_START_EVENT)) {
+      if (depth < DM_YAML_MAX_DEPTH + 1) {
+        yaml_frame *f = &st[depth];
+        f->n = 0;
+        f->map = ev.type == YAML_MAPPING_START_EVENT;
+        f->line = (int)ev.start_mark.line + 1;
+        f->col = (int)ev.start_mark.column + 1;
+        /* the key this collection is the value of, if any */
+        f->name[0] = f->key[0] = '\0';
+        if (top && top->map && top->n % 2 == 0 && top->key[0])
+          snprintf(f->name, sizeof f->name, "%s", top->key);
+      }
+      depth++;
+    } else if (ev.type == YAML_SEQUENCE_END_EVENT ||
+               ev.type == YAML_MAPPING_END_EVENT) {
+      depth--;
+    } else if (ev.type == YAML_STREAM_END_EVENT) {
+      done = 1;
+    }
+    yaml_event_delete(&ev);
+  }
+  yaml_parser_delete(&p);
+  return rc;
+}
+
 static int yaml_parse(dm_ydoc *doc, yaml_parser_t *parser, const char *text,
                       size_t len, dm_error *err) {
+  int prc = yaml_prescan(doc->file, text, len, err);
+  if (prc)
+    return prc;
   yaml_document_t yd;
   if (!yaml_parser_load(parser, &yd)) {
+    if (parser->error == YAML_MEMORY_ERROR)
+      return dm_error_set(err, DM_ENOMEM, "%s: out of memory reading YAML",
+                          doc->file);
     const char *what = parser->problem ? parser->problem : "syntax error";
     int line = (int)parser->problem_mark.line + 1;
     int col = (int)parser->problem_mark.column + 1;

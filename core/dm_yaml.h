@@ -24,10 +24,16 @@ struct dm_ynode {
 typedef struct dm_ydoc dm_ydoc;
 
 /* Limits against hostile input: nesting depth (alias loops too), the
- * model's size, and how far aliases may expand (copies of nodes beyond
- * twice the document's own plus this many). */
+ * model's size in bytes, nodes and entries, and how far aliases may expand
+ * (copies of nodes beyond twice the document's own plus this many). */
 #define DM_YAML_MAX_DEPTH 64
-#define DM_YAML_MAX_BYTES (64 << 20)
+#define DM_YAML_MAX_BYTES (16 << 20)
+/* Checked while the text is read, before any tree is built: nodes in the
+ * document (about 300 bytes of memory each while loading: 600 MB), and
+ * entries in one mapping or list (the components and the connections:
+ * DM_MODEL_MAX_COMPONENTS). */
+#define DM_YAML_MAX_NODES 2000000
+#define DM_YAML_MAX_ENTRIES 100000
 #define DM_YAML_EXTRA_NODES 100000
 
 int dm_yaml_load_file(const char *path, dm_ydoc **out, dm_error *err);

@@ -26,6 +26,10 @@ add_test(NAME bad_input
 add_test(NAME bad_input_limits
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/limits.sh
                  $<TARGET_FILE:damper>)
+add_test(NAME bounds_checked_while_reading
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/bounds_while_reading.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bounds_checked_while_reading PROPERTIES TIMEOUT 120)
 
 # Benchmarks: run on demand (make bench), never in the default suite.
 add_executable(bench_chain bench/bench_chain.c)
@@ -191,6 +195,10 @@ if(DM_VALGRIND)
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
 endif()
+# Data that overflow the fit's sums are refused (issue 11, item 8).
+add_test(NAME data_overflow_refused
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_data_overflow.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 # damper fit refuses a result that is not finite (issue 11, item 8).
 dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
         ../cli/cli_common.c ../cli/cli_args.c)
