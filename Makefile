@@ -49,22 +49,25 @@ valgrind: deps
 # corpus, in their own clang build tree. New inputs go to
 # build-fuzz/corpus/<target>, crashes to build-fuzz/artifacts/<target>/.
 # Prints the executions and the coverage (cov: edges, ft: features) reached.
+# fuzz_args runs with its output closed (the option parser prints usage).
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= build-fuzz
-FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096
+FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096 \
+  args:2048 plugin:1024 svg:4096 data:4096
 fuzz: deps
 	CC=clang cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang \
 	  -DDM_FUZZ=ON $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units fuzz_csv fuzz_expr \
-	  fuzz_set fuzz_eqtype
+	  fuzz_set fuzz_eqtype fuzz_args fuzz_plugin fuzz_svg fuzz_data
 	@status=0; for t in $(FUZZ_TARGETS); do \
 	  name=$${t%%:*}; len=$${t#*:}; \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$name $(FUZZ_BUILD)/artifacts/$$name; \
 	  dict=; [ -f tests/fuzz/$$name.dict ] && \
 	    dict=-dict=tests/fuzz/$$name.dict; \
+	  quiet=; [ $$name = args ] && quiet=-close_fd_mask=3; \
 	  echo "== fuzz_$$name: $(FUZZ_SECONDS) s, -max_len=$$len"; \
 	  ./$(FUZZ_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) \
-	    -max_len=$$len $$dict -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -max_len=$$len $$dict $$quiet -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	    -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$name/ \
 	    $(FUZZ_BUILD)/corpus/$$name tests/fuzz/corpus/$$name \
 	    tests/fuzz/regress/$$name >$(FUZZ_BUILD)/fuzz_$$name.log 2>&1 \

@@ -71,6 +71,17 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
       (rc = dm_csv_check_increasing(&csv, tc, err)) ||
       (rc = data_column(&csv, e->time_col, "s", "time", &d->t, err)))
     goto fail;
+  /* Steps below 1 ns are no measurement, and would let the velocity of a
+   * stroke (dm_data_derivative) overflow. */
+  for (size_t i = 1; i < csv.n_rows; i++)
+    if (!(d->t[i] - d->t[i - 1] >= DM_DATA_MIN_STEP)) {
+      rc = dm_error_set(err, DM_EINPUT,
+                        "%s:%zu: column %zu ('%s'): time step %.3g s (from "
+                        "%.17g s), below the %g s a data file may have",
+                        path, csv.line[i], tc + 1, e->time_col,
+                        d->t[i] - d->t[i - 1], d->t[i - 1], DM_DATA_MIN_STEP);
+      goto fail;
+    }
   for (size_t i = 0; i < e->n_drive; i++) {
     char role[300];
     snprintf(role, sizeof role, "drive %s", e->drive[i].param);

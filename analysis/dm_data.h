@@ -8,6 +8,8 @@
 
 /* Fewer samples than this cannot carry a fit. */
 #define DM_DATA_MIN_SAMPLES 10
+/* The smallest time step of a data file [s]. */
+#define DM_DATA_MIN_STEP 1e-9
 
 typedef struct dm_data {
   char *path; /* absolute, for the csv inputs that drive the model */
@@ -21,7 +23,8 @@ typedef struct dm_data {
  * missing or unknown columns, non-numeric cells, NaN/inf, time not
  * increasing, too few samples, units not understood or of the wrong
  * dimension, a value (in SI) beyond dm_data_max_abs(rows): one whose
- * squares would overflow the fit's sums. */
+ * squares would overflow the fit's sums, a time step below
+ * DM_DATA_MIN_STEP. */
 int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
                  dm_error *err);
 /* sqrt(DBL_MAX / (16 n)): the largest magnitude a value of a file of n

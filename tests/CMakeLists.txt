@@ -95,6 +95,22 @@ foreach(target model units csv expr set eqtype)
                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}
                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regress/${target})
 endforeach()
+set(DM_REPLAY_CLI ${CMAKE_SOURCE_DIR}/cli)
+add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
+               ${DM_REPLAY_CLI}/cli_fit.c ${DM_REPLAY_CLI}/cli_common.c)
+add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
+add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
+               ${DM_REPLAY_CLI}/cli_common.c)
+add_executable(replay_fuzz_data fuzz/fuzz_data.c)
+foreach(target args plugin svg data)
+  target_include_directories(replay_fuzz_${target} PRIVATE ${DM_REPLAY_CLI})
+  target_link_libraries(replay_fuzz_${target} PRIVATE damperlab_analysis
+                        dm_fuzz_replay_support)
+  add_test(NAME fuzz_replay_${target}
+           COMMAND replay_fuzz_${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regress/${target})
+endforeach()
 
 # The project's own models against their references (tests/regression):
 # what `damper regress` does in a user's CI.

@@ -34,6 +34,11 @@ gen 1 | sed 's/^1.000,/1e155,/' >t.csv
 "$damper" fit m.yaml --data t.csv -o fit >out 2>err
 expect "a time of 1e155 s: exit 2" [ $? -eq 2 ]
 expect "a time of 1e155 s: message" [ "$(cat err)" = "damper: t.csv:102: column 1 ('time'): time: 1e+155 s is beyond what the fit's sums of squares can hold (at most 3.34e+152 s in magnitude for 101 rows)" ] || cat err
+# a time step below 1 ns (the stroke's velocity would overflow)
+gen 1 | sed 's/^0.510,/0.5000000000001,/' >step.csv
+"$damper" fit m.yaml --data step.csv -o fit >out 2>err
+expect "a time step of 1e-13 s: exit 2" [ $? -eq 2 ]
+expect "a time step of 1e-13 s: message" [ "$(cat err)" = "damper: step.csv:53: column 1 ('time'): time step 1e-13 s (from 0.5 s), below the 1e-09 s a data file may have" ] || cat err
 # within the bound: every printed number finite
 gen 1e150 >fine.csv
 "$damper" fit m.yaml --data fine.csv -o fit >out 2>err
