@@ -11,6 +11,8 @@
 #include <string.h>
 
 #include "dm_expr.h"
+#include "dm_model.h"
+#include "dm_strmap.h"
 #include "dm_units.h"
 
 /* A parameter of the composite being expanded, with the value this
@@ -498,17 +500,23 @@ static void comp_port_free(comp_port *p) {
 /* Appends the flat port references a local reference stands for to list:
  * one "prefix.comp.port", or the references behind a composite's port. */
 static int comp_ref(comp_ctx *cx, const char *prefix, const dm_ynode *r,
-                    comp_inst *insts, size_t n_insts, dm_ynode *list,
+                    comp_inst *insts, const dm_strmap *index, dm_ynode *list,
                     dm_error *err) {
   int rc = dm_yaml_expect(r, DM_Y_SCALAR, "a connection entry", err);
   if (rc)
     return rc;
   const char *dot = strchr(r->str, '.');
-  for (size_t i = 0; dot && i < n_insts; i++) {
+  /* The composite instance the reference names, by its local name (a
+   * hash lookup: a chain of 1e5 instances connects in linear time). */
+  long hit = -1;
+  char local[DM_MODEL_MAX_NAME + 1];
+  if (dot && (size_t)(dot - r->str) <= DM_MODEL_MAX_NAME) {
+    memcpy(local, r->str, (size_t)(dot - r->str));
+    local[dot - r->str] = '\0';
+    hit = dm_strmap_get(index, local);
+  }
+  for (long i = hit; i >= 0; i = -1) {
     comp_inst *in = &insts[i];
-    if (strlen(in->local) != (size_t)(dot - r->str) ||
-        strncmp(in->local, r->str, (size_t)(dot - r->str)) != 0)
-      continue;
     for (size_t k = 0; k < in->n_ports; k++) {
       comp_port *p = &in->ports[k];
       if (strcmp(p->name, dot + 1) != 0)
@@ -564,9 +572,9 @@ static long comp_node_with(const dm_ynode *con, const char *ref) {
 /* Which inner node each outer port stands for (absorbed[node] = port), or
  * for a port on no inner node, its references. */
 static int comp_map_ports(comp_ctx *cx, const char *prefix, const char *type,
-                          const dm_ynode *con, comp_inst *insts, size_t n_insts,
-                          comp_port *ports, size_t n_ports, long *absorbed,
-                          dm_error *err) {
+                          const dm_ynode *con, comp_inst *insts,
+                          const dm_strmap *index, comp_port *ports,
+                          size_t n_ports, long *absorbed, dm_error *err) {
   for (size_t k = 0; k < n_ports; k++) {
     const dm_ynode *w = ports[k].where;
     long nd = -1;
@@ -601,7 +609,7 @@ static int comp_map_ports(comp_ctx *cx, const char *prefix, const char *type,
     dm_ynode *list = comp_node(DM_Y_SEQ, w, NULL);
     if (!list)
       return comp_oom(err);
-    int rc = comp_ref(cx, prefix, w, insts, n_insts, list, err);
+    int rc = comp_ref(cx, prefix, w, insts, index, list, err);
     if (!rc) {
       ports[k].refs = list->items;
       ports[k].n_refs = list->n;
@@ -629,8 +637,16 @@ static int comp_connections(comp_ctx *cx, const char *prefix, const char *type,
     return comp_oom(err);
   for (size_t i = 0; i < nn; i++)
     absorbed[i] = -1;
-  int rc = comp_map_ports(cx, prefix, type ? type : "", con, insts, n_insts,
-                          ports, n_ports, absorbed, err);
+  /* local name -> instance; the first of a name wins, as a scan would */
+  dm_strmap index = {0};
+  int rc = DM_OK;
+  for (size_t i = 0; !rc && i < n_insts; i++)
+    if (dm_strmap_get(&index, insts[i].local) < 0 &&
+        dm_strmap_put(&index, insts[i].local, (long)i))
+      rc = comp_oom(err);
+  if (!rc)
+    rc = comp_map_ports(cx, prefix, type ? type : "", con, insts, &index, ports,
+                        n_ports, absorbed, err);
   for (size_t i = 0; !rc && i < nn; i++) {
     const dm_ynode *l = con->items[i], *k = con->keys ? con->keys[i] : NULL;
     if (k && !comp_name_ok(k->str)) {
@@ -646,7 +662,7 @@ static int comp_connections(comp_ctx *cx, const char *prefix, const char *type,
       break;
     }
     for (size_t j = 0; !rc && j < l->n; j++)
-      rc = comp_ref(cx, prefix, l->items[j], insts, n_insts, list, err);
+      rc = comp_ref(cx, prefix, l->items[j], insts, &index, list, err);
     char *name = NULL;
     if (!rc)
       name = k ? comp_join(prefix, k->str, "")
@@ -672,6 +688,7 @@ static int comp_connections(comp_ctx *cx, const char *prefix, const char *type,
     rc = kn ? comp_push(cx->cons, kn, list, err)
             : (dm_yaml_node_free(list), comp_oom(err));
   }
+  dm_strmap_free(&index);
   free(absorbed);
   return rc;
 }
@@ -715,6 +732,12 @@ static int comp_body(comp_ctx *cx, const char *prefix, const dm_ynode *body,
     if (cdef) {
       rc =
           comp_instance(cx, full, k, v, type, cdef, sc, &insts[n_insts++], err);
+    } else if (cx->comps->n >= DM_MODEL_MAX_COMPONENTS) {
+      /* counted while expanding, not after the whole flat document */
+      rc = dm_yaml_error(err, k,
+                         "composites expand to more than %d components: at "
+                         "most %d are allowed",
+                         DM_MODEL_MAX_COMPONENTS, DM_MODEL_MAX_COMPONENTS);
     } else {
       dm_ynode *kn = comp_node(DM_Y_SCALAR, k, full), *vn = NULL;
       if (!kn)

@@ -5,7 +5,8 @@
 # minute of a quadratic duplicate check), 4000001 rows (was accepted), a
 # run whose output would be 8e7 values (was written), a model of 2000001
 # YAML nodes and one of 150000 components (were refused only after the
-# whole parse).
+# whole parse; 50000 composite stages took 132 s, a linear search per
+# connection).
 set -u
 damper=$1
 src=$2
@@ -56,6 +57,15 @@ awk 'BEGIN { print "name: chain"; print "components:"
   print "connections:"; for (i = 0; i < 50000; i++) printf "  n%d: [o%d.b, c%d.a, r%d.a]\n", i, i, i, i }' >chain.yaml
 refused "50000 chain stages (150000 components)" 2 "damper: chain.yaml:3:3: 'components' has more than 100000 entries: at most 100000 are allowed" \
   "$damper" check chain.yaml
+# composites: the components they expand to counted while expanding
+awk 'BEGIN { print "name: cchain"; print "composites:"; print "  stage:"; print "    ports: {a: a, b: b}"
+  print "    components:"; print "      o: {type: orifice, A: 1 mm^2}"; print "      c: {type: chamber, V: 1 l}"
+  print "      r: {type: orifice, A: 2 mm^2}"; print "    connections:"; print "      a: [o.a]"
+  print "      m: [o.b, c.a, r.a]"; print "      b: [r.b]"; print "components:"
+  for (i = 0; i < 50000; i++) printf "  s%d: {type: stage}\n", i
+  print "connections:"; for (i = 0; i < 49999; i++) printf "  n%d: [s%d.b, s%d.a]\n", i, i, i + 1 }' >cchain.yaml
+refused "50000 composite stages (150000 components)" 2 "damper: cchain.yaml:7:7: composites expand to more than 100000 components: at most 100000 are allowed" \
+  "$damper" check cchain.yaml
 awk 'BEGIN { printf "name: list\ncomponents: {c: {type: fixed}}\nx: ["; for (i = 0; i < 100000; i++) printf "1,"; print "1]" }' >list.yaml
 refused "a list of 100001 entries" 2 "damper: list.yaml:3:4: 'x' has more than 100000 entries: at most 100000 are allowed" \
   "$damper" check list.yaml
