@@ -52,6 +52,9 @@ valgrind: deps
 # fuzz_args runs with its output closed (the option parser prints usage).
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= build-fuzz
+# The targets that write their input to a file run there (a memory file
+# system: fuzz_data is 40 times faster on /dev/shm than on a disk's /tmp).
+FUZZ_TMPDIR ?= $(shell [ -d /dev/shm ] && echo /dev/shm || echo /tmp)
 FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096 \
   args:2048 plugin:1024 svg:4096 data:4096
 fuzz: deps
@@ -66,7 +69,8 @@ fuzz: deps
 	    dict=-dict=tests/fuzz/$$name.dict; \
 	  quiet=; [ $$name = args ] && quiet=-close_fd_mask=3; \
 	  echo "== fuzz_$$name: $(FUZZ_SECONDS) s, -max_len=$$len"; \
-	  ./$(FUZZ_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) \
+	  TMPDIR=$(FUZZ_TMPDIR) ./$(FUZZ_BUILD)/fuzz/fuzz_$$name \
+	    -max_total_time=$(FUZZ_SECONDS) \
 	    -max_len=$$len $$dict $$quiet -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	    -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$name/ \
 	    $(FUZZ_BUILD)/corpus/$$name tests/fuzz/corpus/$$name \

@@ -79,26 +79,31 @@ static const char *rd_string(rd *r, arena *a) {
   return s;
 }
 
-/* A count: mostly small, sometimes absurd. */
+/* A count: mostly small, sometimes at the bound (4096, a table of that
+ * many entries) or past it (4097, SIZE_MAX, 2^13 .. 2^17). */
 static size_t rd_count(rd *r) {
   unsigned b = rd_byte(r);
   if (b < 0xf8)
     return b % 6;
   if (b == 0xf8)
-    return 4097;
+    return 4096;
   if (b == 0xf9)
+    return 4097;
+  if (b == 0xfa)
     return SIZE_MAX;
-  return (size_t)1 << (b - 0xf8 + 8);
+  return (size_t)1 << (b - 0xfb + 13);
 }
 
-/* A table of n entries of size sz, or NULL (as the input says). An absurd
- * count gets NULL or a table of one entry: the registry must refuse the
- * count before it reads past that entry. */
+/* A table of n entries of size sz, or NULL (as the input says). A count
+ * past the registry's bound gets NULL or a table of one entry: the
+ * registry must refuse the count before it reads past that entry. */
 static void *rd_table(rd *r, size_t n, size_t sz, size_t *alloc) {
   *alloc = 0;
   if (n == 0 || rd_byte(r) % 8 == 0)
     return NULL;
-  size_t k = n > 64 ? 1 : n;
+  /* A table shorter than its count cannot be told from a right one (C
+   * arrays carry no length): only counts past the bound get one entry. */
+  size_t k = n > 4096 ? 1 : n;
   *alloc = k;
   return calloc(k, sz);
 }

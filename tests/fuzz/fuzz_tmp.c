@@ -25,7 +25,13 @@ static void fuzz_tmp_cleanup(void) {
 
 const char *fuzz_tmp_path(const char *name) {
   if (!dir[0]) {
-    char tmpl[] = "/tmp/dm_fuzz_XXXXXX";
+    /* $TMPDIR if set (a memory file system makes the targets that write
+     * their input several times faster), else /tmp */
+    const char *base = getenv("TMPDIR");
+    char tmpl[sizeof dir];
+    if (!base || !*base || strlen(base) > sizeof tmpl - 16)
+      base = "/tmp";
+    snprintf(tmpl, sizeof tmpl, "%s/dm_fuzz_XXXXXX", base);
     if (!mkdtemp(tmpl))
       return NULL;
     strcpy(dir, tmpl);
