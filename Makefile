@@ -58,6 +58,7 @@ FUZZ_TMPDIR ?= $(shell [ -d /dev/shm ] && echo /dev/shm || echo /tmp)
 FUZZ_TARGETS ?= model:4096 units:128 csv:2048 expr:512 set:512 eqtype:4096 \
   args:2048 plugin:1024 svg:4096 data:4096
 fuzz: deps
+	@sh scripts/install-deps.sh fuzz
 	CC=clang cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang \
 	  -DDM_FUZZ=ON $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_model fuzz_units fuzz_csv fuzz_expr \

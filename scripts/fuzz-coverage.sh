@@ -5,12 +5,13 @@
 # each target's seed corpus, its regression inputs and what `make fuzz`
 # found (build-fuzz/corpus/<target>), and prints llvm-cov's report for the
 # files that target is about.   sh scripts/fuzz-coverage.sh [JOBS]
+# (FUZZ_COVERAGE_TARGETS="args data" for some targets only)
 set -eu
 jobs=${1:-2}
 cov=build-cov
 CC=clang cmake -S . -B $cov -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_C_FLAGS="-fprofile-instr-generate -fcoverage-mapping" >/dev/null
-targets="model units csv expr set eqtype"
+targets=${FUZZ_COVERAGE_TARGETS:-"model units csv expr set eqtype args plugin svg data"}
 for t in $targets; do
   cmake --build $cov -j "$jobs" --target replay_fuzz_$t >/dev/null
 done
@@ -22,6 +23,10 @@ for t in $targets; do
   expr) files="core/dm_expr.c" ;;
   set) files="core/dm_model.c" ;;
   eqtype) files="core/dm_eqtype.c core/dm_expr.c" ;;
+  args) files="cli/cli_args.c cli/cli_fit.c" ;;
+  plugin) files="core/dm_registry.c" ;;
+  svg) files="cli/cli_svg.c" ;;
+  data) files="analysis/dm_data.c core/dm_csv.c" ;;
   esac
   dirs="tests/fuzz/corpus/$t tests/fuzz/regress/$t"
   [ -d build-fuzz/corpus/$t ] && dirs="$dirs build-fuzz/corpus/$t"
