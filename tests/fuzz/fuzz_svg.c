@@ -127,8 +127,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     abort();
   if (len > (4u << 20) || len < 7 || strcmp(buf + len - 7, "</svg>\n") != 0)
     abort();
-  if (svg_has(buf, len, "nan") || svg_has(buf, len, "inf"))
+  if (svg_has(buf, len, "nan"))
     abort();
+  /* FUZZ_SVG_KNOWN=1 tolerates the one open finding (tick labels "inf"
+   * next to values near DBL_MAX, tests/fuzz/pending/svg/inf_tick_*), so
+   * that a run can look past it; coordinates must be finite regardless. */
+  static int known = -1;
+  if (known < 0)
+    known = getenv("FUZZ_SVG_KNOWN") != NULL;
+  for (size_t i = 0; i + 3 <= len; i++)
+    if (memcmp(buf + i, "inf", 3) == 0 &&
+        !(known && i > 0 &&
+          (buf[i - 1] == '>' ||
+           (buf[i - 1] == '-' && i > 1 && buf[i - 2] == '>')) &&
+          i + 3 < len && buf[i + 3] == '<'))
+      abort();
   /* every fourth input also as a report page with the plot inline */
   if (head % 4 == 0) {
     static char dir[128];
