@@ -78,11 +78,28 @@ static char *rd_text(rd *r) {
   return s;
 }
 
-static int svg_has(const char *buf, size_t len, const char *word) {
-  size_t w = strlen(word);
-  for (size_t i = 0; i + w <= len; i++)
-    if (memcmp(buf + i, word, w) == 0)
+/* The check of the output is not what is fuzzed: kept out of libFuzzer's
+ * coverage tracing (which made the target ten times slower). */
+#if defined(__clang__)
+#define SVG_NO_COVERAGE __attribute__((no_sanitize("coverage")))
+#else
+#define SVG_NO_COVERAGE
+#endif
+
+/* Whether the output holds "nan", or "inf" other than as a whole tick
+ * text ">inf<" / ">-inf<" when known (the open finding) is tolerated. */
+SVG_NO_COVERAGE static int svg_bad_number(const char *buf, size_t len,
+                                          int known) {
+  for (size_t i = 0; i + 3 <= len; i++) {
+    if (buf[i] == 'n' && buf[i + 1] == 'a' && buf[i + 2] == 'n')
       return 1;
+    if (buf[i] == 'i' && buf[i + 1] == 'n' && buf[i + 2] == 'f' &&
+        !(known && i > 0 &&
+          (buf[i - 1] == '>' ||
+           (buf[i - 1] == '-' && i > 1 && buf[i - 2] == '>')) &&
+          i + 3 < len && buf[i + 3] == '<'))
+      return 1;
+  }
   return 0;
 }
 
@@ -127,21 +144,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     abort();
   if (len > (4u << 20) || len < 7 || strcmp(buf + len - 7, "</svg>\n") != 0)
     abort();
-  if (svg_has(buf, len, "nan"))
-    abort();
   /* FUZZ_SVG_KNOWN=1 tolerates the one open finding (tick labels "inf"
    * next to values near DBL_MAX, tests/fuzz/pending/svg/inf_tick_*), so
    * that a run can look past it; coordinates must be finite regardless. */
   static int known = -1;
   if (known < 0)
     known = getenv("FUZZ_SVG_KNOWN") != NULL;
-  for (size_t i = 0; i + 3 <= len; i++)
-    if (memcmp(buf + i, "inf", 3) == 0 &&
-        !(known && i > 0 &&
-          (buf[i - 1] == '>' ||
-           (buf[i - 1] == '-' && i > 1 && buf[i - 2] == '>')) &&
-          i + 3 < len && buf[i + 3] == '<'))
-      abort();
+  if (svg_bad_number(buf, len, known))
+    abort();
   /* every fourth input also as a report page with the plot inline */
   if (head % 4 == 0) {
     static char dir[128];
