@@ -266,16 +266,14 @@ int cli_fit(int argc, char **argv) {
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
-  if (!rc)
-    rc = cli_fit_check_finite(&r, s.noise[0], &err);
-  if (rc) {
+  char path[4096];
+  const char *u = s.e.n_compare == 1 ? s.e.compare[0].unit : "(scaled)";
+  if ((rc = cli_fit_check_finite(&r, s.noise[0], &err))) {
     dm_fit_result_free(&r, s.n_data * s.e.n_compare);
     dm_study_free(&s);
     cli_fit_args_free(&a);
     return cli_fail(&err);
   }
-  char path[4096];
-  const char *u = s.e.n_compare == 1 ? s.e.compare[0].unit : "(scaled)";
   if (!a.quiet) {
     printf("fit: %s on %zu file%s, %zu samples (%zu held out)\n", a.model,
            s.n_data, s.n_data == 1 ? "" : "s", r.n_train + r.n_holdout,

@@ -325,21 +325,24 @@ int cli_sweep(int argc, char **argv) {
   dm_error derr = {0};
   if (cli_mkdir(cx.dir, &derr))
     return cli_fail(&derr);
-  /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
   double *vels;
   size_t n_vel;
+  /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
   if (cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
                         "50,100 mm/s", &vels, &n_vel, &aerr))
     return cli_usage_error("sweep", &aerr);
   /* --over comp.param=v1,v2: values kept as text (they may carry units). */
-  char *over_key = NULL, **over_vals = NULL, *no_over[1] = {NULL};
+  char over_key[CLI_MAX_PATH + 1], **over_vals = NULL, *no_over[1] = {NULL};
   char **overs = no_over;
   size_t n_over = 1;
   if (over) {
-    if (cli_over_parse("--over", over, &over_key, &over_vals, &n_over, &aerr)) {
+    char *key;
+    if (cli_over_parse("--over", over, &key, &over_vals, &n_over, &aerr)) {
       free(vels);
       return cli_usage_error("sweep", &aerr);
     }
+    snprintf(over_key, sizeof over_key, "%s", key); /* at most 257 */
+    free(key);
     cx.over_key = over_key;
     overs = over_vals;
   }
@@ -349,7 +352,6 @@ int cli_sweep(int argc, char **argv) {
             "at most %d are allowed\n",
             n_vel, n_over, n_over * n_vel, CLI_MAX_RUNS);
     free(vels);
-    free(over_key);
     free(over_vals);
     return DM_EUSAGE;
   }
@@ -357,10 +359,11 @@ int cli_sweep(int argc, char **argv) {
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
   if (!cx.runs) {
     free(vels);
-    free(over_key);
     free(over_vals);
     return DM_ENOMEM;
   }
+  /* what was read, with its unit (the runs' table follows at the end) */
+  cli_values_print(stdout, "velocities", vels, n_vel, 1.0, "m/s");
   for (size_t a = 0; a < n_over; a++)
     for (size_t b = 0; b < n_vel; b++) {
       sweep_run *r = &cx.runs[a * n_vel + b];
@@ -369,6 +372,7 @@ int cli_sweep(int argc, char **argv) {
                overs[a] ? overs[a] : "");
     }
   free(over_vals);
+  free(vels);
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx);
   /* One tidy row per run that finished, in run order (deterministic
@@ -414,7 +418,6 @@ int cli_sweep(int argc, char **argv) {
     printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, loops.svg "
            "and report.html\n",
            done, cx.n_runs, failed, path);
-    cli_values_print(stdout, "velocities", vels, n_vel, 1.0, "m/s");
     printf("%-10s %-12s %12s %14s\n", cx.over_key ? cx.over_key : "", "v [m/s]",
            "F_reb [N]", "F_comp [N]");
     for (size_t k = 0; k < cx.n_runs; k++)
@@ -423,8 +426,6 @@ int cli_sweep(int argc, char **argv) {
                cx.runs[k].v, cx.runs[k].f_reb, cx.runs[k].f_comp);
   }
   free(cx.runs);
-  free(vels);
-  free(over_key);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;
