@@ -4,6 +4,7 @@
 
 #include <stdio.h>
 
+#include "cli_args.h" /* the values of the command line */
 #include "dm_model.h"
 #include "dm_netlist.h"
 #include "dm_probe.h"

@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "cli_args.h"
 #include "cli_svg.h"
 #include "dm_csv.h"
 #include "dm_hyst.h"

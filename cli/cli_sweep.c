@@ -8,7 +8,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "cli_args.h"
 #include "cli_svg.h"
 #include "dm_csv.h"
 #include "dm_solver.h"
