@@ -1,5 +1,6 @@
 #include "dm_data.h"
 
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -8,6 +9,14 @@
 
 #include "dm_csv.h"
 #include "dm_smooth.h"
+
+/* The largest magnitude (SI) a value of a file of n rows may have: the fit
+ * sums n squares of differences of such values (and the noise and spread
+ * estimates n squares of them), so that even 16 n times the square of the
+ * bound stays finite. About 1e153 for 10 rows, 1e150 for a million. */
+double dm_data_max_abs(size_t n) {
+  return sqrt(DBL_MAX / (16.0 * (double)(n ? n : 1)));
+}
 
 static int data_column(const dm_csv *csv, const char *name, const char *unit,
                        const char *role, double **out, dm_error *err) {
@@ -18,7 +27,18 @@ static int data_column(const dm_csv *csv, const char *name, const char *unit,
   if (!(*out = malloc(csv->n_rows * sizeof **out)))
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   rc = dm_csv_column_si(csv, col, unit, *out, err);
-  return rc ? dm_error_prefix(err, "%s: ", role) : DM_OK;
+  if (rc)
+    return dm_error_prefix(err, "%s: ", role);
+  double bound = dm_data_max_abs(csv->n_rows);
+  for (size_t i = 0; i < csv->n_rows; i++)
+    if (!(fabs((*out)[i]) <= bound))
+      return dm_error_set(err, DM_EINPUT,
+                          "%s:%zu: column %zu ('%s'): %s: %.6g %s is beyond "
+                          "what the fit's sums of squares can hold (at most "
+                          "%.3g %s in magnitude for %zu rows)",
+                          csv->path, csv->line[i], col + 1, name, role,
+                          (*out)[i], unit, bound, unit, csv->n_rows);
+  return DM_OK;
 }
 
 /* Each drive's reconstruction, as dm_simexp will have the model read it
@@ -105,6 +125,17 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
       (rc = dm_csv_check_increasing(&csv, tc, err)) ||
       (rc = data_column(&csv, e->time_col, "s", "time", &d->t, err)))
     goto fail;
+  /* Steps below 1 ns are no measurement, and would let the velocity of a
+   * stroke (dm_data_derivative) overflow. */
+  for (size_t i = 1; i < csv.n_rows; i++)
+    if (!(d->t[i] - d->t[i - 1] >= DM_DATA_MIN_STEP)) {
+      rc = dm_error_set(err, DM_EINPUT,
+                        "%s:%zu: column %zu ('%s'): time step %.3g s (from "
+                        "%.17g s), below the %g s a data file may have",
+                        path, csv.line[i], tc + 1, e->time_col,
+                        d->t[i] - d->t[i - 1], d->t[i - 1], DM_DATA_MIN_STEP);
+      goto fail;
+    }
   for (size_t i = 0; i < e->n_drive; i++) {
     char role[300];
     snprintf(role, sizeof role, "drive %s", e->drive[i].param);

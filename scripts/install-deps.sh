@@ -3,7 +3,8 @@
 # with the argument "test", also those the test suite uses (headless
 # Chromium, to load the HTML reports as a person would; Python 3 with numpy
 # and scipy for the independent data generator, tests/diagnose/indep); with
-# "valgrind", valgrind (make valgrind).
+# "valgrind", valgrind (make valgrind); with "fuzz", clang and llvm
+# (libFuzzer, and llvm-cov for scripts/fuzz-coverage.sh; make fuzz).
 set -eu
 pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev"
 if [ "${1:-}" = "test" ]; then
@@ -11,6 +12,9 @@ if [ "${1:-}" = "test" ]; then
 fi
 if [ "${1:-}" = "valgrind" ]; then
   pkgs="$pkgs valgrind"
+fi
+if [ "${1:-}" = "fuzz" ]; then
+  pkgs="$pkgs clang llvm"
 fi
 missing=""
 for p in $pkgs; do

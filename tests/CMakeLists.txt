@@ -26,6 +26,10 @@ add_test(NAME bad_input
 add_test(NAME bad_input_limits
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/limits.sh
                  $<TARGET_FILE:damper>)
+add_test(NAME bounds_checked_while_reading
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad/bounds_while_reading.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bounds_checked_while_reading PROPERTIES TIMEOUT 120)
 
 # Benchmarks: run on demand (make bench), never in the default suite.
 add_executable(bench_chain bench/bench_chain.c)
@@ -56,6 +60,12 @@ add_test(NAME plugins
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_conductance>
                  $<TARGET_FILE:plugin_bad_abi>)
 
+add_library(plugin_bad_tables MODULE plugin/plugin_bad_tables.c)
+target_include_directories(plugin_bad_tables PRIVATE ${CMAKE_SOURCE_DIR}/core)
+add_test(NAME plugin_tables_validated
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin_tables.sh
+                 $<TARGET_FILE:damper> $<TARGET_FILE:plugin_bad_tables>)
+
 # The example plugin, built like a user would: against the installed
 # package (find_package(damperlab)), then loaded from YAML.
 add_test(NAME example_custom_valve
@@ -79,6 +89,22 @@ add_library(dm_fuzz_replay_support STATIC fuzz/fuzz_tmp.c fuzz/fuzz_replay.c)
 foreach(target model units csv expr set eqtype)
   add_executable(replay_fuzz_${target} fuzz/fuzz_${target}.c)
   target_link_libraries(replay_fuzz_${target} PRIVATE damperlab_components
+                        dm_fuzz_replay_support)
+  add_test(NAME fuzz_replay_${target}
+           COMMAND replay_fuzz_${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regress/${target})
+endforeach()
+set(DM_REPLAY_CLI ${CMAKE_SOURCE_DIR}/cli)
+add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
+               ${DM_REPLAY_CLI}/cli_fit.c ${DM_REPLAY_CLI}/cli_common.c)
+add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
+add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
+               ${DM_REPLAY_CLI}/cli_common.c)
+add_executable(replay_fuzz_data fuzz/fuzz_data.c)
+foreach(target args plugin svg data)
+  target_include_directories(replay_fuzz_${target} PRIVATE ${DM_REPLAY_CLI})
+  target_link_libraries(replay_fuzz_${target} PRIVATE damperlab_analysis
                         dm_fuzz_replay_support)
   add_test(NAME fuzz_replay_${target}
            COMMAND replay_fuzz_${target}
@@ -186,6 +212,10 @@ add_test(NAME bench_instructions
 set_tests_properties(bench_instructions PROPERTIES LABELS bench)
 # The wall-clock bound (solver.max_wall_time, --timeout) on run, sweep and
 # regress; unbounded, its crawling runs would take minutes each.
+add_test(NAME cli_number_lists
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_lists.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+
 add_test(NAME timeout_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_timeout.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
@@ -206,6 +236,15 @@ if(DM_VALGRIND)
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_cli PROPERTIES LABELS valgrind TIMEOUT 1200)
 endif()
+# Data that overflow the fit's sums are refused (issue 11, item 8).
+add_test(NAME data_overflow_refused
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_data_overflow.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# damper fit refuses a result that is not finite (issue 11, item 8).
+dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
+        ../cli/cli_common.c ../cli/cli_args.c)
+target_include_directories(fit_refuses_nonfinite PRIVATE ../cli)
+target_link_libraries(fit_refuses_nonfinite PRIVATE damperlab_analysis)
 # damper fit: a linear regression in closed form, and bad data/sections.
 add_test(NAME fit_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_fit.sh
