@@ -97,7 +97,8 @@ foreach(target model units csv expr set eqtype)
 endforeach()
 set(DM_REPLAY_CLI ${CMAKE_SOURCE_DIR}/cli)
 add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
-               ${DM_REPLAY_CLI}/cli_fit.c ${DM_REPLAY_CLI}/cli_common.c)
+               ${DM_REPLAY_CLI}/cli_fit.c ${DM_REPLAY_CLI}/cli_common.c
+               ${DM_REPLAY_CLI}/cli_signal.c)
 add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
 add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
                ${DM_REPLAY_CLI}/cli_common.c)
@@ -242,7 +243,7 @@ add_test(NAME data_overflow_refused
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 # damper fit refuses a result that is not finite (issue 11, item 8).
 dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
-        ../cli/cli_common.c ../cli/cli_args.c)
+        ../cli/cli_common.c ../cli/cli_args.c ../cli/cli_signal.c)
 target_include_directories(fit_refuses_nonfinite PRIVATE ../cli)
 target_link_libraries(fit_refuses_nonfinite PRIVATE damperlab_analysis)
 # damper fit: a linear regression in closed form, and bad data/sections.

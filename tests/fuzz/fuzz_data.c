@@ -35,8 +35,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   char drive_param[] = "pump.Q", drive_col[] = "Q", out[] = "tube.dp",
        meas_col[] = "dp", time_col[] = "time";
-  dm_exp_drive drive = {drive_param, drive_col, "m^3/s", NULL};
-  dm_exp_compare cmp = {out, meas_col, 1, "Pa", NULL};
+  dm_exp_drive drive = {.param = drive_param,
+                        .column = drive_col,
+                        .unit = "m^3/s",
+                        .interp = DM_EXP_SMOOTH,
+                        .noise = -1};
+  dm_exp_compare cmp = {
+      .output = out, .column = meas_col, .offset = 1, .unit = "Pa"};
   dm_experiment e = {.time_col = time_col,
                      .kind = DM_EXP_BENCH,
                      .n_drive = 1,
