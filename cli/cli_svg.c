@@ -83,7 +83,8 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   double fx = ceil(x0 / sx) * sx, fy = ceil(y0 / sy) * sy;
   for (int k = 0; k < SVG_MAX_TICKS; k++) {
     double v = fx + k * sx;
-    if (!(v <= x1 + 1e-9 * sx))
+    /* near DBL_MAX a tick or the bound itself may overflow */
+    if (!isfinite(v) || !(v - x1 <= 1e-9 * sx))
       break;
     fprintf(f,
             "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
@@ -94,7 +95,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   }
   for (int k = 0; k < SVG_MAX_TICKS; k++) {
     double v = fy + k * sy;
-    if (!(v <= y1 + 1e-9 * sy))
+    if (!isfinite(v) || !(v - y1 <= 1e-9 * sy))
       break;
     fprintf(f,
             "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "

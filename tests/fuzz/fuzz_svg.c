@@ -144,13 +144,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     abort();
   if (len > (4u << 20) || len < 7 || strcmp(buf + len - 7, "</svg>\n") != 0)
     abort();
-  /* FUZZ_SVG_KNOWN=1 tolerates the one open finding (tick labels "inf"
-   * next to values near DBL_MAX, tests/fuzz/pending/svg/inf_tick_*), so
-   * that a run can look past it; coordinates must be finite regardless. */
-  static int known = -1;
-  if (known < 0)
-    known = getenv("FUZZ_SVG_KNOWN") != NULL;
-  if (svg_bad_number(buf, len, known))
+  if (svg_bad_number(buf, len, 0))
     abort();
   /* every fourth input also as a report page with the plot inline */
   if (head % 4 == 0) {
