@@ -412,6 +412,22 @@ static double diag_drive_effect(const dm_diagnosis *dg,
   return ok && n > 0 ? sqrt(ss / n) : NAN;
 }
 
+/* The range of the compared signal (one), or the mean range of the
+ * scaled signals (several), in the unit of the RMS errors. */
+static double diag_range(const dm_study *s) {
+  double sum = 0;
+  for (size_t c = 0; c < s->e.n_compare; c++) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t f = 0; f < s->n_data; f++)
+      for (size_t i = 0; i < s->data[f].n; i++) {
+        lo = fmin(lo, s->data[f].meas[c][i]);
+        hi = fmax(hi, s->data[f].meas[c][i]);
+      }
+    sum += s->e.n_compare == 1 ? hi - lo : (hi - lo) / s->scale[c];
+  }
+  return s->e.n_compare ? sum / (double)s->e.n_compare : 0.0;
+}
+
 int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     const dm_diagnose_opts *o, dm_diagnosis *dg,
                     dm_error *err) {
@@ -475,9 +491,12 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
   dg->drive_effect = diag_drive_effect(dg, o);
   /* a model is never exactly right: within twice the noise, a misfit no
    * candidate explains is not worth a verdict of its own */
+  dg->range = diag_range(s);
+  double h0 = dg->base.rms_holdout;
   dg->verdict = dg->cause ? dm_effects[dg->cause].id
-                : dg->baseline_misfits && dg->base.rms_holdout >
-                                              DM_DIAG_MODEL_FORM * dg->noise_rms
+                : dg->baseline_misfits &&
+                        h0 > DM_DIAG_MODEL_FORM * dg->noise_rms &&
+                        h0 > DM_DIAG_MODEL_FORM_RANGE * dg->range
                     ? "model-form"
                     : "none";
   if (dg->cause && !o->single)

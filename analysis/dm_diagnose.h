@@ -20,8 +20,11 @@
 #define DM_DIAGNOSE_H
 
 /* No candidate winning, the verdict is `model-form` when the baseline's
- * held-out RMS error exceeds this many times the noise, else `none`. */
+ * held-out RMS error exceeds DM_DIAG_MODEL_FORM times the noise and
+ * DM_DIAG_MODEL_FORM_RANGE of the compared signal's range (an error that
+ * matters to an engineer), else `none`. */
 #define DM_DIAG_MODEL_FORM 2.0
+#define DM_DIAG_MODEL_FORM_RANGE 0.02
 
 #include "dm_effects.h"
 #include "dm_group.h"
@@ -56,6 +59,7 @@ typedef struct dm_diagnosis {
   int final_ok;
   char final_msg[2048];
   double noise_rms; /* in the unit of the RMS errors */
+  double range;     /* of the compared signal(s), in that unit */
   double rtol;      /* the solver's, from the noise (dm_study_rtol) */
   int baseline_misfits;
   /* The verdict: an effect's id (the cause), "model-form" (the baseline

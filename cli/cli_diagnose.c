@@ -117,10 +117,12 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
            dg->base.rms_holdout, u, dg->base.rms_holdout / dg->noise_rms,
            dg->phases.words);
   else if (dg->baseline_misfits)
-    printf("  the baseline's held-out error %.4g %s is %.2f times the noise, "
-           "within %.0f times it, and no candidate explains the rest (%s)\n",
+    printf("  the baseline's held-out error %.4g %s is %.2f times the noise "
+           "and %.2f %% of the signal's range (model-form needs more than "
+           "%.0f times and %.0f %%), and no candidate explains it (%s)\n",
            dg->base.rms_holdout, u, dg->base.rms_holdout / dg->noise_rms,
-           DM_DIAG_MODEL_FORM, dg->phases.words);
+           100.0 * dg->base.rms_holdout / dg->range, DM_DIAG_MODEL_FORM,
+           100.0 * DM_DIAG_MODEL_FORM_RANGE, dg->phases.words);
   else
     printf("  the baseline's held-out error %.4g %s is what the noise "
            "explains\n",
