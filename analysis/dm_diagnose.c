@@ -64,7 +64,7 @@ typedef struct diag_ctx {
  * RMS, or NAN when the screening could not run (then the full fit
  * decides). */
 static double diag_screen(const diag_ctx *cx, const dm_candidate *c,
-                          const dm_study *s) {
+                          dm_study *s) {
   const dm_experiment *e = &s->e;
   dm_experiment e1 = *e;
   e1.free = calloc(e->n_free + 1, sizeof *e1.free);
@@ -115,6 +115,11 @@ static double diag_screen(const diag_ctx *cx, const dm_candidate *c,
   dm_error err = {0};
   if (!dm_fit_run(&pb, &r, &err)) {
     h = r.rms_holdout;
+    /* the full fit starts the effect's parameters where the screening
+     * left them */
+    for (size_t k = 0, j = 0; k < s->e.n_free && j < e1.n_free; k++)
+      if (dm_diagnose_is_effect_param(c->effect_params, s->e.free[k].name))
+        s->e.free[k].initial = r.value[j++];
     dm_fit_result_free(&r, s->n_data * e->n_compare);
   }
 done:
@@ -144,13 +149,14 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
       dm_study_free(&s);
       return;
     }
-    /* the effect's own parameters are scanned: their best start is not
-     * known from the baseline */
+    /* the effect's own parameters are scanned, unless the screening
+     * placed them: their best start is not known from the baseline */
     unsigned char scan[64] = {0};
     for (size_t i = 0; i < s.e.n_free && i < 64; i++)
-      scan[i] = dm_diagnose_is_effect_param(c->effect_params, s.e.free[i].name);
+      scan[i] = !isfinite(h1) &&
+                dm_diagnose_is_effect_param(c->effect_params, s.e.free[i].name);
     dm_fit_problem pb = {.model = s.model,
-                         .scan = scan,
+                         .scan = isfinite(h1) ? NULL : scan,
                          .e = &s.e,
                          .data = s.data,
                          .n_data = s.n_data,
@@ -160,6 +166,10 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
                          .threads = 1,
                          .max_iter = cx->o->max_iter,
                          .rtol = cx->rtol};
+    /* from the baseline's optimum and the screened effect, the polish
+     * needs few iterations */
+    if (!cx->o->max_iter && isfinite(h1))
+      pb.max_iter = DM_DIAG_CANDIDATE_ITER;
     rc = dm_fit_run(&pb, &c->fit, &err);
     if (!rc) {
       c->e = s.e; /* keep the experiment: the fit's names point into it */

@@ -25,6 +25,9 @@
  * matters to an engineer), else `none`. */
 #define DM_DIAG_MODEL_FORM 2.0
 #define DM_DIAG_MODEL_FORM_RANGE 0.02
+/* A candidate's full fit, from the baseline's optimum and its screened
+ * effect, stops after this many iterations (unless --max-iter says). */
+#define DM_DIAG_CANDIDATE_ITER 15
 
 #include "dm_effects.h"
 #include "dm_group.h"
