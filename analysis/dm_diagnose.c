@@ -168,7 +168,7 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
                          .rtol = cx->rtol};
     /* from the baseline's optimum and the screened effect, the polish
      * needs few iterations */
-    if (!cx->o->max_iter && isfinite(h1))
+    if (!cx->o->max_iter)
       pb.max_iter = DM_DIAG_CANDIDATE_ITER;
     rc = dm_fit_run(&pb, &c->fit, &err);
     if (!rc) {
@@ -492,8 +492,11 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
     dm_diagnose_free(dg);
     return rc;
   }
-  diag_fit_round(dg->cand, o, data, n_data, dg->rtol,
-                 o->no_screen ? 0.0 : dg->base.rms_holdout);
+  /* the first round fits every candidate in full: a baseline free enough
+   * for a device it was not built for absorbs part of an effect (valve
+   * preloads stand in for a seal's friction), so the effect alone on top
+   * of it may not help while the full refit does */
+  diag_fit_round(dg->cand, o, data, n_data, dg->rtol, 0.0);
   dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);

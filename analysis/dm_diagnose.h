@@ -25,8 +25,9 @@
  * matters to an engineer), else `none`. */
 #define DM_DIAG_MODEL_FORM 2.0
 #define DM_DIAG_MODEL_FORM_RANGE 0.02
-/* A candidate's full fit, from the baseline's optimum and its screened
- * effect, stops after this many iterations (unless --max-iter says). */
+/* A candidate's full fit, from the baseline's optimum and its scanned or
+ * screened effect, stops after this many iterations (unless --max-iter
+ * says). */
 #define DM_DIAG_CANDIDATE_ITER 15
 
 #include "dm_effects.h"
@@ -98,7 +99,7 @@ typedef struct dm_diagnose_opts {
                  dm_fit_default_starts */
   int single; /* 1: no forward selection of a second effect */
   const dm_groups *groups; /* NULL: one group */
-  int no_screen; /* 1: every candidate fitted in full, none screened */
+  int no_screen;           /* 1: no screening in forward selection either */
 } dm_diagnose_opts;
 
 /* The candidate of the verdict (the pair of forward selection when a

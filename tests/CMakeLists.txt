@@ -170,13 +170,16 @@ foreach(case seal_friction:3 cavitation:4 thermal:4 none:5)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_case.sh
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${effect} ${seed}
                    dyno)
+  # several minutes each with the baseline of a damper not known in
+  # detail (eight parameters): `ctest -L diagnose_dyno`, not in make test
   set_tests_properties(diagnose_dyno_${effect} PROPERTIES
-                       LABELS "diagnose;diagnose_dyno" TIMEOUT 900)
+                       LABELS "diagnose;diagnose_dyno;slow" TIMEOUT 3600)
 endforeach()
 # The same on data from the independent generator (tests/diagnose/indep:
 # its own valve, damper, rig and sensors, no code shared with the
 # component library): the baseline is never exactly right. One case per
-# effect; left out of the sanitizer run (label diagnose_indep).
+# effect; left out of the sanitizer run (label diagnose_indep); the dyno
+# cases take several minutes each and run with `ctest -L diagnose_dyno`.
 foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
              dyno:none:1 dyno:seal_friction:1 dyno:compressibility:1
              dyno:cavitation:1 dyno:thermal:1)
@@ -188,8 +191,14 @@ foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep_case.sh
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON}
                    ${kind} ${effect} ${seed})
-  set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
-                       LABELS "diagnose;diagnose_indep" TIMEOUT 1800)
+  if(kind STREQUAL "dyno")
+    set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
+                         LABELS "diagnose;diagnose_indep;diagnose_dyno;slow"
+                         TIMEOUT 3600)
+  else()
+    set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
+                         LABELS "diagnose;diagnose_indep" TIMEOUT 1800)
+  endif()
 endforeach()
 add_test(NAME diagnose_confusion
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
