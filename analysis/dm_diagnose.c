@@ -427,13 +427,8 @@ static double diag_drive_effect(const dm_diagnosis *dg,
 static double diag_range(const dm_study *s) {
   double sum = 0;
   for (size_t c = 0; c < s->e.n_compare; c++) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    for (size_t f = 0; f < s->n_data; f++)
-      for (size_t i = 0; i < s->data[f].n; i++) {
-        lo = fmin(lo, s->data[f].meas[c][i]);
-        hi = fmax(hi, s->data[f].meas[c][i]);
-      }
-    sum += s->e.n_compare == 1 ? hi - lo : (hi - lo) / s->scale[c];
+    double r = dm_study_range(s, c);
+    sum += s->e.n_compare == 1 ? r : r / s->scale[c];
   }
   return s->e.n_compare ? sum / (double)s->e.n_compare : 0.0;
 }

@@ -152,17 +152,22 @@ void dm_study_holdout_auto(dm_study *s) {
   }
 }
 
+double dm_study_range(const dm_study *s, size_t c) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (size_t f = 0; f < s->n_data; f++)
+    for (size_t i = 0; i < s->data[f].n; i++) {
+      lo = fmin(lo, s->data[f].meas[c][i]);
+      hi = fmax(hi, s->data[f].meas[c][i]);
+    }
+  return hi > lo ? hi - lo : 0.0;
+}
+
 double dm_study_rtol(const dm_study *s) {
   double q = HUGE_VAL;
   for (size_t c = 0; c < s->e.n_compare; c++) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    for (size_t f = 0; f < s->n_data; f++)
-      for (size_t i = 0; i < s->data[f].n; i++) {
-        lo = fmin(lo, s->data[f].meas[c][i]);
-        hi = fmax(hi, s->data[f].meas[c][i]);
-      }
-    if (hi > lo && s->noise[c] > 0)
-      q = fmin(q, s->noise[c] / (hi - lo));
+    double r = dm_study_range(s, c);
+    if (r > 0 && s->noise[c] > 0)
+      q = fmin(q, s->noise[c] / r);
   }
   double r = DM_STUDY_RTOL_FRACTION * q;
   return isfinite(r) ? fmin(fmax(r, 1e-7), 1e-3) : 1e-6;

@@ -25,6 +25,9 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
                   dm_error *err);
 void dm_study_free(dm_study *s);
 
+/* The range (max - min) of compared signal c over every file. */
+double dm_study_range(const dm_study *s, size_t c);
+
 /* The solver's relative tolerance that a fit on these data needs: a
  * fraction DM_STUDY_RTOL_FRACTION of the smallest noise-to-range ratio of
  * the compared signals (the simulation's error then stays a few percent
