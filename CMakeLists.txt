@@ -105,6 +105,8 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c)
 target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)
+target_compile_definitions(damper PRIVATE
+                           DM_VERSION="${PROJECT_VERSION}")
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).
 set_target_properties(damper PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       ${CMAKE_BINARY_DIR} ENABLE_EXPORTS ON)

@@ -255,6 +255,12 @@ dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
         ../cli/cli_common.c ../cli/cli_args.c ../cli/cli_signal.c)
 target_include_directories(fit_refuses_nonfinite PRIVATE ../cli)
 target_link_libraries(fit_refuses_nonfinite PRIVATE damperlab_analysis)
+# The command table: --help lists every command, --version the versions.
+add_test(NAME cli_command_table
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_main.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_command_table PROPERTIES WORKING_DIRECTORY
+                     ${CMAKE_CURRENT_BINARY_DIR})
 # damper fit: a linear regression in closed form, and bad data/sections.
 add_test(NAME fit_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_fit.sh
