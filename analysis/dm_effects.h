@@ -1,10 +1,10 @@
 /* The candidate model extensions of a diagnosis, one per physical effect
- * of DESIGN.md section 6. Each is a real change built from the component
- * library, written as a model file that `extends` the baseline: a
- * parameter the baseline holds fixed is freed (disc friction between the
- * shims, entrained air, the gas-release pressure), a component is added
- * (a seal, a compliant volume), or components are swapped for their
- * richer variants (restrictions with a heat port, and the oil's heat
+ * of the design notes ([Design] of docs/references.md), section 6. Each is a
+ * real change built from the component library, written as a model file that
+ * `extends` the baseline: a parameter the baseline holds fixed is freed (disc
+ * friction between the shims, entrained air, the gas-release pressure), a
+ * component is added (a seal, a compliant volume), or components are swapped
+ * for their richer variants (restrictions with a heat port, and the oil's heat
  * capacity). The fit section of the file frees the effect's parameters
  * and starts the baseline's from their fitted values. */
 #ifndef DM_EFFECTS_H

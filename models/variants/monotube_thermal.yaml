@@ -1,4 +1,4 @@
-# The monotube with the thermal effect (DESIGN.md section 6, `thermal`):
+# The monotube with the thermal effect (the design notes ([Design] of docs/references.md), section 6, `thermal`):
 # the valves, bleed and piston leakage become their _thermal variants
 # (same parameters; mu is the viscosity at T_ref = 25 C), their heat ports
 # share one oil temperature, which a lumped heat capacity (oil and tube)

@@ -224,9 +224,10 @@ static void test_cavitation(const char *air_set) {
    * vapour fills the rest (trapezoid of 4000 samples) */
   CHECK(worst_m < 1e-3 * rho * inflow_abs, "mass balance off by %g kg",
         worst_m);
-  /* the gas outlives the reversal (the lag after reversal of DESIGN.md
-   * section 6: the wall must first take back the vapour volume), then the
-   * oil is compressed and pushed back out through the orifice */
+  /* the gas outlives the reversal (the lag after reversal of the design notes
+   * ([Design] of docs/references.md) section 6: the wall must first take back
+   * the vapour volume), then the oil is compressed and pushed back out through
+   * the orifice */
   CHECK(t_rec > T / 4 + 0.005 && t_rec < T / 2,
         "no recovery after reversal: %g s", t_rec);
   CHECK(p_max_after > 2 * p_tank, "pressure did not recover: %g", p_max_after);

@@ -1,4 +1,4 @@
-# A long flow-bench test in which the oil warms (DESIGN.md section 6,
+# A long flow-bench test in which the oil warms (the design notes ([Design] of docs/references.md), section 6,
 # effect `thermal`): a sine flow of 0.15 l/s at 2 Hz for 2 minutes (240
 # cycles) through a piston valve made of a laminar bleed passage (a
 # 1 mm x 20 mm tube) in parallel with a 1.5 mm^2 blow-off orifice, against
