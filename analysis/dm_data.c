@@ -211,6 +211,16 @@ double dm_data_noise(const double *v, size_t n) {
   return med / 0.6744897501960817 / sqrt(6.0);
 }
 
+double dm_data_range(const dm_data *d, size_t n, size_t c) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (size_t f = 0; f < n; f++)
+    for (size_t i = 0; i < d[f].n; i++) {
+      lo = fmin(lo, d[f].meas[c][i]);
+      hi = fmax(hi, d[f].meas[c][i]);
+    }
+  return hi > lo ? hi - lo : 0.0;
+}
+
 double dm_data_std(const dm_data *d, size_t n, size_t c) {
   double s1 = 0, s2 = 0, cnt = 0;
   for (size_t f = 0; f < n; f++)

@@ -44,6 +44,10 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
 double dm_data_max_abs(size_t n);
 void dm_data_free(dm_data *d);
 
+/* The range (max - min) of compared signal c over n files (0 when it is
+ * constant). */
+double dm_data_range(const dm_data *d, size_t n, size_t c);
+
 /* The standard deviation of compared signal c over n files (1 when the
  * signal is constant): the scale a misfit is measured in. */
 double dm_data_std(const dm_data *d, size_t n, size_t c);

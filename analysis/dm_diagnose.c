@@ -246,9 +246,7 @@ static size_t diag_judge(dm_candidate *cand, const dm_fit_result *ref,
 }
 
 static int diag_misfits(const dm_fit_result *r, double noise) {
-  double s2 = noise * noise, h0 = r->rms_holdout;
-  double scatter = 3.0 * sqrt(2.0 / fmax((double)r->n_holdout, 1.0));
-  return h0 * h0 > s2 * (1.0 + fmax(scatter, 0.1));
+  return dm_study_misfits(r->rms_holdout, noise, r->n_holdout);
 }
 
 /* The final model on every sample, starting at its held-out fit. */
@@ -340,8 +338,7 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
         snprintf(dg->second[k].reason, sizeof dg->second[k].reason,
                  "did not lower the held-out error on its own");
       }
-    diag_fit_round(dg->second, o, data, n_data, dg->rtol,
-                   o->no_screen ? 0.0 : c1->fit.rms_holdout);
+    diag_fit_round(dg->second, o, data, n_data, dg->rtol, c1->fit.rms_holdout);
     int misfits = diag_misfits(&c1->fit, dg->noise_rms);
     dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
   }
@@ -507,7 +504,7 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                         h0 > DM_DIAG_MODEL_FORM_RANGE * dg->range
                     ? "model-form"
                     : "none";
-  if (dg->cause && !o->single)
+  if (dg->cause)
     diag_second_round(dg, cdir, o, data, n_data);
   if (dg->cause)
     diag_refit_all(dg,

@@ -97,9 +97,7 @@ typedef struct dm_diagnose_opts {
   int threads, max_iter;
   int starts; /* the baseline's global look (dm_fit_problem.starts); -1:
                  dm_fit_default_starts */
-  int single; /* 1: no forward selection of a second effect */
   const dm_groups *groups; /* NULL: one group */
-  int no_screen;           /* 1: no screening in forward selection either */
 } dm_diagnose_opts;
 
 /* The candidate of the verdict (the pair of forward selection when a

@@ -329,10 +329,7 @@ static int fit_df(const gsl_vector *x, void *user, gsl_matrix *J) {
 static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
   const dm_experiment *e = pb->e;
   cx->pb = pb;
-  int user_rtol = 0;
-  for (size_t i = 0; i < pb->n_sets; i++)
-    user_rtol |= strncmp(pb->sets[i], "solver.rtol=", 12) == 0;
-  if (pb->rtol > 0 && !user_rtol)
+  if (pb->rtol > 0 && !dm_fit_user_rtol(pb->sets, pb->n_sets))
     snprintf(cx->rtol_set, sizeof cx->rtol_set, "solver.rtol=%.3g", pb->rtol);
   if (pthread_mutex_init(&cx->lock, NULL))
     return dm_error_set(err, DM_EINTERNAL, "cannot create a mutex");
@@ -393,13 +390,7 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
       continue;
     double b = e->compare[c].offset_max;
     if (!(b > 0)) {
-      double lo = HUGE_VAL, hi = -HUGE_VAL;
-      for (size_t f = 0; f < pb->n_data; f++)
-        for (size_t i = 0; i < pb->data[f].n; i++) {
-          lo = fmin(lo, pb->data[f].meas[c][i]);
-          hi = fmax(hi, pb->data[f].meas[c][i]);
-        }
-      b = DM_EXP_OFFSET_FRACTION * (hi - lo);
+      b = DM_EXP_OFFSET_FRACTION * dm_data_range(pb->data, pb->n_data, c);
       if (!(b > 0))
         b = cx->scale[c];
     }
@@ -716,6 +707,13 @@ static int fit_multistart(fit_ctx *cx, double *q, dm_fit_result *res) {
   fit_best_offsets(cx, 0, q);
   for (size_t f = 0; f < cx->pb->n_data; f++)
     if (cx->rcs[f])
+      return 1;
+  return 0;
+}
+
+int dm_fit_user_rtol(const char *const *sets, size_t n_sets) {
+  for (size_t i = 0; i < n_sets; i++)
+    if (strncmp(sets[i], "solver.rtol=", 12) == 0)
       return 1;
   return 0;
 }

@@ -83,6 +83,8 @@ typedef struct dm_fit_result {
  * the step be rejected. */
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err);
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred);
+/* Does sets hold the user's solver.rtol (which wins over pb->rtol)? */
+int dm_fit_user_rtol(const char *const *sets, size_t n_sets);
 /* The global look's size for n free parameters: 4 n + 4, at most 40. */
 int dm_fit_default_starts(size_t n_free);
 

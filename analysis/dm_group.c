@@ -109,10 +109,9 @@ int dm_group_words(const dm_study *s, const dm_groups *g, double *const *pred,
     double r = group_rms_n(s, pred, q, &cnt);
     n += (size_t)snprintf(buf + n, len - n, "%s %s %.4g %s", q ? "," : "",
                           g->names[q], r, u);
-    /* the diagnosis' rule: more than the noise of that many samples
-     * scatters, and at least 5 % in RMS above it */
-    double sc = 3.0 * sqrt(2.0 / fmax((double)cnt, 1.0));
-    if (!(r * r <= noise * noise * (1.0 + fmax(sc, 0.1))))
+    /* the diagnosis' rule; a group with no sample (r NAN) is not
+     * explained either */
+    if (r != r || dm_study_misfits(r, noise, cnt))
       ok = 0;
     if (r / noise > worst) {
       worst = r / noise;

@@ -152,14 +152,13 @@ void dm_study_holdout_auto(dm_study *s) {
   }
 }
 
+int dm_study_misfits(double rms, double noise, size_t n) {
+  double scatter = 3.0 * sqrt(2.0 / fmax((double)n, 1.0));
+  return rms * rms > noise * noise * (1.0 + fmax(scatter, 0.1));
+}
+
 double dm_study_range(const dm_study *s, size_t c) {
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (size_t f = 0; f < s->n_data; f++)
-    for (size_t i = 0; i < s->data[f].n; i++) {
-      lo = fmin(lo, s->data[f].meas[c][i]);
-      hi = fmax(hi, s->data[f].meas[c][i]);
-    }
-  return hi > lo ? hi - lo : 0.0;
+  return dm_data_range(s->data, s->n_data, c);
 }
 
 double dm_study_rtol(const dm_study *s) {

@@ -25,6 +25,12 @@ int dm_study_load(const char *model, const char *const *data, size_t n_data,
                   dm_error *err);
 void dm_study_free(dm_study *s);
 
+/* The diagnosis' misfit rule: an RMS error over n samples exceeds white
+ * noise of RMS noise when rms^2 > noise^2 (1 + max(3 sqrt(2/n), 0.1)):
+ * more than noise of that many samples scatters, and at least 5 % in
+ * RMS above it. */
+int dm_study_misfits(double rms, double noise, size_t n);
+
 /* The range (max - min) of compared signal c over every file. */
 double dm_study_range(const dm_study *s, size_t c);
 

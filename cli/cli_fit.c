@@ -433,13 +433,12 @@ int cli_fit(int argc, char **argv) {
            r.rms_train, u);
     if (r.n_holdout)
       printf(", %.4g -> %.4g on held-out data", r.rms_holdout0, r.rms_holdout);
-    int user_rtol = 0;
-    for (size_t i = 0; i < a.n_sets; i++)
-      user_rtol |= strncmp(a.sets[i], "solver.rtol=", 12) == 0;
     printf("\n  noise (estimated from the data): %.4g %s; solver rtol %.3g "
            "from it%s\n",
            s.noise[0], u, dm_study_rtol(&s),
-           user_rtol ? " (--set solver.rtol overrides it)" : "");
+           dm_fit_user_rtol(a.sets, a.n_sets)
+               ? " (--set solver.rtol overrides it)"
+               : "");
     if (grp.n_groups > 1) {
       char words[2048];
       dm_group_words(&s, &grp, r.pred, s.noise[0], words, sizeof words);
