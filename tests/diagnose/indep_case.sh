@@ -11,6 +11,7 @@
 set -u
 damper=$1 root=$2 py=$3 kind=$4 effects=$5 seed=$6
 . "$root/tests/lib/expect.sh"
+. "$root/tests/diagnose/gain.sh"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$py" -W ignore "$root/tests/diagnose/indep/gen.py" "$kind" "$effects" "$seed" "$out" || exit 1
@@ -26,14 +27,7 @@ verdict=$(sed -n 's/^  "cause": "\([a-z_-]*\)",$/\1/p' "$j")
 want=$(echo "$effects" | tr '+' '\n' | sort | tr '\n' '+' | sed 's/+$//')
 expect "named '$got' is the hidden '$want' (seed $seed)" [ "$got" = "$want" ]
 if [ "$effects" != none ]; then
-  gain=$(sed -n 's/^  "gain": {\(.*\)},$/\1/p' "$j")
-  before=$(echo "$gain" | sed 's/.*"holdout_rms_before": \([^,]*\),.*/\1/')
-  after=$(echo "$gain" | sed 's/.*"holdout_rms_after": \([^,]*\),.*/\1/')
-  noise=$(sed -n 's/^  "noise_rms": \([^,]*\),$/\1/p' "$j")
-  expect "held-out error falls ($before -> $after)" \
-    awk -v b="$before" -v a="$after" 'BEGIN { exit !(a < b) }'
-  expect "the gain beats the noise ($noise)" \
-    awk -v b="$before" -v a="$after" -v s="$noise" 'BEGIN { exit !(b * b - a * a > 0.1 * s * s) }'
+  expect_gain "$j"
   while read -r t_effect t_param t_value; do
     line=$(grep "^  \"effect\": {.*\"$t_param\"" "$j" | sed "s/.*\"$t_param\": {//")
     value=$(echo "$line" | sed 's/^"value": \([^,]*\),.*/\1/')

@@ -9,6 +9,7 @@
 set -u
 damper=$1 root=$2 effect=$3 seed=$4 kind=${5:-}
 . "$root/tests/lib/expect.sh"
+. "$root/tests/diagnose/gain.sh"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 sh "$root/tests/diagnose/gen.sh" "$damper" "$effect" "$seed" "$out" $kind || exit 1
@@ -29,14 +30,7 @@ for f in extended.yaml baseline.yaml report.html candidates; do
   expect "$f written" [ -e "$out/d/$f" ]
 done
 if [ "$t_effect" != none ]; then
-  gain=$(sed -n 's/^  "gain": {\(.*\)},$/\1/p' "$j")
-  before=$(echo "$gain" | sed 's/.*"holdout_rms_before": \([^,]*\),.*/\1/')
-  after=$(echo "$gain" | sed 's/.*"holdout_rms_after": \([^,]*\),.*/\1/')
-  noise=$(sed -n 's/^  "noise_rms": \([^,]*\),$/\1/p' "$j")
-  expect "held-out error falls ($before -> $after)" \
-    awk -v b="$before" -v a="$after" 'BEGIN { exit !(a < b) }'
-  expect "the gain beats the noise ($noise)" \
-    awk -v b="$before" -v a="$after" -v s="$noise" 'BEGIN { exit !(b * b - a * a > 0.1 * s * s) }'
+  expect_gain "$j"
   line=$(grep "^  \"effect\": {\"$t_param\"" "$j")
   value=$(echo "$line" | sed 's/.*"value": \([^,]*\),.*/\1/')
   unc=$(echo "$line" | sed 's/.*"uncertainty": \([^,]*\),.*/\1/')
