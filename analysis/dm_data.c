@@ -121,6 +121,12 @@ int dm_data_load(const dm_experiment *e, const char *path, dm_data *d,
     goto fail;
   }
   size_t tc;
+  /* a measured temperature the experiment names must be there, though
+   * only the thermal candidate reads it */
+  if (e->temp_col && (rc = dm_csv_find(&csv, e->temp_col, &tc, err))) {
+    dm_error_prefix(err, "temperature: ");
+    goto fail;
+  }
   if ((rc = dm_csv_find(&csv, e->time_col, &tc, err)) ||
       (rc = dm_csv_check_increasing(&csv, tc, err)) ||
       (rc = data_column(&csv, e->time_col, "s", "time", &d->t, err)))

@@ -128,4 +128,7 @@ check "per-group with one group" 1 "damper: --per-group needs two --group of dat
   "$damper" fit m.yaml --data data.csv --per-group tube.mu
 check "an empty group" 1 "damper: --group 'b' has no --data file after it" \
   "$damper" fit m.yaml --group a --data data.csv --group b
+sed 's/^experiment:/experiment:\n  temperature: T/' m.yaml >temp.yaml
+check "a named temperature column that is not there" 2 "damper: temperature: data.csv: no column 'T'; columns are: time, Q, dp" \
+  "$damper" fit temp.yaml --data data.csv
 expect_summary
