@@ -128,6 +128,9 @@ check "per-group with one group" 1 "damper: --per-group needs two --group of dat
   "$damper" fit m.yaml --data data.csv --per-group tube.mu
 check "an empty group" 1 "damper: --group 'b' has no --data file after it" \
   "$damper" fit m.yaml --group a --data data.csv --group b
+sed 's/offset_max: 0.2 bar/offset_max: -1 bar/' m.yaml >om.yaml
+check "a negative offset bound" 2 "damper: om.yaml:14:47: 'offset_max' must be positive" \
+  "$damper" fit om.yaml --data data.csv
 sed 's/^experiment:/experiment:\n  temperature: T/' m.yaml >temp.yaml
 check "a named temperature column that is not there" 2 "damper: temperature: data.csv: no column 'T'; columns are: time, Q, dp" \
   "$damper" fit temp.yaml --data data.csv
