@@ -71,7 +71,8 @@ add_library(damperlab STATIC
   core/dm_file.c
   core/dm_record.c
   core/dm_hyst.c
-  core/dm_smooth.c)
+  core/dm_smooth.c
+  core/dm_sim.c)
 # The vector loops IDA runs every step: vectorized (element-wise, so the
 # results are the same; reductions keep their order without -ffast-math).
 set_source_files_properties(core/dm_nvector.c PROPERTIES COMPILE_OPTIONS -O3)

@@ -213,28 +213,38 @@ static void model_mark_input(model_ctx *cx, const dm_ynode *v) {
       cx->input_used[i] = 1;
 }
 
-static int model_range(const dm_model_comp *c, const dm_param_def *pd,
-                       const dm_ynode *at, double v, dm_error *err) {
+int dm_model_check_value(const dm_model_comp *c, size_t k, double v,
+                         dm_error *err) {
+  const dm_param_def *pd = &c->type->params[k];
   if (!isfinite(v))
-    return dm_yaml_error(err, at, "parameter '%s' of '%s' (%s) must be finite",
-                         pd->name, c->name, c->type->name);
+    return dm_error_set(err, DM_EINPUT,
+                        "parameter '%s' of '%s' (%s) must be finite", pd->name,
+                        c->name, c->type->name);
   int bad = !(v <= pd->max) || !(v >= pd->min) ||
             ((pd->flags & DM_PARAM_MIN_OPEN) && !(v > pd->min));
   if (bad) {
     int unitless = strcmp(pd->unit, "1") == 0;
-    return dm_yaml_error(
-        err, at,
+    return dm_error_set(
+        err, DM_EINPUT,
         "parameter '%s' of '%s' (%s): %g%s%s is out of range %s%g, %g]",
         pd->name, c->name, c->type->name, v, unitless ? "" : " ",
         unitless ? "" : pd->unit, (pd->flags & DM_PARAM_MIN_OPEN) ? "(" : "[",
         pd->min, pd->max);
   }
   if ((pd->flags & DM_PARAM_INTEGER) && v != floor(v))
-    return dm_yaml_error(err, at,
-                         "parameter '%s' of '%s' (%s): %g is not a whole "
-                         "number",
-                         pd->name, c->name, c->type->name, v);
+    return dm_error_set(err, DM_EINPUT,
+                        "parameter '%s' of '%s' (%s): %g is not a whole "
+                        "number",
+                        pd->name, c->name, c->type->name, v);
   return DM_OK;
+}
+
+static int model_range(const dm_model_comp *c, size_t k, const dm_ynode *at,
+                       double v, dm_error *err) {
+  int rc = dm_model_check_value(c, k, v, err);
+  if (rc && at)
+    dm_error_prefix(err, "%s:%d:%d: ", at->file, at->line, at->col);
+  return rc;
 }
 
 static int model_param(model_ctx *cx, dm_model_comp *c, size_t k,
@@ -249,7 +259,7 @@ static int model_param(model_ctx *cx, dm_model_comp *c, size_t k,
   case DM_PARAM_REAL:
     if ((rc = dm_yaml_quantity(v, pd->unit, what, &c->p[k], err)))
       return rc;
-    return model_range(c, pd, v, c->p[k], err);
+    return model_range(c, k, v, c->p[k], err);
   case DM_PARAM_TEXT:
     if ((rc = dm_yaml_expect(v, DM_Y_SCALAR, what, err)))
       return rc;
@@ -848,13 +858,13 @@ static int model_build(model_ctx *cx, const dm_ynode *root, dm_error *err) {
 /* Loads path and, if it `extends` another model, that one first (paths
  * relative to the extending file), merging the extending file on top.
  * chain holds the real paths on the way, to refuse cycles. */
-static int model_resolve(dm_model *m, const char *path, int depth,
-                         const dm_ynode *from, char **chain,
+static int model_resolve(dm_model *m, const char *path, dm_ydoc *given,
+                         int depth, const dm_ynode *from, char **chain,
                          const dm_ynode **root, dm_error *err) {
   if (depth > DM_MODEL_MAX_EXTENDS)
     return dm_yaml_error(err, from, "'extends' nested deeper than %d files",
                          DM_MODEL_MAX_EXTENDS);
-  char *real = realpath(path, NULL);
+  char *real = given ? NULL : realpath(path, NULL);
   for (int i = 0; real && i < depth; i++)
     if (strcmp(chain[i], real) == 0) {
       free(real);
@@ -862,8 +872,8 @@ static int model_resolve(dm_model *m, const char *path, int depth,
                            path);
     }
   chain[depth] = real;
-  dm_ydoc *doc;
-  int rc = dm_yaml_load_file(path, &doc, err);
+  dm_ydoc *doc = given;
+  int rc = given ? DM_OK : dm_yaml_load_file(path, &doc, err);
   if (rc) {
     if (from)
       dm_error_prefix(err, "%s:%d:%d: extends: ", from->file, from->line,
@@ -882,12 +892,15 @@ static int model_resolve(dm_model *m, const char *path, int depth,
     return rc;
   char base[4096];
   const char *slash = strrchr(path, '/');
-  if (ext->str[0] == '/' || !slash)
+  if (ext->str[0] == '/' || (!slash && !given))
     snprintf(base, sizeof base, "%s", ext->str);
+  else if (given) /* text: relative to the directory it names */
+    snprintf(base, sizeof base, "%s/%s", m->dir, ext->str);
   else
     snprintf(base, sizeof base, "%.*s/%s", (int)(slash - path), path, ext->str);
   const dm_ynode *base_root;
-  if ((rc = model_resolve(m, base, depth + 1, ext, chain, &base_root, err)))
+  if ((rc = model_resolve(m, base, NULL, depth + 1, ext, chain, &base_root,
+                          err)))
     return rc;
   dm_ydoc *merged;
   if ((rc = dm_yaml_merge(base_root, r, "extends", path, &merged, err)) ||
@@ -897,28 +910,34 @@ static int model_resolve(dm_model *m, const char *path, int depth,
   return DM_OK;
 }
 
-int dm_model_load(const char *path, dm_registry *reg, const char *const *sets,
-                  size_t n_sets, dm_model **out, dm_error *err) {
+/* Loads the model at path, or from the document given (then path is its
+ * name and dir the directory its relative paths start from). */
+static int model_load(const char *path, dm_ydoc *given, const char *dir,
+                      dm_registry *reg, const char *const *sets, size_t n_sets,
+                      dm_model **out, dm_error *err) {
   *out = NULL;
   dm_model *m = calloc(1, sizeof *m);
-  if (!m)
+  if (!m) {
+    dm_yaml_free(given);
     return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
   model_ctx cx = {.m = m, .reg = reg};
   int rc = DM_ENOMEM;
   m->file = model_strdup(path);
-  m->dir = model_strdup(path);
+  m->dir = model_strdup(given ? (dir ? dir : ".") : path);
   if (!m->file || !m->dir) {
+    dm_yaml_free(given);
     dm_error_set(err, rc, "out of memory");
     goto fail;
   }
-  char *slash = strrchr(m->dir, '/');
+  char *slash = given ? NULL : strrchr(m->dir, '/');
   if (slash)
     *slash = '\0';
-  else
+  else if (!given)
     strcpy(m->dir, ".");
   const dm_ynode *root;
   char *chain[DM_MODEL_MAX_EXTENDS + 1] = {0};
-  rc = model_resolve(m, path, 0, NULL, chain, &root, err);
+  rc = model_resolve(m, path, given, 0, NULL, chain, &root, err);
   for (int i = 0; i <= DM_MODEL_MAX_EXTENDS; i++)
     free(chain[i]);
   if (rc || (rc = model_parse_sets(&cx, sets, n_sets, err)) ||
@@ -932,6 +951,24 @@ fail:
   model_free_sets(&cx);
   dm_model_free(m);
   return rc;
+}
+
+int dm_model_load(const char *path, dm_registry *reg, const char *const *sets,
+                  size_t n_sets, dm_model **out, dm_error *err) {
+  return model_load(path, NULL, NULL, reg, sets, n_sets, out, err);
+}
+
+int dm_model_load_string(const char *name, const char *dir, const char *text,
+                         size_t len, dm_registry *reg, const char *const *sets,
+                         size_t n_sets, dm_model **out, dm_error *err) {
+  *out = NULL;
+  if (!name)
+    name = "<string>";
+  dm_ydoc *doc;
+  int rc = dm_yaml_load_string(name, text, len, &doc, err);
+  if (rc)
+    return rc;
+  return model_load(name, doc, dir, reg, sets, n_sets, out, err);
 }
 
 int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err) {

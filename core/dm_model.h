@@ -83,7 +83,18 @@ typedef struct dm_model {
  * the model lists are loaded into reg. */
 int dm_model_load(const char *path, dm_registry *reg, const char *const *sets,
                   size_t n_sets, dm_model **out, dm_error *err);
+/* As dm_model_load, from YAML text of len bytes; name stands for the file
+ * in messages, and relative paths in the text start from dir (NULL: the
+ * working directory). */
+int dm_model_load_string(const char *name, const char *dir, const char *text,
+                         size_t len, dm_registry *reg, const char *const *sets,
+                         size_t n_sets, dm_model **out, dm_error *err);
 void dm_model_free(dm_model *m);
+/* Checks a value for parameter k of component c against its table (range,
+ * whole number, finite); the message names parameter, component and type,
+ * without a location. */
+int dm_model_check_value(const dm_model_comp *c, size_t k, double v,
+                         dm_error *err);
 /* The values a run may write (samples x columns, time included): about
  * 17 bytes each as CSV text, so 850 MB. */
 #define DM_MODEL_MAX_OUTPUT_VALUES 50000000

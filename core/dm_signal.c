@@ -10,7 +10,14 @@
 #include "dm_smooth.h"
 #include "dm_units.h"
 
-enum signal_kind { SIG_CONST, SIG_SINE, SIG_RAMP, SIG_TRIANGLE, SIG_TABLE };
+enum signal_kind {
+  SIG_CONST,
+  SIG_SINE,
+  SIG_RAMP,
+  SIG_TRIANGLE,
+  SIG_TABLE,
+  SIG_LINEAR /* v0 + amp (t - t0): a co-simulation input */
+};
 
 struct dm_signal {
   enum signal_kind kind;
@@ -42,6 +49,10 @@ double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
       d = (s->v1 - s->v0) / (s->t1 - s->t0);
       v = s->v0 + d * (t - s->t0);
     }
+    break;
+  case SIG_LINEAR:
+    v = s->v0 + s->amp * (t - s->t0);
+    d = s->amp;
     break;
   case SIG_TRIANGLE: {
     /* Same phase as a sine: 0 at t = 0, +amp at a quarter period. */
@@ -169,6 +180,27 @@ static int signal_make_spline(dm_signal *s, dm_error *err) {
   return DM_OK;
 }
 
+/* The table's values become those of the smoothing spline whose residual
+ * is sigma. */
+static int signal_smooth(dm_signal *s, double sigma, dm_error *err) {
+  if (s->n < 3)
+    return DM_OK;
+  double *g = malloc(s->n * sizeof *g);
+  s->m2 = calloc(s->n, sizeof *s->m2);
+  if (!g || !s->m2) {
+    free(g);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  int rc = dm_smooth_spline(s->t, s->v, s->n, sigma, g, s->m2, NULL, err);
+  if (rc) {
+    free(g);
+    return rc;
+  }
+  free(s->v);
+  s->v = g;
+  return DM_OK;
+}
+
 /* interp: smooth: the table's values become the smoothing spline's,
  * whose residual is the noise (given, or estimated from the values). */
 static int signal_make_smooth(const dm_ynode *map, const char *unit,
@@ -188,22 +220,10 @@ static int signal_make_smooth(const dm_ynode *map, const char *unit,
     if (isnan(sigma))
       return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
-  if (s->n < 3)
-    return DM_OK;
-  double *g = malloc(s->n * sizeof *g);
-  s->m2 = calloc(s->n, sizeof *s->m2);
-  if (!g || !s->m2) {
-    free(g);
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
-  int rc = dm_smooth_spline(s->t, s->v, s->n, sigma, g, s->m2, NULL, err);
-  if (rc) {
-    free(g);
+  int rc = signal_smooth(s, sigma, err);
+  if (rc)
     return dm_error_prefix(err, "%s:%d:%d: interp: smooth: ", map->file,
                            map->line, map->col);
-  }
-  free(s->v);
-  s->v = g;
   return DM_OK;
 }
 
@@ -443,4 +463,71 @@ int dm_signal_parse(const dm_ynode *n, const char *si_unit,
                        "unknown input type '%s'; known: constant, sine, "
                        "ramp, triangle, table, csv",
                        k);
+}
+
+int dm_signal_new_series(const double *t, const double *v, size_t n,
+                         dm_signal_interp interp, double noise, dm_signal **out,
+                         dm_error *err) {
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(t[i]) || !isfinite(v[i]))
+      return dm_error_set(err, DM_EINPUT,
+                          "sample %zu is not finite (t = %g, value = %g)",
+                          i + 1, t[i], v[i]);
+  int rc = dm_signal_new_table(t, v, n, out, err);
+  if (rc)
+    return rc;
+  if (interp == DM_SIGNAL_SPLINE && n >= 3)
+    rc = signal_make_spline(*out, err);
+  else if (interp == DM_SIGNAL_SMOOTH) {
+    double sigma = noise > 0 ? noise : dm_smooth_noise(v, n);
+    rc = isnan(sigma) ? dm_error_set(err, DM_ENOMEM, "out of memory")
+                      : signal_smooth(*out, sigma, err);
+  }
+  if (rc) {
+    dm_signal_free(*out);
+    *out = NULL;
+  }
+  return rc;
+}
+
+int dm_signal_new_linear(double t_ref, double value, double rate,
+                         dm_signal **out, dm_error *err) {
+  int rc = signal_alloc(SIG_LINEAR, out, err);
+  if (!rc)
+    dm_signal_set_linear(*out, t_ref, value, rate);
+  return rc;
+}
+
+int dm_signal_set_linear(dm_signal *s, double t_ref, double value,
+                         double rate) {
+  if (s->kind != SIG_LINEAR)
+    return -1;
+  s->t0 = t_ref;
+  s->v0 = value;
+  s->amp = rate;
+  return 0;
+}
+
+int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err) {
+  *out = malloc(sizeof **out);
+  if (!*out)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  dm_signal *c = *out;
+  *c = *s;
+  c->t = c->v = c->m2 = NULL;
+  if (s->n) {
+    c->t = malloc(s->n * sizeof *c->t);
+    c->v = malloc(s->n * sizeof *c->v);
+    c->m2 = s->m2 ? malloc(s->n * sizeof *c->m2) : NULL;
+    if (!c->t || !c->v || (s->m2 && !c->m2)) {
+      dm_signal_free(c);
+      *out = NULL;
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    }
+    memcpy(c->t, s->t, s->n * sizeof *c->t);
+    memcpy(c->v, s->v, s->n * sizeof *c->v);
+    if (s->m2)
+      memcpy(c->m2, s->m2, s->n * sizeof *c->m2);
+  }
+  return DM_OK;
 }

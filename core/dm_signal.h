@@ -16,6 +16,24 @@ int dm_signal_new_const(double value, dm_signal **out, dm_error *err);
  * outside [t[0], t[n-1]]. t must be strictly increasing. */
 int dm_signal_new_table(const double *t, const double *v, size_t n,
                         dm_signal **out, dm_error *err);
+/* How samples become a function of time (the `interp:` of a table). */
+typedef enum dm_signal_interp {
+  DM_SIGNAL_LINEAR = 0,
+  DM_SIGNAL_SPLINE = 1, /* natural cubic spline through every sample */
+  DM_SIGNAL_SMOOTH = 2  /* smoothing spline with residual noise (<= 0:
+                           the noise estimated from v) */
+} dm_signal_interp;
+/* A table of n samples (copied) with that interpolation; every sample must
+ * be finite, t strictly increasing. */
+int dm_signal_new_series(const double *t, const double *v, size_t n,
+                         dm_signal_interp interp, double noise, dm_signal **out,
+                         dm_error *err);
+/* value + rate (t - t_ref), changed in place by dm_signal_set_linear (which
+ * returns -1 for a signal of another kind). */
+int dm_signal_new_linear(double t_ref, double value, double rate,
+                         dm_signal **out, dm_error *err);
+int dm_signal_set_linear(dm_signal *s, double t_ref, double value, double rate);
+int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err);
 void dm_signal_free(dm_signal *s);
 
 #endif

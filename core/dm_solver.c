@@ -19,6 +19,7 @@
 typedef struct solver_ctx {
   dm_netlist *net;
   const dm_solver_opts *o;
+  dm_solver_opts own; /* sessions: o points here */
   SUNContext sun;
   void *ida;
   N_Vector y, yp, atol, id;
@@ -635,6 +636,48 @@ static void solver_stats(solver_ctx *cx, dm_solver_stats *st) {
     st->err_fails += v;
 }
 
+/* Integrates to tout, letting components react to the roots on the way;
+ * y and yp then hold the solution at tout. */
+static int solver_to(solver_ctx *cx, double tout, dm_solver_stats *st,
+                     dm_error *err) {
+  dm_netlist *net = cx->net;
+  /* A root this close to tout reaches it: IDA cannot step further. */
+  double tol = 10.0 * DBL_EPSILON * fmax(1.0, fabs(tout));
+  realtype tret = st->t_reached, last_root = NAN;
+  int f, repeats = 0, rc = DM_OK;
+  for (;;) {
+    cx->bad = -1;
+    cx->ida_msg[0] = '\0';
+    f = IDASolve(cx->ida, tout, &tret, cx->y, cx->yp, IDA_NORMAL);
+    st->t_reached = tret;
+    if (f != IDA_ROOT_RETURN)
+      break;
+    if ((rc = solver_events(cx, tret, st, err)))
+      return rc;
+    if (tret >= tout - tol) {
+      f = IDA_SUCCESS;
+      break;
+    }
+    /* A root function that keeps firing without time moving on. */
+    repeats = tret == last_root ? repeats + 1 : 0;
+    last_root = tret;
+    if (repeats > 20)
+      return dm_error_set(err, DM_ESOLVER,
+                          "%s: integration stuck at t = %.9g s: root "
+                          "functions keep firing without time advancing "
+                          "(an event that does not change its state?)",
+                          net->model->file, tret);
+  }
+  if (f < 0) {
+    realtype tcur = tret;
+    IDAGetCurrentTime(cx->ida, &tcur);
+    st->t_reached = tret;
+    return solver_fail(cx, f, "integration", tcur, err);
+  }
+  st->t_reached = tout;
+  return DM_OK;
+}
+
 int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
                   void *user, dm_solver_stats *st, dm_error *err) {
   memset(st, 0, sizeof *st);
@@ -662,44 +705,8 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
     double tout = k == n_out ? o->t_end : o->t0 + (double)k * o->dt_out;
     if (tout > o->t_end)
       tout = o->t_end;
-    /* A root this close to tout reaches it: IDA cannot step further. */
-    double tol = 10.0 * DBL_EPSILON * fmax(1.0, fabs(tout));
-    realtype tret = st->t_reached, last_root = NAN;
-    int f, repeats = 0;
-    for (;;) {
-      cx.bad = -1;
-      cx.ida_msg[0] = '\0';
-      f = IDASolve(cx.ida, tout, &tret, cx.y, cx.yp, IDA_NORMAL);
-      st->t_reached = tret;
-      if (f != IDA_ROOT_RETURN)
-        break;
-      if ((rc = solver_events(&cx, tret, st, err)))
-        break;
-      if (tret >= tout - tol) {
-        f = IDA_SUCCESS;
-        break;
-      }
-      /* A root function that keeps firing without time moving on. */
-      repeats = tret == last_root ? repeats + 1 : 0;
-      last_root = tret;
-      if (repeats > 20) {
-        rc = dm_error_set(err, DM_ESOLVER,
-                          "%s: integration stuck at t = %.9g s: root "
-                          "functions keep firing without time advancing "
-                          "(an event that does not change its state?)",
-                          net->model->file, tret);
-        break;
-      }
-    }
-    if (rc)
+    if ((rc = solver_to(&cx, tout, st, err)))
       break;
-    if (f < 0) {
-      realtype tcur = tret;
-      IDAGetCurrentTime(cx.ida, &tcur);
-      st->t_reached = tret;
-      rc = solver_fail(&cx, f, "integration", tcur, err);
-      break;
-    }
     double ts = prof ? solver_now() : 0.0;
     rc = fn(user, tout, N_VGetArrayPointer(cx.y), N_VGetArrayPointer(cx.yp),
             err);
@@ -717,4 +724,90 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
   if (prof)
     prof->wall = solver_now() - wall0;
   return rc;
+}
+
+struct dm_solver_session {
+  solver_ctx cx;
+  dm_solver_stats st;
+};
+
+int dm_solver_begin(dm_netlist *net, const dm_solver_opts *o, const double *y0,
+                    const double *yp0, dm_solver_session **out, dm_error *err) {
+  *out = NULL;
+  dm_solver_session *s = calloc(1, sizeof *s);
+  if (!s)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  /* the session outlives the caller's options: it keeps its own */
+  dm_solver_opts own = *o;
+  int rc = solver_open(&s->cx, net, &own, NULL, err);
+  s->cx.own = own;
+  s->cx.o = &s->cx.own;
+  s->st.t_reached = o->t0;
+  if (!rc && y0 && yp0) {
+    memcpy(N_VGetArrayPointer(s->cx.y), y0, net->n * sizeof *y0);
+    memcpy(N_VGetArrayPointer(s->cx.yp), yp0, net->n * sizeof *yp0);
+    int f = IDAReInit(s->cx.ida, o->t0, s->cx.y, s->cx.yp);
+    if (f != IDA_SUCCESS)
+      rc = solver_fail(&s->cx, f, "initialization", o->t0, err);
+  }
+  if (!rc)
+    rc = solver_calc_ic(&s->cx, o->t0, err);
+  if (rc) {
+    solver_free(&s->cx);
+    free(s);
+    return rc;
+  }
+  *out = s;
+  return DM_OK;
+}
+
+int dm_solver_advance(dm_solver_session *s, double t, dm_error *err) {
+  solver_ctx *cx = &s->cx;
+  if (!(t > s->st.t_reached))
+    return dm_error_set(err, DM_EINPUT,
+                        "%s: cannot step to t = %.17g s: the simulation is "
+                        "at t = %.17g s",
+                        cx->net->model->file, t, s->st.t_reached);
+  /* the wall-clock limit is per step here; IDA stops exactly at t, since
+   * an input may be valid only up to there */
+  clock_gettime(CLOCK_MONOTONIC, &cx->wall0);
+  cx->timed_out = 0;
+  int f = IDASetStopTime(cx->ida, t);
+  if (f != IDA_SUCCESS)
+    return solver_fail(cx, f, "integration", s->st.t_reached, err);
+  return solver_to(cx, t, &s->st, err);
+}
+
+int dm_solver_restart(dm_solver_session *s, dm_error *err) {
+  solver_ctx *cx = &s->cx;
+  double t = s->st.t_reached;
+  solver_stats(cx, &s->st);
+  int f = IDAReInit(cx->ida, t, cx->y, cx->yp);
+  if (f != IDA_SUCCESS)
+    return solver_fail(cx, f, "re-initialization", t, err);
+  return solver_calc_ic(cx, t, err);
+}
+
+double dm_solver_time(const dm_solver_session *s) { return s->st.t_reached; }
+
+const double *dm_solver_y(const dm_solver_session *s) {
+  return N_VGetArrayPointer(s->cx.y);
+}
+
+const double *dm_solver_yp(const dm_solver_session *s) {
+  return N_VGetArrayPointer(s->cx.yp);
+}
+
+void dm_solver_session_stats(const dm_solver_session *s, dm_solver_stats *st) {
+  *st = s->st;
+  /* IDA's counters since the last re-initialization, added to a copy */
+  solver_ctx *cx = (solver_ctx *)&s->cx;
+  solver_stats(cx, st);
+}
+
+void dm_solver_end(dm_solver_session *s) {
+  if (!s)
+    return;
+  solver_free(&s->cx);
+  free(s);
 }

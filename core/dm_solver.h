@@ -59,6 +59,25 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
 /* Only the consistent initial point (IDACalcIC), into y and yp (n each). */
 int dm_solver_initial(dm_netlist *net, const dm_solver_opts *o, double *y,
                       double *yp, dm_error *err);
+/* A run one step at a time (co-simulation): dm_solver_begin computes the
+ * consistent initial point at o->t0, from the components' initial values
+ * or, if y0 and yp0 are given, from those (n values each: a state carried
+ * over from another session on the same netlist structure);
+ * dm_solver_advance integrates to t, stopping exactly there;
+ * dm_solver_restart re-initializes the integrator at the current time from
+ * the current state (after an input or a parameter changed in a way the
+ * integrator's history does not know). The session keeps a copy of o. */
+typedef struct dm_solver_session dm_solver_session;
+int dm_solver_begin(dm_netlist *net, const dm_solver_opts *o, const double *y0,
+                    const double *yp0, dm_solver_session **out, dm_error *err);
+int dm_solver_advance(dm_solver_session *s, double t, dm_error *err);
+int dm_solver_restart(dm_solver_session *s, dm_error *err);
+double dm_solver_time(const dm_solver_session *s);
+const double *dm_solver_y(const dm_solver_session *s);
+const double *dm_solver_yp(const dm_solver_session *s);
+void dm_solver_session_stats(const dm_solver_session *s, dm_solver_stats *st);
+void dm_solver_end(dm_solver_session *s);
+
 /* IDA's return flag in words. */
 const char *dm_solver_flag_words(int flag);
 

@@ -5,7 +5,7 @@
  * of restitution (exact relation in alpha v0, ~ 1 - 2/3 alpha v0),
  * falling with the damping; a stop that never pulls, even when withdrawn
  * faster than 1/alpha; and the Jacobian at and around contact onset. */
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 
@@ -24,32 +24,32 @@ typedef struct drop {
 
 static drop run_drop(const char *const *sets, size_t n_sets) {
   drop d = {0};
-  dm_sim s;
-  int rc =
-      dm_sim_run(&s, MODELS "end_stop_drop.yaml", sets, n_sets, drop_paths, 5);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "end_stop_drop.yaml", sets, n_sets,
+                         drop_paths, 5);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc)
     return d;
   size_t kmax = 0;
   d.F_min = HUGE_VAL;
   for (size_t k = 0; k < s.n; k++) {
-    if (dm_sim_at(&s, k, 3) > dm_sim_at(&s, kmax, 3))
+    if (dm_runsim_at(&s, k, 3) > dm_runsim_at(&s, kmax, 3))
       kmax = k;
-    d.F_min = fmin(d.F_min, dm_sim_at(&s, k, 2));
-    if (k > 0 && dm_sim_at(&s, k, 4) > 0.5)
+    d.F_min = fmin(d.F_min, dm_runsim_at(&s, k, 2));
+    if (k > 0 && dm_runsim_at(&s, k, 4) > 0.5)
       d.t_contact += s.t[k] - s.t[k - 1];
   }
-  d.pen_max = dm_sim_at(&s, kmax, 3);
+  d.pen_max = dm_runsim_at(&s, kmax, 3);
   if (kmax > 0 && kmax + 1 < s.n) {
-    const double a = dm_sim_at(&s, kmax - 1, 3), b = d.pen_max,
-                 c = dm_sim_at(&s, kmax + 1, 3);
+    const double a = dm_runsim_at(&s, kmax - 1, 3), b = d.pen_max,
+                 c = dm_runsim_at(&s, kmax + 1, 3);
     const double den = a - 2 * b + c;
     if (den != 0)
       d.pen_max = b - 0.125 * (a - c) * (a - c) / den;
   }
-  d.v_end = dm_sim_at(&s, s.n - 1, 1);
+  d.v_end = dm_runsim_at(&s, s.n - 1, 1);
   d.ok = 1;
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return d;
 }
 
@@ -162,24 +162,24 @@ static void test_no_pull(void) {
   const char *sets[] = {"stop.alpha_c=1 s/m", "solver.t_end=1 ms",
                         "solver.dt_out=1 us"};
   const char *paths[] = {"stop.F", "stop.penetration", "drive.F"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "end_stop_pull.yaml", sets, 3, paths, 3);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "end_stop_pull.yaml", sets, 3, paths, 3);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc)
     return;
   double F_min = HUGE_VAL, bal = 0;
   for (size_t k = 0; k < s.n; k++) {
-    F_min = fmin(F_min, dm_sim_at(&s, k, 0));
-    bal = fmax(bal, fabs(dm_sim_at(&s, k, 0) + dm_sim_at(&s, k, 2)));
+    F_min = fmin(F_min, dm_runsim_at(&s, k, 0));
+    bal = fmax(bal, fabs(dm_runsim_at(&s, k, 0) + dm_runsim_at(&s, k, 2)));
   }
   printf("withdrawn at 5 m/s = 5/alpha_c from 1 mm: smallest stop force "
          "%.3g N (unclipped k d (1 - 5) = %.4g N at the start), actuator "
          "balance %.2g N\n",
          F_min, 1e6 * 1e-3 * (1 - 5.0), bal);
   CHECK(F_min >= 0, "the stop pulled: %g N", F_min);
-  CHECK(dm_sim_at(&s, s.n - 1, 1) == 0, "still in contact at the end");
+  CHECK(dm_runsim_at(&s, s.n - 1, 1) == 0, "still in contact at the end");
   CHECK(bal < 1e-6, "actuator and stop forces differ by %g N", bal);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* Two-sided: between s_min = 0 and s_max = 10 mm without damping the body
@@ -189,19 +189,19 @@ static void test_no_pull(void) {
 static void test_travel(void) {
   const char *paths[] = {"body.a.x", "body.v", "stops.F", "stops.penetration",
                          "stops.s"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "end_stop_travel.yaml", NULL, 0, paths, 5);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "end_stop_travel.yaml", NULL, 0, paths, 5);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc)
     return;
   double s_min = HUGE_VAL, s_max = -HUGE_VAL, F_min = 0, F_max = 0;
   for (size_t k = 0; k < s.n; k++) {
-    s_min = fmin(s_min, dm_sim_at(&s, k, 4));
-    s_max = fmax(s_max, dm_sim_at(&s, k, 4));
-    F_min = fmin(F_min, dm_sim_at(&s, k, 2));
-    F_max = fmax(F_max, dm_sim_at(&s, k, 2));
+    s_min = fmin(s_min, dm_runsim_at(&s, k, 4));
+    s_max = fmax(s_max, dm_runsim_at(&s, k, 4));
+    F_min = fmin(F_min, dm_runsim_at(&s, k, 2));
+    F_max = fmax(F_max, dm_runsim_at(&s, k, 2));
   }
-  const double v_end = dm_sim_at(&s, s.n - 1, 1);
+  const double v_end = dm_runsim_at(&s, s.n - 1, 1);
   printf("two-sided stop, 10 mm free travel: s in [%.5g, %.5g] mm, force "
          "in [%.5g, %.5g] N, |v| at the end %.9g m/s\n",
          s_min * 1e3, s_max * 1e3, F_min, F_max, fabs(v_end));
@@ -211,7 +211,7 @@ static void test_travel(void) {
   CHECK(fabs(F_max - 1000) < 2 && fabs(F_min + 1000) < 2,
         "peak forces %g, %g N", F_max, F_min);
   CHECK(fabs(fabs(v_end) - 1) < 1e-6, "speed %g after the bounces", v_end);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* Jacobian of a lone stop at and around contact onset, both sides, with

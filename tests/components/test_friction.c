@@ -6,7 +6,7 @@
  * the weight of a vertical piston (thesis Eq. 3.4), the composition mass +
  * seal_friction + fixed against friction_mass, and the Jacobians at and
  * around v = 0. */
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 
@@ -21,25 +21,25 @@ static double stribeck(double v) {
 }
 
 /* Runs a model; on failure reports and returns -1. */
-static int run(dm_sim *s, const char *model, const char *const *sets,
+static int run(dm_runsim *s, const char *model, const char *const *sets,
                size_t n_sets, const char *const *paths, size_t n_paths) {
-  int rc = dm_sim_run(s, model, sets, n_sets, paths, n_paths);
+  int rc = dm_runsim_run(s, model, sets, n_sets, paths, n_paths);
   CHECK(rc == 0, "%s: %s", model, s->err.msg);
   return rc ? -1 : 0;
 }
 
-static double last(const dm_sim *s, size_t path) {
-  return dm_sim_at(s, s->n - 1, path);
+static double last(const dm_runsim *s, size_t path) {
+  return dm_runsim_at(s, s->n - 1, path);
 }
 
 /* Value of path at time t, linear between samples. */
-static double at_time(const dm_sim *s, size_t path, double t) {
+static double at_time(const dm_runsim *s, size_t path, double t) {
   size_t k = 1;
   while (k + 1 < s->n && s->t[k] < t)
     k++;
   const double t0 = s->t[k - 1], t1 = s->t[k];
   const double w = (t - t0) / (t1 - t0);
-  return (1 - w) * dm_sim_at(s, k - 1, path) + w * dm_sim_at(s, k, path);
+  return (1 - w) * dm_runsim_at(s, k - 1, path) + w * dm_runsim_at(s, k, path);
 }
 
 /* ---- pushed piston: stick and slide ------------------------------------ */
@@ -63,11 +63,11 @@ static void test_stick_regularized(void) {
     const char *models[] = {MODELS "friction_push.yaml",
                             MODELS "friction_push_seal.yaml"};
     for (int m = 0; m < 2; m++) {
-      dm_sim s;
+      dm_runsim s;
       if (run(&s, models[m], sets, 2, push_paths, 3))
         return;
       v_end[m] = last(&s, 0);
-      dm_sim_free(&s);
+      dm_runsim_free(&s);
     }
     const double lo = V_EPS * atanh(F / FS);
     const double hi = F < FC ? V_EPS * atanh(F / FC) : 3 * V_EPS;
@@ -95,7 +95,7 @@ static void test_stick_lugre(void) {
    * (the LuGre drift, Astrom and Canudas de Wit 2008) */
   const char *sets[] = {"piston.model=1", force, "solver.t_end=2.5 s",
                         "solver.dt_out=5 ms", "piston.sigma1=300 N*s/m"};
-  dm_sim s;
+  dm_runsim s;
   if (run(&s, MODELS "friction_push.yaml", sets, 5, push_paths, 3))
     return;
   const double x_end = last(&s, 1), v_end = last(&s, 0);
@@ -107,7 +107,7 @@ static void test_stick_lugre(void) {
   CHECK(fabs(x_end - x_cf) < 0.02 * x_cf, "x %g, closed form %g", x_end, x_cf);
   CHECK(fabs(v_end - v_creep) < 0.1 * v_creep, "v %g, creep %g", v_end,
         v_creep);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* Above Fs the body slides; once v >> vs the friction is Fc and the
@@ -119,7 +119,7 @@ static void test_slide(void) {
     char mset[2][32];
     snprintf(mset[0], sizeof mset[0], "piston.model=%d", model);
     snprintf(mset[1], sizeof mset[1], "seal.model=%d", model);
-    dm_sim s[2];
+    dm_runsim s[2];
     const char *models[] = {MODELS "friction_push.yaml",
                             MODELS "friction_push_seal.yaml"};
     for (int m = 0; m < 2; m++) {
@@ -129,11 +129,13 @@ static void test_slide(void) {
     }
     /* slope of v over the second half of the run */
     const size_t k1 = s[0].n / 2, k2 = s[0].n - 1;
-    const double slope = (dm_sim_at(&s[0], k2, 0) - dm_sim_at(&s[0], k1, 0)) /
-                         (s[0].t[k2] - s[0].t[k1]);
+    const double slope =
+        (dm_runsim_at(&s[0], k2, 0) - dm_runsim_at(&s[0], k1, 0)) /
+        (s[0].t[k2] - s[0].t[k1]);
     double dv = 0;
     for (size_t k = 0; k < s[0].n && k < s[1].n; k++)
-      dv = fmax(dv, fabs(dm_sim_at(&s[0], k, 0) - dm_sim_at(&s[1], k, 0)));
+      dv =
+          fmax(dv, fabs(dm_runsim_at(&s[0], k, 0) - dm_runsim_at(&s[1], k, 0)));
     printf("model %d, F = %g N: a = %.9g m/s^2 (closed form (F - Fc)/m = %g), "
            "output a %.9g; |v(friction_mass) - v(mass + seal)| <= %.2g m/s\n",
            model, F, slope, a_cf, last(&s[0], 2), dv);
@@ -141,8 +143,8 @@ static void test_slide(void) {
     CHECK(fabs(last(&s[0], 2) - a_cf) < 1e-6 * a_cf, "a %g", last(&s[0], 2));
     CHECK(dv < 1e-6 * last(&s[0], 0), "trajectories differ by %g m/s", dv);
     CHECK(s[0].n == s[1].n, "sample counts %zu, %zu", s[0].n, s[1].n);
-    dm_sim_free(&s[0]);
-    dm_sim_free(&s[1]);
+    dm_runsim_free(&s[0]);
+    dm_runsim_free(&s[1]);
   }
 }
 
@@ -155,7 +157,7 @@ static void test_viscous(void) {
     char mset[32];
     snprintf(mset, sizeof mset, "piston.model=%d", model);
     const char *sets[] = {mset, "push.F=120 N", "piston.sigma2=50 N*s/m"};
-    dm_sim s;
+    dm_runsim s;
     if (run(&s, MODELS "friction_push.yaml", sets, 3, push_paths, 3))
       return;
     const double t1 = 0.02;
@@ -166,7 +168,7 @@ static void test_viscous(void) {
            model, sigma2, last(&s, 0), v_T, ratio, exp(-1.0));
     CHECK(fabs(last(&s, 0) - v_T) < 1e-6 * v_T, "v_T %g", last(&s, 0));
     CHECK(fabs(ratio - exp(-1.0)) < 1e-4, "decay ratio %g", ratio);
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -185,7 +187,7 @@ static void test_gravity(void) {
     const char *sets[] = {
         mass,         "piston.model=1",          "piston.incl=90 deg",
         "push.F=0 N", "piston.sigma1=300 N*s/m", "solver.t_end=1 s"};
-    dm_sim s;
+    dm_runsim s;
     if (run(&s, MODELS "friction_push.yaml", sets, 6, push_paths, 3))
       return;
     if (W < FS) {
@@ -202,7 +204,7 @@ static void test_gravity(void) {
              W, last(&s, 2), a_cf);
       CHECK(fabs(last(&s, 2) - a_cf) < 1e-6 * fabs(a_cf), "a %g", last(&s, 2));
     }
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -221,15 +223,15 @@ static void test_ringdown(void) {
                         "piston.sigma1=100 N*s/m", "solver.t_end=25 ms",
                         "solver.dt_out=1 us",      "solver.rtol=1e-10",
                         "solver.atol=1e-10"};
-  dm_sim s;
+  dm_runsim s;
   if (run(&s, MODELS "friction_push.yaml", sets, 7, push_paths, 3))
     return;
   /* extrema of x, refined by a parabola through three samples */
   double ext_t[16], ext_x[16];
   int ne = 0;
   for (size_t k = 1; k + 1 < s.n && ne < 16; k++) {
-    const double a = dm_sim_at(&s, k - 1, 1), b = dm_sim_at(&s, k, 1),
-                 c = dm_sim_at(&s, k + 1, 1);
+    const double a = dm_runsim_at(&s, k - 1, 1), b = dm_runsim_at(&s, k, 1),
+                 c = dm_runsim_at(&s, k + 1, 1);
     if ((b > a && b >= c) || (b < a && b <= c)) {
       const double den = a - 2 * b + c;
       const double off = den != 0 ? 0.5 * (a - c) / den : 0;
@@ -257,7 +259,7 @@ static void test_ringdown(void) {
     CHECK(fabs(centre - F / SIGMA0) < 0.01 * F / SIGMA0, "oscillation about %g",
           centre);
   }
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- driven seal: pre-sliding, steady curve, reversal ------------------ */
@@ -276,16 +278,16 @@ static double presliding_dev(double X, double f) {
   char tend[48];
   snprintf(tend, sizeof tend, "solver.t_end=%.17g s", 3 / f);
   const char *sets[] = {drive, dt, tend};
-  dm_sim s;
+  dm_runsim s;
   if (run(&s, MODELS "friction_drive.yaml", sets, 3, drive_paths, 3))
     return 1;
   double dev = 0;
   for (size_t k = 0; k < s.n; k++) {
     const double lin =
-        -(SIGMA0 * dm_sim_at(&s, k, 0) + SIGMA1 * dm_sim_at(&s, k, 1));
-    dev = fmax(dev, fabs(dm_sim_at(&s, k, 2) - lin));
+        -(SIGMA0 * dm_runsim_at(&s, k, 0) + SIGMA1 * dm_runsim_at(&s, k, 1));
+    dev = fmax(dev, fabs(dm_runsim_at(&s, k, 2) - lin));
   }
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return dev / (SIGMA0 * X);
 }
 
@@ -327,7 +329,7 @@ static void test_steady_curve(void) {
       snprintf(dt, sizeof dt, "solver.dt_out=%.17g s", T / 100);
       snprintf(mset, sizeof mset, "seal.model=%d", model);
       const char *sets[] = {drive, tend, dt, mset, "seal.sigma2=20 N*s/m"};
-      dm_sim s;
+      dm_runsim s;
       if (run(&s, MODELS "friction_drive.yaml", sets, 5, drive_paths, 3))
         return;
       double cf = copysign(stribeck(v), v) + sigma2 * v;
@@ -341,7 +343,7 @@ static void test_steady_curve(void) {
             v);
       CHECK(e < 1e-5, "model %d, v = %g: F %g, g(v) + sigma2 v = %g", model, v,
             F, cf);
-      dm_sim_free(&s);
+      dm_runsim_free(&s);
     }
     printf("model %d steady friction curve at %d velocities: worst |F - "
            "(g(v) + sigma2 v)| / F = %.2e\n",
@@ -364,7 +366,7 @@ static double reversal_step(const char *model_file, int model, double X,
   snprintf(dt, sizeof dt, "solver.dt_out=%.17g s", 1 / (2000 * f));
   snprintf(tend, sizeof tend, "solver.t_end=%.17g s", 1.25 / f);
   const char *sets[] = {drive, mset, dt, tend};
-  dm_sim s;
+  dm_runsim s;
   if (run(&s, model_file, sets, 4, drive_paths, 3))
     return NAN;
   const double w = 2 * M_PI * f, d = 2e-3;
@@ -374,7 +376,7 @@ static double reversal_step(const char *model_file, int model, double X,
   const double v = w * sqrt(X * X - (X - d) * (X - d));
   *cf = 2 * stribeck(v);
   const double step = at_time(&s, 2, t_out) - at_time(&s, 2, t_in);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return step;
 }
 
@@ -424,13 +426,13 @@ static double pushed_step(int model, double F0, double v1, double *cf) {
   const char *sets[] = {force, mset, "piston.m=50 kg", "solver.t_end=0.5 s",
                         "solver.dt_out=0.05 ms"};
   const char *paths[] = {"piston.v", "piston.F"};
-  dm_sim s;
+  dm_runsim s;
   if (run(&s, MODELS "friction_push.yaml", sets, 5, paths, 2))
     return NAN;
   /* after t = 0.1 s: the first downward crossing of +v1, then of -v1 */
   double t1 = NAN, t2 = NAN;
   for (size_t k = 1; k < s.n; k++) {
-    const double a = dm_sim_at(&s, k - 1, 0), b = dm_sim_at(&s, k, 0);
+    const double a = dm_runsim_at(&s, k - 1, 0), b = dm_runsim_at(&s, k, 0);
     if (s.t[k] < 0.1)
       continue;
     if (isnan(t1) && a >= v1 && b < v1)
@@ -443,7 +445,7 @@ static double pushed_step(int model, double F0, double v1, double *cf) {
   CHECK(!isnan(t2), "no reversal found (F0 = %g N)", F0);
   const double step = at_time(&s, 1, t2) - at_time(&s, 1, t1);
   *cf = 2 * stribeck(v1) * (model == 0 ? tanh(v1 / V_EPS) : 1.0);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return step;
 }
 

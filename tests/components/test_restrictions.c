@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 #include "flow_law.h"
@@ -171,17 +171,17 @@ static void test_bleed_area(void) {
     char set[64];
     snprintf(set, sizeof set, "bleed.clicks=%g", clicks[i]);
     const char *sets[] = {set, "solver.t_end=0.05"};
-    dm_sim s;
-    int rc = dm_sim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 3);
+    dm_runsim s;
+    int rc = dm_runsim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 3);
     CHECK(rc == 0, "%s", s.err.msg);
     if (rc == 0) {
-      const double A = dm_sim_at(&s, s.n - 1, 0);
+      const double A = dm_runsim_at(&s, s.n - 1, 0);
       const double A_eq = A_min + rt_eq315(D_b, clicks[i], n_max);
       worst = fmax(worst, fabs(A - A_eq) / A_eq);
       CHECK(fabs(A - A_eq) <= 1e-12 * A_eq, "clicks %g: A %.9g, Eq. 3.15 %.9g",
             clicks[i], A, A_eq);
     }
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
   printf("bleed: area against Eq. 3.15 + A_min at 9 settings: worst relative "
          "error %.2e; closed: A = A_min = %g m^2, open (40 clicks): %.4g "
@@ -199,29 +199,29 @@ static void test_bleed_area(void) {
     char set[64];
     snprintf(set, sizeof set, "bleed.clicks=%.17g", n);
     const char *sets[] = {set, "solver.t_end=0.01"};
-    dm_sim s;
-    int rc = dm_sim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 1);
+    dm_runsim s;
+    int rc = dm_runsim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 1);
     CHECK(rc == 0, "%s", s.err.msg);
     if (rc == 0 && k < 17) {
-      monotone &= dm_sim_at(&s, 0, 0) > prev;
-      prev = dm_sim_at(&s, 0, 0);
+      monotone &= dm_runsim_at(&s, 0, 0) > prev;
+      prev = dm_runsim_at(&s, 0, 0);
     } else if (rc == 0) {
       const double A_bore = 0.25 * rt_pi * D_b * D_b;
-      CHECK(fabs(dm_sim_at(&s, 0, 0) - A_min - A_bore) < 1e-12 * A_bore,
+      CHECK(fabs(dm_runsim_at(&s, 0, 0) - A_min - A_bore) < 1e-12 * A_bore,
             "at %.4g clicks the needle area %.9g is not the bore area %.9g", n,
-            dm_sim_at(&s, 0, 0) - A_min, A_bore);
+            dm_runsim_at(&s, 0, 0) - A_min, A_bore);
     }
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
   CHECK(monotone, "area not strictly increasing in clicks");
 
   /* Beyond the travel, and negative settings, are refused. */
   const char *bad[] = {"bleed.clicks=40.5", "bleed.clicks=-1"};
   for (int i = 0; i < 2; i++) {
-    dm_sim s;
-    int rc = dm_sim_run(&s, MODELS "bleed_sweep.yaml", &bad[i], 1, paths, 1);
+    dm_runsim s;
+    int rc = dm_runsim_run(&s, MODELS "bleed_sweep.yaml", &bad[i], 1, paths, 1);
     CHECK(rc != 0, "%s accepted", bad[i]);
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -233,19 +233,19 @@ static void test_bleed_flow(void) {
     char set[64];
     snprintf(set, sizeof set, "bleed.clicks=%g", clicks[i]);
     const char *sets[] = {set};
-    dm_sim s;
-    int rc = dm_sim_run(&s, MODELS "bleed_sweep.yaml", sets, 1, paths, 3);
+    dm_runsim s;
+    int rc = dm_runsim_run(&s, MODELS "bleed_sweep.yaml", sets, 1, paths, 3);
     CHECK(rc == 0, "%s", s.err.msg);
     if (rc) {
-      dm_sim_free(&s);
+      dm_runsim_free(&s);
       continue;
     }
     const double A = A_min + rt_eq315(D_b, clicks[i], 40);
     double worst = 0, worst_sym = 0;
     for (size_t k = 0; k < s.n; k++) {
-      const double Q = dm_sim_at(&s, k, 0), dp = dm_sim_at(&s, k, 1);
+      const double Q = dm_runsim_at(&s, k, 0), dp = dm_runsim_at(&s, k, 1);
       /* the sweep is symmetric: sample n-1-k has the opposite drop */
-      worst_sym = fmax(worst_sym, fabs(Q + dm_sim_at(&s, s.n - 1 - k, 0)));
+      worst_sym = fmax(worst_sym, fabs(Q + dm_runsim_at(&s, s.n - 1 - k, 0)));
       if (fabs(dp) < 2e5)
         continue;
       const double Qt = rt_turbulent(Cd, A, dp);
@@ -259,32 +259,32 @@ static void test_bleed_flow(void) {
     printf("bleed at %2g clicks: Q at |dp| >= 2 bar within %.2e of Cd A "
            "sqrt(2 dp / rho) (dp_cr %.3g Pa), Q(-dp) + Q(dp) <= %.1e m^3/s\n",
            clicks[i], worst, rt_dp_cr(Cd, A), worst_sym);
-    CHECK(worst_sym < 1e-12 * fabs(dm_sim_at(&s, s.n - 1, 0)),
+    CHECK(worst_sym < 1e-12 * fabs(dm_runsim_at(&s, s.n - 1, 0)),
           "not antisymmetric: %g", worst_sym);
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 
   /* A bore in series: two orifices, the same flow through both, pressure
    * drops adding: Q = Cd sqrt(2 dp / rho) / sqrt(1/A_1^2 + 1/A_bore^2). */
   const char *sets[] = {"bleed.clicks=40", "bleed.D_bore=1.2 mm"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 3);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "bleed_sweep.yaml", sets, 2, paths, 3);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc == 0) {
     const double A1 = A_min + rt_eq315(D_b, 40, 40);
     const double Ab = 0.25 * rt_pi * D_b * D_b;
-    const double dp = dm_sim_at(&s, s.n - 1, 1);
-    const double Q = dm_sim_at(&s, s.n - 1, 0);
+    const double dp = dm_runsim_at(&s, s.n - 1, 1);
+    const double Q = dm_runsim_at(&s, s.n - 1, 0);
     const double Qs =
         Cd * sqrt(2 * dp / rt_rho) / sqrt(1 / (A1 * A1) + 1 / (Ab * Ab));
     printf("bleed with a bore in series, fully open: A %.4g m^2 (needle %.4g, "
            "bore %.4g), Q %.6g vs two orifices in series %.6g m^3/s\n",
-           dm_sim_at(&s, s.n - 1, 2), A1, Ab, Q, Qs);
+           dm_runsim_at(&s, s.n - 1, 2), A1, Ab, Q, Qs);
     CHECK(fabs(Q - Qs) <= (1.01 * rt_lam_tol(Cd, Ab, dp) + 1e-9) * Qs,
           "series flow %g vs %g", Q, Qs);
-    CHECK(dm_sim_at(&s, s.n - 1, 2) < Ab, "area above the bore's");
+    CHECK(dm_runsim_at(&s, s.n - 1, 2) < Ab, "area above the bore's");
   }
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- annular leakage ---------------------------------------------------- */
@@ -299,33 +299,33 @@ static void test_annular_poiseuille(void) {
     char set[64];
     snprintf(set, sizeof set, "gap.ecc=%g", eccs[i]);
     const char *sets[] = {set};
-    dm_sim s;
+    dm_runsim s;
     int rc =
-        dm_sim_run(&s, MODELS "annular_poiseuille.yaml", sets, 1, paths, 6);
+        dm_runsim_run(&s, MODELS "annular_poiseuille.yaml", sets, 1, paths, 6);
     CHECK(rc == 0, "%s", s.err.msg);
     if (rc == 0) {
       const size_t k = s.n - 1;
       const double dp = 49e5, e = eccs[i];
       const double Qx = (1 + 1.5 * e * e) * dp * pow(an_c, 3) /
                         (12 * rt_mu * an_L) * rt_pi * an_D;
-      const double Q = dm_sim_at(&s, k, 0);
+      const double Q = dm_runsim_at(&s, k, 0);
       printf("annular leakage, v = 0, dp = 49 bar, ecc %.1f: Q %.6g m^3/s, "
              "Poiseuille (1 + 1.5 e^2) dp c^3 pi D / (12 mu L) = %.6g\n",
              e, Q, Qx);
-      CHECK(fabs(dm_sim_at(&s, k, 2) - dp) < 1e-6 * dp, "dp %g",
-            dm_sim_at(&s, k, 2));
+      CHECK(fabs(dm_runsim_at(&s, k, 2) - dp) < 1e-6 * dp, "dp %g",
+            dm_runsim_at(&s, k, 2));
       CHECK(fabs(Q - Qx) < 1e-9 * Qx, "Q %g vs %g", Q, Qx);
-      CHECK(dm_sim_at(&s, k, 1) == 0.0, "Couette flow %g at rest",
-            dm_sim_at(&s, k, 1));
+      CHECK(dm_runsim_at(&s, k, 1) == 0.0, "Couette flow %g at rest",
+            dm_runsim_at(&s, k, 1));
       /* The supports hold what the gap pushes: opposite, equal. */
-      CHECK(fabs(dm_sim_at(&s, k, 4) + dm_sim_at(&s, k, 3)) < 1e-9,
-            "piston support %g vs gap force %g", dm_sim_at(&s, k, 4),
-            dm_sim_at(&s, k, 3));
-      CHECK(fabs(dm_sim_at(&s, k, 4) + dm_sim_at(&s, k, 5)) < 1e-9,
+      CHECK(fabs(dm_runsim_at(&s, k, 4) + dm_runsim_at(&s, k, 3)) < 1e-9,
+            "piston support %g vs gap force %g", dm_runsim_at(&s, k, 4),
+            dm_runsim_at(&s, k, 3));
+      CHECK(fabs(dm_runsim_at(&s, k, 4) + dm_runsim_at(&s, k, 5)) < 1e-9,
             "net force on piston + wall %g",
-            dm_sim_at(&s, k, 4) + dm_sim_at(&s, k, 5));
+            dm_runsim_at(&s, k, 4) + dm_runsim_at(&s, k, 5));
     }
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -336,33 +336,34 @@ static void test_annular_couette(void) {
     char set[64];
     snprintf(set, sizeof set, "gap.bore_displacement=%d", bore);
     const char *sets[] = {set};
-    dm_sim s;
-    int rc = dm_sim_run(&s, MODELS "annular_couette.yaml", sets, 1, paths, 5);
+    dm_runsim s;
+    int rc =
+        dm_runsim_run(&s, MODELS "annular_couette.yaml", sets, 1, paths, 5);
     CHECK(rc == 0, "%s", s.err.msg);
     if (rc == 0) {
       const double v = 0.5, Qc = v * an_c * rt_pi * an_D / 2;
       const double drag = rt_mu * v / an_c * rt_pi * an_D * an_L;
       double worst = 0, worst_f = 0;
       for (size_t k = 1; k < s.n; k++) {
-        const double Q = dm_sim_at(&s, k, 0);
+        const double Q = dm_runsim_at(&s, k, 0);
         worst = fmax(worst, fabs(Q - (bore ? Qc : -Qc)) / Qc);
-        worst_f = fmax(worst_f, fabs(dm_sim_at(&s, k, 4) - drag) / drag);
-        CHECK(fabs(dm_sim_at(&s, k, 2) - v) < 1e-6 * v, "v %g",
-              dm_sim_at(&s, k, 2));
-        CHECK(dm_sim_at(&s, k, 1) == 0.0 && dm_sim_at(&s, k, 3) == 0.0,
-              "pressure flow %g at dp %g", dm_sim_at(&s, k, 1),
-              dm_sim_at(&s, k, 3));
+        worst_f = fmax(worst_f, fabs(dm_runsim_at(&s, k, 4) - drag) / drag);
+        CHECK(fabs(dm_runsim_at(&s, k, 2) - v) < 1e-6 * v, "v %g",
+              dm_runsim_at(&s, k, 2));
+        CHECK(dm_runsim_at(&s, k, 1) == 0.0 && dm_runsim_at(&s, k, 3) == 0.0,
+              "pressure flow %g at dp %g", dm_runsim_at(&s, k, 1),
+              dm_runsim_at(&s, k, 3));
       }
       printf("annular leakage, dp = 0, piston at %.1f m/s towards a, "
              "bore_displacement %d: Q = %+.6g m^3/s (%s v c pi D / 2 = "
              "%+.6g, worst error %.1e); the actuator pushes %.4g N against "
              "the drag mu v pi D L / c = %.4g N\n",
-             v, bore, dm_sim_at(&s, s.n - 1, 0), bore ? "+" : "-",
-             bore ? Qc : -Qc, worst, dm_sim_at(&s, s.n - 1, 4), drag);
+             v, bore, dm_runsim_at(&s, s.n - 1, 0), bore ? "+" : "-",
+             bore ? Qc : -Qc, worst, dm_runsim_at(&s, s.n - 1, 4), drag);
       CHECK(worst < 1e-6, "Couette flow off by %g", worst);
       CHECK(worst_f < 1e-6, "drag off by %g", worst_f);
     }
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -464,12 +465,12 @@ static double an_sealed(int bore, double *Q) {
   snprintf(s2, sizeof s2, "behind.Q=%.17g", -A * v);
   const char *sets[] = {s0, s1, s2};
   const char *paths[] = {"gap.dp", "gap.Q"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "annular_sealed.yaml", sets, 3, paths, 2);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "annular_sealed.yaml", sets, 3, paths, 2);
   CHECK(rc == 0, "%s", s.err.msg);
-  double dp = rc ? NAN : dm_sim_at(&s, s.n - 1, 0);
-  *Q = rc ? NAN : dm_sim_at(&s, s.n - 1, 1);
-  dm_sim_free(&s);
+  double dp = rc ? NAN : dm_runsim_at(&s, s.n - 1, 0);
+  *Q = rc ? NAN : dm_runsim_at(&s, s.n - 1, 1);
+  dm_runsim_free(&s);
   return dp;
 }
 
@@ -516,18 +517,19 @@ static double cv_bound(double dp, double extra) {
 
 static void test_check_valve_sweep(void) {
   const char *paths[] = {"valve.Q", "valve.dp", "valve.opening", "valve.A"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "check_valve_sweep.yaml", NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc =
+      dm_runsim_run(&s, MODELS "check_valve_sweep.yaml", NULL, 0, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   int n_closed = 0, n_reverse = 0, n_opening = 0, n_open = 0, rising = 1;
   double worst_rev = 0, worst_open = 0, prevQ = -1, s_mid = NAN;
   for (size_t k = 0; k < s.n; k++) {
-    const double Q = dm_sim_at(&s, k, 0), dp = dm_sim_at(&s, k, 1);
-    const double op = dm_sim_at(&s, k, 2), A = dm_sim_at(&s, k, 3);
+    const double Q = dm_runsim_at(&s, k, 0), dp = dm_runsim_at(&s, k, 1);
+    const double op = dm_runsim_at(&s, k, 2), A = dm_runsim_at(&s, k, 3);
     if (fabs(dp - (cv_crack + 0.5 * cv_open)) < 1.0)
       s_mid = op;
     if (dp <= cv_crack) {
@@ -577,16 +579,16 @@ static void test_check_valve_sweep(void) {
         "sweep does not cover the regimes");
   CHECK(rising, "flow not rising with the pressure while opening");
   CHECK(fabs(s_mid - 0.5) < 1e-9, "opening %g halfway", s_mid);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* dp on the falling branch at pump flow q (linear interpolation). */
-static double cv_falling_dp(const dm_sim *s, double q) {
+static double cv_falling_dp(const dm_runsim *s, double q) {
   for (size_t k = s->n - 1; k > 0; k--) {
-    const double q0 = dm_sim_at(s, k, 0), q1 = dm_sim_at(s, k - 1, 0);
+    const double q0 = dm_runsim_at(s, k, 0), q1 = dm_runsim_at(s, k - 1, 0);
     if (s->t[k - 1] >= 2.0 && q0 <= q && q <= q1 && q1 > q0)
-      return dm_sim_at(s, k, 2) +
-             (dm_sim_at(s, k - 1, 2) - dm_sim_at(s, k, 2)) * (q - q0) /
+      return dm_runsim_at(s, k, 2) +
+             (dm_runsim_at(s, k - 1, 2) - dm_runsim_at(s, k, 2)) * (q - q0) /
                  (q1 - q0);
   }
   return NAN;
@@ -607,11 +609,11 @@ static cv_bench_result cv_bench(const char *model, const char *set,
   const char *paths[] = {"pump.Q", "valve.Q", "valve.dp", "tank.Q",
                          "valve.opening"};
   const char *sets[] = {set};
-  dm_sim s;
-  int rc = dm_sim_run(&s, model, sets, set ? 1 : 0, paths, 5);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, model, sets, set ? 1 : 0, paths, 5);
   CHECK(rc == 0, "%s: %s", label, s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return res;
   }
   const double VK = (set ? 0.02e-3 : 0.2e-3) / 1.5e9;
@@ -619,11 +621,11 @@ static cv_bench_result cv_bench(const char *model, const char *set,
   double Qmax = 0, vol = 0;
   int n_open = 0;
   for (size_t k = 0; k < s.n; k++) {
-    const double Qp = dm_sim_at(&s, k, 0), Q = dm_sim_at(&s, k, 1);
-    const double dp = dm_sim_at(&s, k, 2);
+    const double Qp = dm_runsim_at(&s, k, 0), Q = dm_runsim_at(&s, k, 1);
+    const double dp = dm_runsim_at(&s, k, 2);
     dp_max = fmax(dp_max, dp);
     Qmax = fmax(Qmax, Qp);
-    n_open += dm_sim_at(&s, k, 4) == 1.0;
+    n_open += dm_runsim_at(&s, k, 4) == 1.0;
     /* the valve's characteristic: the quasi-static law */
     const double Qi = rt_turbulent(cv_Cd, cv_ideal_area(dp), dp);
     const double e = fabs(Q - Qi);
@@ -635,12 +637,12 @@ static cv_bench_result cv_bench(const char *model, const char *set,
             Qi);
     }
     /* the tank receives what the valve passes */
-    worst_out = fmax(worst_out, fabs(Q + dm_sim_at(&s, k, 3)));
+    worst_out = fmax(worst_out, fabs(Q + dm_runsim_at(&s, k, 3)));
     /* the column stores the difference: int (Q_pump - Q_valve) dt =
      * V/K (p - p0) (trapezoids; the pump flow is piecewise linear) */
     if (k > 0)
       vol += 0.5 * (s.t[k] - s.t[k - 1]) *
-             (Qp - Q + dm_sim_at(&s, k - 1, 0) - dm_sim_at(&s, k - 1, 1));
+             (Qp - Q + dm_runsim_at(&s, k - 1, 0) - dm_runsim_at(&s, k - 1, 1));
     worst_vol = fmax(worst_vol, fabs(vol - VK * dp));
     /* hysteresis width between the rising and the falling branch at the
      * same pump flow */
@@ -669,7 +671,7 @@ static cv_bench_result cv_bench(const char *model, const char *set,
    * 0.2 l column). A chattering valve is not resolved by the samples. */
   CHECK(!strict || worst_vol < 5e-6 * 4 * 20.0 / 60000,
         "%s: column balance off by %g m^3", label, worst_vol);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return res;
 }
 
@@ -749,11 +751,11 @@ static double cv_Y(double t, double w, double z, double X) {
 static void test_check_valve_step(void) {
   const char *paths[] = {"valve.x", "valve.opening", "valve.A",
                          "valve.F_contact", "valve.dp"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "check_valve_step.yaml", NULL, 0, paths, 5);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "check_valve_step.yaml", NULL, 0, paths, 5);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   const double k = 75e3, m = 2e-3, zeta = 0.2, A_p = 50e-6, x_max = 1e-3;
@@ -762,14 +764,14 @@ static void test_check_valve_step(void) {
   int touched = 0;
   double min_after = HUGE_VAL;
   for (size_t i = 0; i < s.n; i++) {
-    const double t = s.t[i], x = dm_sim_at(&s, i, 0);
+    const double t = s.t[i], x = dm_runsim_at(&s, i, 0);
     if (t >= t0 && t <= 26.9e-3) {
       const double xc =
           (cv_Y(t - t0, w, zeta, X) - cv_Y(t - t0 - T, w, zeta, X)) / T;
       worst = fmax(worst, fabs(x - xc));
       peak = fmax(peak, x);
-      CHECK(dm_sim_at(&s, i, 3) == 0.0,
-            "contact force %g between seat and stop", dm_sim_at(&s, i, 3));
+      CHECK(dm_runsim_at(&s, i, 3) == 0.0,
+            "contact force %g between seat and stop", dm_runsim_at(&s, i, 3));
     }
     if (!touched && x >= x_max) {
       touched = 1;
@@ -787,22 +789,22 @@ static void test_check_valve_step(void) {
   /* At 50 bar the poppet lands on its stop and stays: the stop presses
    * back with A_p (dp - p_crack) - k x, penetration (that force)/k_c + w. */
   const size_t e = s.n - 1;
-  const double x = dm_sim_at(&s, e, 0), dp = dm_sim_at(&s, e, 4);
+  const double x = dm_runsim_at(&s, e, 0), dp = dm_runsim_at(&s, e, 4);
   const double Fc = A_p * (dp - 5e5) - k * x;
   const double x_eq = x_max + 1e-6 + Fc / 1e7;
   printf("poppet at 50 bar: lands at %.3f ms, x = %.6f mm (stop at %.3f mm, "
          "penetration %.2f um, expected %.2f um), lowest after landing "
          "%.6f mm, contact force %.2f N vs %.2f N\n",
          x_first * 1e3, x * 1e3, x_max * 1e3, (x - x_max) * 1e6,
-         (x_eq - x_max) * 1e6, min_after * 1e3, -dm_sim_at(&s, e, 3), Fc);
+         (x_eq - x_max) * 1e6, min_after * 1e3, -dm_runsim_at(&s, e, 3), Fc);
   CHECK(fabs(x - x_eq) < 1e-3 * (x_eq - x_max), "stop position %g vs %g", x,
         x_eq);
-  CHECK(fabs(-dm_sim_at(&s, e, 3) - Fc) < 1e-6 * Fc, "stop force %g vs %g",
-        -dm_sim_at(&s, e, 3), Fc);
-  CHECK(dm_sim_at(&s, e, 1) == 1.0 && dm_sim_at(&s, e, 2) == 1e-5,
+  CHECK(fabs(-dm_runsim_at(&s, e, 3) - Fc) < 1e-6 * Fc, "stop force %g vs %g",
+        -dm_runsim_at(&s, e, 3), Fc);
+  CHECK(dm_runsim_at(&s, e, 1) == 1.0 && dm_runsim_at(&s, e, 2) == 1e-5,
         "not fully open on the stop");
   CHECK(min_after > x_max - 1e-6, "bounced off the stop to %g", min_after);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_check_valve_jacobians(void) {

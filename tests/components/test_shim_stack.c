@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 #include "flow_law.h"
@@ -53,12 +53,12 @@ static int bench_run(const char *model, const char *const *sets, size_t n_sets,
   const char *paths[] = {"pump.Q",         "valve.Q",      "valve.dp",
                          "valve.lift",     "valve.p_surf", "valve.F_friction",
                          "valve.p_elastic"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, model, sets, n_sets, paths, 7);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, model, sets, n_sets, paths, 7);
   CHECK(rc == 0, "%s: %s", model, s.err.msg);
   memset(b, 0, sizeof *b);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return rc;
   }
   b->n = s.n;
@@ -69,19 +69,19 @@ static int bench_run(const char *model, const char *const *sets, size_t n_sets,
   b->ff = b->ps + s.n;
   double worst_q = 0;
   for (size_t k = 0; k < s.n; k++) {
-    b->Q[k] = dm_sim_at(&s, k, 0);
-    b->dp[k] = dm_sim_at(&s, k, 2);
-    b->lift[k] = dm_sim_at(&s, k, 3);
-    b->ps[k] = dm_sim_at(&s, k, 4);
-    b->ff[k] = dm_sim_at(&s, k, 5);
+    b->Q[k] = dm_runsim_at(&s, k, 0);
+    b->dp[k] = dm_runsim_at(&s, k, 2);
+    b->lift[k] = dm_runsim_at(&s, k, 3);
+    b->ps[k] = dm_runsim_at(&s, k, 4);
+    b->ff[k] = dm_runsim_at(&s, k, 5);
     /* what the pump pushes in passes the valve */
-    worst_q = fmax(worst_q, fabs(dm_sim_at(&s, k, 1) - b->Q[k]));
+    worst_q = fmax(worst_q, fabs(dm_runsim_at(&s, k, 1) - b->Q[k]));
   }
   CHECK(worst_q < 1e-4 * 5e-4,
         "%s: the valve passes %g m^3/s less than "
         "the pump delivers",
         model, worst_q);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return 0;
 }
 

@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 
@@ -41,7 +41,7 @@ static size_t th_col(const char *const *paths, size_t n, const char *p) {
 
 /* Simpson's rule over equally spaced samples (trapezoid for an odd last
  * interval). */
-static double th_integral(const dm_sim *s, size_t col) {
+static double th_integral(const dm_runsim *s, size_t col) {
   const size_t n = s->n;
   if (n < 2)
     return 0.0;
@@ -50,10 +50,10 @@ static double th_integral(const dm_sim *s, size_t col) {
   size_t k = 0;
   for (; k + 2 < n; k += 2)
     sum += h / 3.0 *
-           (dm_sim_at(s, k, col) + 4.0 * dm_sim_at(s, k + 1, col) +
-            dm_sim_at(s, k + 2, col));
+           (dm_runsim_at(s, k, col) + 4.0 * dm_runsim_at(s, k + 1, col) +
+            dm_runsim_at(s, k + 2, col));
   if (k + 1 < n)
-    sum += 0.5 * h * (dm_sim_at(s, k, col) + dm_sim_at(s, k + 1, col));
+    sum += 0.5 * h * (dm_runsim_at(s, k, col) + dm_runsim_at(s, k + 1, col));
   return sum;
 }
 
@@ -312,40 +312,42 @@ static void test_viscosity(void) {
       "lam.dp",      "lam.mu",     "turb.Q",      "turb.dp",
       "tube.P_heat", "lam.P_heat", "turb.P_heat", "oil.Q_flow"};
   const size_t np = sizeof paths / sizeof paths[0];
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "thermal_viscosity.yaml", NULL, 0, paths, np);
+  dm_runsim s;
+  int rc =
+      dm_runsim_run(&s, MODELS "thermal_viscosity.yaml", NULL, 0, paths, np);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   const double pi = 3.14159265358979323846, d = 1e-3, L = 20e-3, dp = 20e5;
   double w_tube = 0, w_mu = 0, w_lam = 0, w_turb = 0, w_heat = 0;
-  const double Q_lam0 = dm_sim_at(&s, 0, 3), mu0 = th_mu(dm_sim_at(&s, 0, 0));
+  const double Q_lam0 = dm_runsim_at(&s, 0, 3),
+               mu0 = th_mu(dm_runsim_at(&s, 0, 0));
   /* the bleed's transition pressure at 0 C from its own two limits:
    * Q = c dp / sqrt(dp_cr) at 0.01 Pa and Q = c sqrt(dp) at 20 bar, so
    * dp_cr = (Q_turb / Q_lam)^2 (0.01 Pa)^2 / 20 bar (to 1e-8) */
-  const double dp_cr0 = pow(dm_sim_at(&s, 0, 6) / Q_lam0, 2) * 1e-4 / dp;
+  const double dp_cr0 = pow(dm_runsim_at(&s, 0, 6) / Q_lam0, 2) * 1e-4 / dp;
   for (size_t k = 0; k < s.n; k++) {
-    const double T = dm_sim_at(&s, k, 0), mu = th_mu(T);
+    const double T = dm_runsim_at(&s, k, 0), mu = th_mu(T);
     /* Hagen-Poiseuille at mu(T) */
     const double Q_hp = pi * d * d * d * d * dp / (128.0 * mu * L);
-    w_tube = fmax(w_tube, fabs(dm_sim_at(&s, k, 1) - Q_hp) / Q_hp);
-    w_mu = fmax(w_mu, fabs(dm_sim_at(&s, k, 2) - mu) / mu);
-    w_mu = fmax(w_mu, fabs(dm_sim_at(&s, k, 5) - mu) / mu);
+    w_tube = fmax(w_tube, fabs(dm_runsim_at(&s, k, 1) - Q_hp) / Q_hp);
+    w_mu = fmax(w_mu, fabs(dm_runsim_at(&s, k, 2) - mu) / mu);
+    w_mu = fmax(w_mu, fabs(dm_runsim_at(&s, k, 5) - mu) / mu);
     /* the bleed at 0.01 Pa: Q mu constant, up to the law's own departure
      * from the laminar limit, (1 + (dp/dp_cr)^2)^(-1/4), dp_cr ~ mu^2 */
     const double dpc = dp_cr0 * (mu / mu0) * (mu / mu0);
-    const double dev = fabs(dm_sim_at(&s, k, 3) * mu / (Q_lam0 * mu0) - 1);
+    const double dev = fabs(dm_runsim_at(&s, k, 3) * mu / (Q_lam0 * mu0) - 1);
     w_lam = fmax(w_lam, dev / (0.25 * pow(1e-2 / dpc, 2) + 1e-8));
-    w_turb =
-        fmax(w_turb, fabs(dm_sim_at(&s, k, 6) / dm_sim_at(&s, 0, 6) - 1.0));
+    w_turb = fmax(w_turb,
+                  fabs(dm_runsim_at(&s, k, 6) / dm_runsim_at(&s, 0, 6) - 1.0));
     /* the source absorbs what the three dissipate */
-    const double P =
-        dm_sim_at(&s, k, 8) + dm_sim_at(&s, k, 9) + dm_sim_at(&s, k, 10);
-    w_heat = fmax(w_heat, fabs(dm_sim_at(&s, k, 11) + P) / P);
+    const double P = dm_runsim_at(&s, k, 8) + dm_runsim_at(&s, k, 9) +
+                     dm_runsim_at(&s, k, 10);
+    w_heat = fmax(w_heat, fabs(dm_runsim_at(&s, k, 11) + P) / P);
   }
-  const double mu_end = th_mu(dm_sim_at(&s, s.n - 1, 0));
+  const double mu_end = th_mu(dm_runsim_at(&s, s.n - 1, 0));
   CHECK(w_tube < 1e-9, "laminar tube against Hagen-Poiseuille at mu(T): %g",
         w_tube);
   CHECK(w_mu < 1e-12, "viscosity output against the Vogel law: %g", w_mu);
@@ -367,7 +369,7 @@ static void test_viscosity(void) {
          "the same bleed at 20 bar: Q changes by %.1e; heat balance at the "
          "source %.1e\n",
          mu0, mu_end, w_mu, w_tube, dp_cr0, w_lam, w_turb, w_heat);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- energy ------------------------------------------------------------ */
@@ -375,15 +377,15 @@ static void test_viscosity(void) {
 static void test_energy(void) {
   static const char *const paths[] = {"bleed.P_heat", "oil.E", "oil.T",
                                       "bleed.mu"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "thermal_energy.yaml", NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "thermal_energy.yaml", NULL, 0, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
-  const double W = th_integral(&s, 0), E = dm_sim_at(&s, s.n - 1, 1);
-  const double T0 = dm_sim_at(&s, 0, 2), T1 = dm_sim_at(&s, s.n - 1, 2);
+  const double W = th_integral(&s, 0), E = dm_runsim_at(&s, s.n - 1, 1);
+  const double T0 = dm_runsim_at(&s, 0, 2), T1 = dm_runsim_at(&s, s.n - 1, 2);
   const double C = 500.0;
   CHECK(fabs(C * (T1 - T0) - W) < 1e-6 * W,
         "C (T_end - T0) = %.9g J, integral of dp Q = %.9g J", C * (T1 - T0), W);
@@ -393,41 +395,41 @@ static void test_energy(void) {
          "alone: C (T_end - T0) = %.6f J, integral of dp Q dt = %.6f J "
          "(relative %.1e); T %.2f -> %.2f K, mu %.4g -> %.4g Pa*s\n",
          C * (T1 - T0), W, fabs(C * (T1 - T0) - W) / W, T0, T1,
-         dm_sim_at(&s, 0, 3), dm_sim_at(&s, s.n - 1, 3));
-  dm_sim_free(&s);
+         dm_runsim_at(&s, 0, 3), dm_runsim_at(&s, s.n - 1, 3));
+  dm_runsim_free(&s);
 }
 
 static void test_steady(void) {
   static const char *const paths[] = {"oilT.T", "bleed.P_heat", "conv.Q_flow",
                                       "air.Q_flow"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "thermal_steady.yaml", NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "thermal_steady.yaml", NULL, 0, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   const size_t e = s.n - 1;
-  const double T = dm_sim_at(&s, e, 0), P = dm_sim_at(&s, e, 1);
+  const double T = dm_runsim_at(&s, e, 0), P = dm_runsim_at(&s, e, 1);
   const double T_amb = 293.15, G = 10.0;
   const double rise = P / G;
   CHECK(fabs(T - (T_amb + rise)) < 1e-6 * rise,
         "steady T %.9g K, T_amb + P/G = %.9g K", T, T_amb + rise);
-  CHECK(fabs(dm_sim_at(&s, e, 2) - P) < 1e-6 * P &&
-            fabs(dm_sim_at(&s, e, 3) + P) < 1e-6 * P,
+  CHECK(fabs(dm_runsim_at(&s, e, 2) - P) < 1e-6 * P &&
+            fabs(dm_runsim_at(&s, e, 3) + P) < 1e-6 * P,
         "conductance carries P (%g W), the air absorbs it (%g W)",
-        dm_sim_at(&s, e, 2), dm_sim_at(&s, e, 3));
+        dm_runsim_at(&s, e, 2), dm_runsim_at(&s, e, 3));
   /* first-order approach: after one time constant C/G = 10 s, 1 - 1/e of
    * the rise (P changes little with T: a turbulent bleed) */
   size_t k10 = 1; /* t = 10 s */
-  const double frac = (dm_sim_at(&s, k10, 0) - T_amb) / rise;
+  const double frac = (dm_runsim_at(&s, k10, 0) - T_amb) / rise;
   CHECK(fabs(frac - (1.0 - exp(-1.0))) < 0.01,
         "after C/G the rise is %.4f of its final value (1 - 1/e = %.4f)", frac,
         1.0 - exp(-1.0));
   printf("steady: P = %.3f W into G = 10 W/K: T = %.6f K, T_amb + P/G = "
          "%.6f K; after C/G %.4f of the rise (1 - 1/e = %.4f)\n",
          P, T, T_amb + rise, frac, 1.0 - exp(-1.0));
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- the long test ----------------------------------------------------- */
@@ -437,11 +439,11 @@ static void test_drift(void) {
       "pump.Q",       "bleed.dp",    "oil.T", "bleed.P_heat",
       "valve.P_heat", "conv.Q_flow", "oil.E", "bleed.Q"};
   const size_t np = sizeof paths / sizeof paths[0];
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "thermal_drift.yaml", NULL, 0, paths, np);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "thermal_drift.yaml", NULL, 0, paths, np);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   const size_t cQ = th_col(paths, np, "pump.Q"), cdp = 1, cT = 2;
@@ -455,18 +457,18 @@ static void test_drift(void) {
   double T_first = 0, T_last = 0;
   for (size_t c = 0; c < n_cyc; c++) {
     const size_t k = c * per + per / 4;
-    CHECK(fabs(dm_sim_at(&s, k, cQ) - 1.5e-4) < 1e-9,
-          "cycle %zu sampled at peak flow (%g)", c, dm_sim_at(&s, k, cQ));
-    const double dp = dm_sim_at(&s, k, cdp);
+    CHECK(fabs(dm_runsim_at(&s, k, cQ) - 1.5e-4) < 1e-9,
+          "cycle %zu sampled at peak flow (%g)", c, dm_runsim_at(&s, k, cQ));
+    const double dp = dm_runsim_at(&s, k, cdp);
     if (!(dp < prev))
       monotone = 0;
     prev = dp;
     if (c == 0) {
       first = dp;
-      T_first = dm_sim_at(&s, k, cT);
+      T_first = dm_runsim_at(&s, k, cT);
     }
     last = dp;
-    T_last = dm_sim_at(&s, k, cT);
+    T_last = dm_runsim_at(&s, k, cT);
   }
   const double drop = 1.0 - last / first;
   const double lam_drop = 1.0 - th_mu(T_last) / th_mu(T_first);
@@ -479,7 +481,7 @@ static void test_drift(void) {
         drop, lam_drop);
   /* heat balance: stored + lost to the air = dissipated */
   const double W = th_integral(&s, 3) + th_integral(&s, 4);
-  const double lost = th_integral(&s, 5), E = dm_sim_at(&s, s.n - 1, 6);
+  const double lost = th_integral(&s, 5), E = dm_runsim_at(&s, s.n - 1, 6);
   CHECK(fabs(E + lost - W) < 1e-4 * W,
         "stored %.6g J + lost %.6g J = dissipated %.6g J", E, lost, W);
   printf("drift: %zu cycles of 0.15 l/s at 2 Hz: the drop at peak flow falls "
@@ -488,7 +490,7 @@ static void test_drift(void) {
          "%.1f J + lost %.1f J = dissipated %.1f J (%.1e)\n",
          n_cyc, first * 1e-5, last * 1e-5, 100 * drop, 100 * lam_drop,
          T_first - 273.15, T_last - 273.15, E, lost, W, fabs(E + lost - W) / W);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 int main(void) {

@@ -5,7 +5,7 @@
  * and the thesis' equations, never the components' own outputs. */
 #include <unistd.h>
 
-#include "../unit/dm_sim.h"
+#include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
 
@@ -18,8 +18,8 @@ static const double pi = 3.14159265358979323846;
 static void test_gas_stroke(const char *n_set, double n) {
   const char *paths[] = {"gas.p", "gas.V", "gas.F", "dyno.F"};
   const char *sets[] = {n_set};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "gas_stroke.yaml", sets, 1, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "gas_stroke.yaml", sets, 1, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   /* geometry of the model: A = 12 cm^2, V0 = 100 ml, p0 = 14 bar,
    * x = 20 mm sin(2 pi 2 t) */
@@ -28,17 +28,17 @@ static void test_gas_stroke(const char *n_set, double n) {
   for (size_t k = 0; k < s.n; k++) {
     const double t = s.t[k], x = X * sin(w * t), V = V0 - A * x;
     const double p = p0 * pow(V0 / V, n); /* p V^n = p0 V0^n */
-    worst_p = fmax(worst_p, fabs(dm_sim_at(&s, k, 0) - p) / p);
+    worst_p = fmax(worst_p, fabs(dm_runsim_at(&s, k, 0) - p) / p);
     /* the actuator holds the gas: it pushes the wall with A p along +x,
      * the gas pushes back with -A p */
-    worst_f = fmax(worst_f, fabs(dm_sim_at(&s, k, 3) - A * p) / (A * p));
-    worst_f = fmax(worst_f, fabs(dm_sim_at(&s, k, 2) + A * p) / (A * p));
-    pmax = fmax(pmax, dm_sim_at(&s, k, 0));
+    worst_f = fmax(worst_f, fabs(dm_runsim_at(&s, k, 3) - A * p) / (A * p));
+    worst_f = fmax(worst_f, fabs(dm_runsim_at(&s, k, 2) + A * p) / (A * p));
+    pmax = fmax(pmax, dm_runsim_at(&s, k, 0));
     if (k > 0) /* work of the actuator, trapezoid in x */
-      work += 0.5 * (dm_sim_at(&s, k, 3) + dm_sim_at(&s, k - 1, 3)) *
+      work += 0.5 * (dm_runsim_at(&s, k, 3) + dm_runsim_at(&s, k - 1, 3)) *
               (x - X * sin(w * s.t[k - 1]));
   }
-  const double p_end = dm_sim_at(&s, s.n - 1, 0);
+  const double p_end = dm_runsim_at(&s, s.n - 1, 0);
   printf("gas_spring n = %g over one stroke cycle: max |p - p0 (V0/V)^n| / p "
          "= %.2e, force %.2e, p_max %.4g bar (closed form %.4g), p(T) - p0 = "
          "%.2e Pa, net work %.2e J\n",
@@ -50,7 +50,7 @@ static void test_gas_stroke(const char *n_set, double n) {
   /* a polytropic spring stores and returns: no net work over a cycle
    * (trapezoid error of 500 samples, O(1e-5) of the stroke work A p X) */
   CHECK(fabs(work) < 1e-4 * A * p0 * X, "net work %g J", work);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- gas_spring_thermal: limits and the loss at w tau = 1 -------------- */
@@ -60,24 +60,24 @@ static double gas_thermal_cycle(const char *tau_set, double *worst_ad,
                                 double *worst_iso) {
   const char *paths[] = {"gas.p", "gas.V", "dyno.F", "dyno.v"};
   const char *sets[] = {tau_set};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "gas_thermal.yaml", sets, 1, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "gas_thermal.yaml", sets, 1, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   const double A = 1e-3, V0 = 1e-4, p0 = 14e5, X = 1e-3, w = 2 * pi * 2;
   double W = 0;
   *worst_ad = *worst_iso = 0;
   for (size_t k = 0; k < s.n; k++) {
     const double t = s.t[k], V = V0 - A * X * sin(w * t);
-    const double p = dm_sim_at(&s, k, 0);
+    const double p = dm_runsim_at(&s, k, 0);
     *worst_ad = fmax(*worst_ad, fabs(p - p0 * pow(V0 / V, 1.4)) / p);
     *worst_iso = fmax(*worst_iso, fabs(p - p0 * V0 / V) / p);
     if (k > 0 && t > 2.0 + 1e-9) /* last cycle: [2, 2.5] s */
       W += 0.5 *
-           (dm_sim_at(&s, k, 2) * dm_sim_at(&s, k, 3) +
-            dm_sim_at(&s, k - 1, 2) * dm_sim_at(&s, k - 1, 3)) *
+           (dm_runsim_at(&s, k, 2) * dm_runsim_at(&s, k, 3) +
+            dm_runsim_at(&s, k - 1, 2) * dm_runsim_at(&s, k - 1, 3)) *
            (t - s.t[k - 1]);
   }
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   return W;
 }
 
@@ -108,24 +108,25 @@ static void test_gas_thermal(void) {
 static void test_two_chambers(void) {
   const char *paths[] = {"left.p", "right.p", "left.m", "right.m",
                          "hole.Q", "dyno.F",  "left.V", "right.V"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "two_chambers.yaml", NULL, 0, paths, 8);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "two_chambers.yaml", NULL, 0, paths, 8);
   CHECK(rc == 0, "%s", s.err.msg);
   const double A = 5e-4, V0 = 5e-5, X = 5e-3, w = 2 * pi * 5;
-  const double m0 = dm_sim_at(&s, 0, 2) + dm_sim_at(&s, 0, 3);
+  const double m0 = dm_runsim_at(&s, 0, 2) + dm_runsim_at(&s, 0, 3);
   double drift = 0, worst_f = 0, worst_v = 0, dp_max = 0;
   int wrong_way = 0;
   for (size_t k = 0; k < s.n; k++) {
-    const double pl = dm_sim_at(&s, k, 0), pr = dm_sim_at(&s, k, 1);
-    drift = fmax(drift, fabs(dm_sim_at(&s, k, 2) + dm_sim_at(&s, k, 3) - m0));
+    const double pl = dm_runsim_at(&s, k, 0), pr = dm_runsim_at(&s, k, 1);
+    drift =
+        fmax(drift, fabs(dm_runsim_at(&s, k, 2) + dm_runsim_at(&s, k, 3) - m0));
     /* the actuator carries the pressure difference on the wall */
-    worst_f = fmax(worst_f, fabs(dm_sim_at(&s, k, 5) - A * (pl - pr)));
+    worst_f = fmax(worst_f, fabs(dm_runsim_at(&s, k, 5) - A * (pl - pr)));
     /* the wall moves the volumes: left shrinks, right grows */
     const double x = X * sin(w * s.t[k]);
-    worst_v = fmax(worst_v, fabs(dm_sim_at(&s, k, 6) - (V0 - A * x)) +
-                                fabs(dm_sim_at(&s, k, 7) - (V0 + A * x)));
+    worst_v = fmax(worst_v, fabs(dm_runsim_at(&s, k, 6) - (V0 - A * x)) +
+                                fabs(dm_runsim_at(&s, k, 7) - (V0 + A * x)));
     /* the orifice carries oil from high to low pressure */
-    if (fabs(pl - pr) > 1e3 && (pl - pr) * dm_sim_at(&s, k, 4) < 0)
+    if (fabs(pl - pr) > 1e3 && (pl - pr) * dm_runsim_at(&s, k, 4) < 0)
       wrong_way++;
     dp_max = fmax(dp_max, fabs(pl - pr));
   }
@@ -138,7 +139,7 @@ static void test_two_chambers(void) {
   CHECK(worst_v < 1e-12, "volumes do not follow the wall: %g", worst_v);
   CHECK(wrong_way == 0, "%d samples with flow against the pressure", wrong_way);
   CHECK(dp_max > 1e5, "the test is too gentle: dp %g", dp_max);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- piston_chamber: cavitation ---------------------------------------- */
@@ -147,12 +148,12 @@ static void test_cavitation(const char *air_set) {
   const char *paths[] = {"ch.p", "ch.V",   "ch.F",   "ch.gas",
                          "ch.m", "feed.Q", "dyno.F", "dyno.v"};
   const char *sets[] = {air_set};
-  dm_sim s;
-  int rc =
-      dm_sim_run(&s, MODELS "cavitation.yaml", sets, air_set ? 1 : 0, paths, 8);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "cavitation.yaml", sets, air_set ? 1 : 0,
+                         paths, 8);
   CHECK(rc == 0, "%s", s.err.msg);
   if (rc) {
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
     return;
   }
   const double A = 5e-4, p_vap = 2000, w = 100, p_tank = 3e5, rho = 860;
@@ -165,17 +166,18 @@ static void test_cavitation(const char *air_set) {
   double inflow = 0, inflow_abs = 0, worst_m = 0;
   double t_rec = -1, p_max_after = 0;
   for (size_t k = 0; k < s.n; k++) {
-    const double t = s.t[k], p = dm_sim_at(&s, k, 0);
-    const double gas = dm_sim_at(&s, k, 3), F = dm_sim_at(&s, k, 2);
-    worst_f = fmax(worst_f, fabs(F - A * p) + fabs(dm_sim_at(&s, k, 6) + F));
+    const double t = s.t[k], p = dm_runsim_at(&s, k, 0);
+    const double gas = dm_runsim_at(&s, k, 3), F = dm_runsim_at(&s, k, 2);
+    worst_f = fmax(worst_f, fabs(F - A * p) + fabs(dm_runsim_at(&s, k, 6) + F));
     if (k > 0) {
-      const double dq = 0.5 * (dm_sim_at(&s, k, 5) + dm_sim_at(&s, k - 1, 5)) *
+      const double dq = 0.5 *
+                        (dm_runsim_at(&s, k, 5) + dm_runsim_at(&s, k - 1, 5)) *
                         (t - s.t[k - 1]);
       inflow += dq;
       inflow_abs += fabs(dq);
     }
-    worst_m = fmax(worst_m, fabs(dm_sim_at(&s, k, 4) - dm_sim_at(&s, 0, 4) -
-                                 rho * inflow));
+    worst_m = fmax(worst_m, fabs(dm_runsim_at(&s, k, 4) -
+                                 dm_runsim_at(&s, 0, 4) - rho * inflow));
     if (t < T / 2) { /* first expansion and its recovery */
       if (gas > 0.01) {
         n_cav++;
@@ -231,15 +233,15 @@ static void test_cavitation(const char *air_set) {
   CHECK(t_rec > T / 4 + 0.005 && t_rec < T / 2,
         "no recovery after reversal: %g s", t_rec);
   CHECK(p_max_after > 2 * p_tank, "pressure did not recover: %g", p_max_after);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- gas_reservoir ------------------------------------------------------ */
 
 static void test_reservoir(void) {
   const char *paths[] = {"res.p", "res.V_gas", "res.V_oil", "foot.p"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "reservoir_fill.yaml", NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "reservoir_fill.yaml", NULL, 0, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   const double Vg0 = 2e-4, p0 = 3e5, Vo0 = 1.5e-4, head = 1500;
   const double Qa = 1e-4, w = 2 * pi;
@@ -247,46 +249,46 @@ static void test_reservoir(void) {
   for (size_t k = 0; k < s.n; k++) {
     /* V_oil = V_oil0 + integral of Q a sin(w t) */
     const double dV = Qa / w * (1 - cos(w * s.t[k]));
-    worst_v = fmax(worst_v, fabs(dm_sim_at(&s, k, 2) - (Vo0 + dV)) +
-                                fabs(dm_sim_at(&s, k, 1) - (Vg0 - dV)));
+    worst_v = fmax(worst_v, fabs(dm_runsim_at(&s, k, 2) - (Vo0 + dV)) +
+                                fabs(dm_runsim_at(&s, k, 1) - (Vg0 - dV)));
     const double pg = p0 * pow(Vg0 / (Vg0 - dV), 1.4);
-    worst_p = fmax(worst_p, fabs(dm_sim_at(&s, k, 0) - pg) / pg +
-                                fabs(dm_sim_at(&s, k, 3) - pg - head) / pg);
+    worst_p = fmax(worst_p, fabs(dm_runsim_at(&s, k, 0) - pg) / pg +
+                                fabs(dm_runsim_at(&s, k, 3) - pg - head) / pg);
   }
   printf("gas_reservoir: max |V_oil - V_oil0 - int Q| = %.2e m^3, max "
          "relative |p - p0 (V_g0/V_gas)^1.4| = %.2e\n",
          worst_v, worst_p);
   CHECK(worst_v < 1e-7 * Vg0, "oil volume error %g", worst_v);
   CHECK(worst_p < 1e-6, "gas pressure error %g", worst_p);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 /* ---- floating piston: mass + piston_chamber + gas_spring --------------- */
 
 static void test_floating_piston(void) {
   const char *paths[] = {"oil.p", "gas.p", "fp.a.x", "oil.m", "fp.v"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, MODELS "floating_piston.yaml", NULL, 0, paths, 5);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "floating_piston.yaml", NULL, 0, paths, 5);
   CHECK(rc == 0, "%s", s.err.msg);
   const double A = 15e-4, Vg0 = 1.5e-4, p0 = 14e5, rho = 860;
   const double pumped = 40e-6 * 0.45; /* the table: 40 ml/s for 0.45 s */
   double worst_eq = 0, worst_gas = 0, v_max = 0;
   for (size_t k = 0; k < s.n; k++) {
-    const double x = dm_sim_at(&s, k, 2), pg = dm_sim_at(&s, k, 1);
+    const double x = dm_runsim_at(&s, k, 2), pg = dm_runsim_at(&s, k, 1);
     /* the gas follows the piston: V_gas = V_g0 - A x */
     worst_gas =
         fmax(worst_gas, fabs(pg - p0 * pow(Vg0 / (Vg0 - A * x), 1.4)) / pg);
     if (s.t[k] >= 1.0) /* settled: static equilibrium of the piston */
-      worst_eq = fmax(worst_eq, fabs(dm_sim_at(&s, k, 0) - pg) / pg);
-    v_max = fmax(v_max, fabs(dm_sim_at(&s, k, 4)));
+      worst_eq = fmax(worst_eq, fabs(dm_runsim_at(&s, k, 0) - pg) / pg);
+    v_max = fmax(v_max, fabs(dm_runsim_at(&s, k, 4)));
   }
   const size_t e = s.n - 1;
-  const double x_end = dm_sim_at(&s, e, 2),
-               dm = dm_sim_at(&s, e, 3) - dm_sim_at(&s, 0, 3);
+  const double x_end = dm_runsim_at(&s, e, 2),
+               dm = dm_runsim_at(&s, e, 3) - dm_runsim_at(&s, 0, 3);
   printf("floating piston: settled |p_oil - p_gas| / p = %.2e at p = %.4g "
          "bar; p_gas vs p0 (V0/V)^1.4: %.2e; pumped %.4g ml, piston swept "
          "%.4g ml (the rest compressed the oil), oil mass gained %.6g g\n",
-         worst_eq, dm_sim_at(&s, e, 1) / 1e5, worst_gas, pumped * 1e6,
+         worst_eq, dm_runsim_at(&s, e, 1) / 1e5, worst_gas, pumped * 1e6,
          A * x_end * 1e6, dm * 1e3);
   CHECK(worst_eq < 1e-6, "p_oil != p_gas at rest: %g", worst_eq);
   CHECK(worst_gas < 1e-9, "gas pressure off the polytrope: %g", worst_gas);
@@ -296,8 +298,8 @@ static void test_floating_piston(void) {
    * fraction 1e-3: V dp / K_eff) */
   CHECK(A * x_end < pumped && A * x_end > 0.99 * pumped,
         "piston swept %g of %g m^3", A * x_end, pumped);
-  CHECK(fabs(dm_sim_at(&s, e, 4)) < 1e-6 * v_max, "piston still moving");
-  dm_sim_free(&s);
+  CHECK(fabs(dm_runsim_at(&s, e, 4)) < 1e-6 * v_max, "piston still moving");
+  dm_runsim_free(&s);
 }
 
 /* ---- Jacobians at the special points ----------------------------------- */

@@ -5,7 +5,7 @@
  * levels. tests/composite/test_composite.sh checks the numbers. */
 #include <string.h>
 
-#include "dm_sim.h"
+#include "dm_runsim.h"
 #include "dm_test.h"
 
 static dm_registry *tc_registry(void) {

@@ -2,7 +2,7 @@
  * probes and overrides, through the public API. */
 #include <string.h>
 
-#include "dm_sim.h"
+#include "dm_runsim.h"
 #include "dm_strmap.h"
 #include "dm_test.h"
 
@@ -81,95 +81,95 @@ static void test_structure(void) {
 
 static void test_signals(void) {
   const char *paths[] = {"f.F", "body.v", "pump.Q", "tank.a.p"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, "models/tri_table.yaml", NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, "models/tri_table.yaml", NULL, 0, paths, 4);
   CHECK(rc == 0, "%s", s.err.msg);
   double worst_v = 0;
   for (size_t k = 0; k < s.n && !rc; k++) {
     double t = s.t[k];
     double F = t <= 0.5 ? 20 * t : 20 * (1 - t);
-    CHECK(fabs(dm_sim_at(&s, k, 0) - F) < 1e-9, "table at %g: %g", t,
-          dm_sim_at(&s, k, 0));
+    CHECK(fabs(dm_runsim_at(&s, k, 0) - F) < 1e-9, "table at %g: %g", t,
+          dm_runsim_at(&s, k, 0));
     /* v = integral of F/m: t^2 * 5 on the way up */
     double v = t <= 0.5 ? 5 * t * t : 2.5 - 5 * (1 - t) * (1 - t);
-    worst_v = fmax(worst_v, fabs(dm_sim_at(&s, k, 1) - v));
+    worst_v = fmax(worst_v, fabs(dm_runsim_at(&s, k, 1) - v));
     /* triangle: 0 at t = 0, peak at T/4 = 0.1 s */
     double u = fmod(t / 0.4 + 0.25, 1.0);
     double q = u < 0.5 ? -1 + 4 * u : 1 - 4 * (u - 0.5);
-    CHECK(fabs(dm_sim_at(&s, k, 2) - q * 2.0 / 60000) < 1e-12,
-          "triangle at %g: %g", t, dm_sim_at(&s, k, 2));
+    CHECK(fabs(dm_runsim_at(&s, k, 2) - q * 2.0 / 60000) < 1e-12,
+          "triangle at %g: %g", t, dm_runsim_at(&s, k, 2));
     double p = t <= 0.1 ? 1e5 : t >= 0.3 ? 3e5 : 1e5 + 1e6 * (t - 0.1);
     /* The node pressure is an unknown, and outputs are interpolated
      * between steps: at the ramp's kinks that costs a little accuracy. */
-    CHECK(fabs(dm_sim_at(&s, k, 3) - p) < 1e-5 * p, "ramp at %g: %.9g", t,
-          dm_sim_at(&s, k, 3));
+    CHECK(fabs(dm_runsim_at(&s, k, 3) - p) < 1e-5 * p, "ramp at %g: %.9g", t,
+          dm_runsim_at(&s, k, 3));
   }
   CHECK(worst_v < 1e-5, "velocity from the table force: error %g", worst_v);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_csv_input(void) {
   const char *paths[] = {"pump.Q", "ch.p"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, "models/csv_input.yaml", NULL, 0, paths, 2);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, "models/csv_input.yaml", NULL, 0, paths, 2);
   CHECK(rc == 0, "%s", s.err.msg);
   double qmax = 30e-3 / 60, worst = 0;
   for (size_t k = 0; k < s.n; k++) {
     double t = s.t[k];
     double q = t <= 0.5 ? qmax * t / 0.5 : qmax * (1 - t) / 0.5;
-    CHECK(fabs(dm_sim_at(&s, k, 0) - q) < 1e-15, "Q(%g) = %g, want %g", t,
-          dm_sim_at(&s, k, 0), q);
+    CHECK(fabs(dm_runsim_at(&s, k, 0) - q) < 1e-15, "Q(%g) = %g, want %g", t,
+          dm_runsim_at(&s, k, 0), q);
     /* p = p0 + K/V * integral of Q */
     double vol = t <= 0.5 ? qmax * t * t : qmax * (0.5 - (1 - t) * (1 - t));
-    worst = fmax(worst, fabs(dm_sim_at(&s, k, 1) - (1e5 + 1e12 * vol)));
+    worst = fmax(worst, fabs(dm_runsim_at(&s, k, 1) - (1e5 + 1e12 * vol)));
   }
   CHECK(worst < 1e-6 * 2.5e8, "pressure from the CSV flow: error %g", worst);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_overrides(void) {
   const char *paths[] = {"chamber.p"};
   const char *sets[] = {"chamber.p0=20 bar", "solver.t_end=2 ms"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, "models/drain_laminar.yaml", sets, 2, paths, 1);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, "models/drain_laminar.yaml", sets, 2, paths, 1);
   CHECK(rc == 0, "%s", s.err.msg);
-  CHECK(s.n == 201 && fabs(dm_sim_at(&s, 0, 0) - 20e5) < 1e-6,
+  CHECK(s.n == 201 && fabs(dm_runsim_at(&s, 0, 0) - 20e5) < 1e-6,
         "override not applied: %zu samples, p0 %g", s.n,
-        s.n ? dm_sim_at(&s, 0, 0) : 0);
-  dm_sim_free(&s);
+        s.n ? dm_runsim_at(&s, 0, 0) : 0);
+  dm_runsim_free(&s);
   const char *bad[] = {"chamber.p00=20 bar"};
-  rc = dm_sim_run(&s, "models/drain_laminar.yaml", bad, 1, paths, 1);
+  rc = dm_runsim_run(&s, "models/drain_laminar.yaml", bad, 1, paths, 1);
   CHECK(rc == DM_EUSAGE &&
             strcmp(s.err.msg, "--set chamber.p00: component 'chamber' "
                               "(chamber) has no parameter 'p00'") == 0,
         "%d %s", rc, s.err.msg);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   const char *unit[] = {"chamber.p0=20 kg"};
-  rc = dm_sim_run(&s, "models/drain_laminar.yaml", unit, 1, paths, 1);
+  rc = dm_runsim_run(&s, "models/drain_laminar.yaml", unit, 1, paths, 1);
   CHECK(rc == DM_EINPUT &&
             strstr(s.err.msg, "--set chamber.p0:1:1: "
                               "parameter 'p0' of 'chamber'") == s.err.msg,
         "%d %s", rc, s.err.msg);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_probe_errors(void) {
   const char *paths[] = {"chamber.pressure"};
-  dm_sim s;
-  int rc = dm_sim_run(&s, "models/drain_laminar.yaml", NULL, 0, paths, 1);
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, "models/drain_laminar.yaml", NULL, 0, paths, 1);
   CHECK(rc == DM_EINPUT &&
             strstr(s.err.msg, "output 'chamber.pressure': "
                               "component 'chamber' (chamber) "
                               "has no 'pressure'; it has: p") == s.err.msg,
         "%s", s.err.msg);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   const char *p2[] = {"nowhere.p"};
-  rc = dm_sim_run(&s, "models/drain_laminar.yaml", NULL, 0, p2, 1);
+  rc = dm_runsim_run(&s, "models/drain_laminar.yaml", NULL, 0, p2, 1);
   CHECK(rc == DM_EINPUT &&
             strcmp(s.err.msg, "output 'nowhere.p': no component or node named "
                               "'nowhere'") == 0,
         "%s", s.err.msg);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_merge_keys(void) {

@@ -7,7 +7,7 @@
 
 #include "dm_dae.h"
 #include "dm_eqtest.h"
-#include "dm_sim.h"
+#include "dm_runsim.h"
 #include "dm_test.h"
 
 /* The law of components/flow_law.c, written the way dm_orifice_flow
@@ -76,7 +76,8 @@ static const char *write_model(const char *text) {
   return eq_path;
 }
 
-static int drain(const char *type, const dm_component_type *extra, dm_sim *s) {
+static int drain(const char *type, const dm_component_type *extra,
+                 dm_runsim *s) {
   char text[1024];
   snprintf(text, sizeof text,
            "name: drain_orifice\n"
@@ -92,7 +93,7 @@ static int drain(const char *type, const dm_component_type *extra, dm_sim *s) {
   const char *path = write_model(text);
   const char *paths[] = {"chamber.p", "tank.Q"};
   const dm_component_type *list[] = {extra, NULL};
-  int rc = dm_sim_run_with(s, extra ? list : NULL, path, NULL, 0, paths, 2);
+  int rc = dm_runsim_run_with(s, extra ? list : NULL, path, NULL, 0, paths, 2);
   unlink(path);
   CHECK(rc == 0, "%s: %s", type, s->err.msg);
   return rc;
@@ -107,7 +108,7 @@ static void test_orifice_sim(void) {
         err.msg);
   if (!eq || !var)
     return;
-  dm_sim c, e, v;
+  dm_runsim c, e, v;
   int rc = drain("orifice", NULL, &c);
   rc |= drain("orifice_eq", eq, &e);
   rc |= drain("orifice_var", var, &v);
@@ -116,12 +117,13 @@ static void test_orifice_sim(void) {
           e.n, v.n);
     double worst = 0, worst_q = 0, worst_v = 0;
     for (size_t k = 0; k < c.n && k < e.n && k < v.n; k++) {
-      const double pc = dm_sim_at(&c, k, 0);
-      worst = fmax(worst, fabs(dm_sim_at(&e, k, 0) - pc) / fabs(pc));
-      worst_v = fmax(worst_v, fabs(dm_sim_at(&v, k, 0) - pc) / fabs(pc));
-      worst_q = fmax(worst_q, fabs(dm_sim_at(&e, k, 1) - dm_sim_at(&c, k, 1)));
+      const double pc = dm_runsim_at(&c, k, 0);
+      worst = fmax(worst, fabs(dm_runsim_at(&e, k, 0) - pc) / fabs(pc));
+      worst_v = fmax(worst_v, fabs(dm_runsim_at(&v, k, 0) - pc) / fabs(pc));
+      worst_q =
+          fmax(worst_q, fabs(dm_runsim_at(&e, k, 1) - dm_runsim_at(&c, k, 1)));
     }
-    const double p_end = dm_sim_at(&c, c.n - 1, 0);
+    const double p_end = dm_runsim_at(&c, c.n - 1, 0);
     printf("drain through an orifice, 50 -> %.4g bar in 20 ms: max relative "
            "|p_eq - p_C| = %.3g (flows direct, %ld vs %ld steps), %.3g (flow "
            "as internal unknown), max |Q_eq - Q_C| = %.3g m^3/s\n",
@@ -130,9 +132,9 @@ static void test_orifice_sim(void) {
     CHECK(worst < 1e-9, "equation orifice differs by %g", worst);
     CHECK(worst_v < 1e-6, "orifice with internal Q differs by %g", worst_v);
   }
-  dm_sim_free(&c);
-  dm_sim_free(&e);
-  dm_sim_free(&v);
+  dm_runsim_free(&c);
+  dm_runsim_free(&e);
+  dm_runsim_free(&v);
   dm_eqtype_free(eq);
   dm_eqtype_free(var);
 }
@@ -243,21 +245,22 @@ static void test_oscillator(void) {
                   "1e-8}\n");
   const char *paths[] = {"osc.x", "osc.v", "osc.f", "ground.F"};
   const dm_component_type *list[] = {t, NULL};
-  dm_sim s;
-  int rc = dm_sim_run_with(&s, list, path, NULL, 0, paths, 4);
+  dm_runsim s;
+  int rc = dm_runsim_run_with(&s, list, path, NULL, 0, paths, 4);
   unlink(path);
   CHECK(rc == 0, "%s", s.err.msg);
   if (!rc) {
     const double w = 2 * M_PI, x0 = 0.01;
     double worst = 0, worst_e = 0, worst_f = 0;
     for (size_t k = 0; k < s.n; k++) {
-      const double x = dm_sim_at(&s, k, 0), v = dm_sim_at(&s, k, 1);
+      const double x = dm_runsim_at(&s, k, 0), v = dm_runsim_at(&s, k, 1);
       worst = fmax(worst, fabs(x - x0 * cos(w * s.t[k])));
       const double e = 0.5 * v * v + 0.5 * w * w * x * x,
                    e0 = 0.5 * w * w * x0 * x0;
       worst_e = fmax(worst_e, fabs(e - e0) / e0);
       /* the ground holds the spring: its reaction balances f */
-      worst_f = fmax(worst_f, fabs(dm_sim_at(&s, k, 2) + dm_sim_at(&s, k, 3)));
+      worst_f =
+          fmax(worst_f, fabs(dm_runsim_at(&s, k, 2) + dm_runsim_at(&s, k, 3)));
     }
     printf("mass-spring in equations over 10 periods: max |x - x0 cos wt| = "
            "%.3g m (%.3g of x0), energy drift %.3g, ground balance %.3g N, "
@@ -270,7 +273,7 @@ static void test_oscillator(void) {
      * of the force nominal (100 N), as for the C mass in test_closed_form */
     CHECK(worst_f < 100 * 1e-8 * 100, "ground reaction mismatch %g", worst_f);
   }
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
   dm_eqtype_free(t);
 }
 

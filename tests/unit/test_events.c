@@ -2,7 +2,7 @@
  * component types registered beside the built-ins. */
 #include <string.h>
 
-#include "dm_sim.h"
+#include "dm_runsim.h"
 #include "dm_test.h"
 
 /* --- relay_pump: flow +Q until p_hi, then -Q until p_lo, and so on. */
@@ -155,24 +155,24 @@ static const dm_component_type timer_type = {
 static const dm_component_type *const ev_types[] = {&relay_type, &faulty_type,
                                                     &timer_type, NULL};
 
-static int ev_simulate(dm_sim *s, const char *model, const char *const *sets,
+static int ev_simulate(dm_runsim *s, const char *model, const char *const *sets,
                        size_t n_sets, const char *path) {
   const char *paths[] = {path};
-  return dm_sim_run_with(s, ev_types, model, sets, n_sets, paths, 1);
+  return dm_runsim_run_with(s, ev_types, model, sets, n_sets, paths, 1);
 }
 
 static void test_relay(void) {
-  dm_sim s;
+  dm_runsim s;
   const char *paths[] = {"ch.p", "pump.Q"};
-  int rc = dm_sim_run_with(&s, ev_types, "models/test_types/relay.yaml", NULL,
-                           0, paths, 2);
+  int rc = dm_runsim_run_with(&s, ev_types, "models/test_types/relay.yaml",
+                              NULL, 0, paths, 2);
   CHECK(rc == 0, "%s", s.err.msg);
   /* dp/dt = K Q / V = 1.5e7 Pa/s: 1 -> 10 bar in 0.06 s, then 10 -> 4 bar
    * in 0.04 s, 4 -> 10 bar in 0.04 s, ... */
   double r = 1.5e9 * 1e-6 / 1e-4, worst = 0;
   int switches = 0;
   for (size_t k = 0; k < s.n; k++) {
-    if (k > 0 && dm_sim_at(&s, k, 1) * dm_sim_at(&s, k - 1, 1) < 0)
+    if (k > 0 && dm_runsim_at(&s, k, 1) * dm_runsim_at(&s, k - 1, 1) < 0)
       switches++;
     double t = s.t[k], p;
     if (t <= 0.06) {
@@ -181,7 +181,7 @@ static void test_relay(void) {
       double u = fmod(t - 0.06, 0.08);
       p = u < 0.04 ? 10e5 - r * u : 4e5 + r * (u - 0.04);
     }
-    worst = fmax(worst, fabs(dm_sim_at(&s, k, 0) - p));
+    worst = fmax(worst, fabs(dm_runsim_at(&s, k, 0) - p));
   }
   printf("relay pump: %ld root returns, %d switches, max |p - exact| = %.3g "
          "Pa\n",
@@ -190,7 +190,7 @@ static void test_relay(void) {
   CHECK(switches == 5, "switches %d", switches);
   CHECK(s.st.events >= 5, "root returns %ld", s.st.events);
   CHECK(worst < 1.0, "pressure error %g Pa (root location)", worst);
-  dm_sim_free(&s);
+  dm_runsim_free(&s);
 }
 
 static void test_faults(void) {
@@ -202,7 +202,7 @@ static void test_faults(void) {
     char set[32];
     snprintf(set, sizeof set, "bad.mode=%d", mode);
     const char *sets[] = {set};
-    dm_sim s;
+    dm_runsim s;
     int rc = ev_simulate(&s, "models/test_types/faulty.yaml", sets, 1, "ch.p");
     CHECK(rc == DM_ESOLVER, "mode %d: rc %d %s", mode, rc, s.err.msg);
     CHECK(strstr(s.err.msg, want[mode]) != NULL, "mode %d: %s", mode,
@@ -217,10 +217,11 @@ static void test_faults(void) {
           "mode %d: %zu samples before the failure at %g", mode, s.n, tr);
     double worst = 0;
     for (size_t k = 0; k < s.n; k++)
-      worst = fmax(worst, fabs(dm_sim_at(&s, k, 0) - (1e5 + 1.5e7 * s.t[k])));
+      worst =
+          fmax(worst, fabs(dm_runsim_at(&s, k, 0) - (1e5 + 1.5e7 * s.t[k])));
     CHECK(worst < 1e-3, "mode %d: samples before the failure wrong by %g", mode,
           worst);
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 
@@ -231,7 +232,7 @@ static void test_root_on_output_time(void) {
     char set[32];
     snprintf(set, sizeof set, "pump.flip=%d", flip);
     const char *sets[] = {set};
-    dm_sim s;
+    dm_runsim s;
     int rc = ev_simulate(&s, "models/test_types/timer.yaml", sets, 1, "ch.p");
     CHECK(rc == 0, "flip %d: %s", flip, s.err.msg);
     CHECK(s.n == 101, "flip %d: %zu samples", flip, s.n);
@@ -239,13 +240,13 @@ static void test_root_on_output_time(void) {
     for (size_t k = 0; k < s.n; k++) {
       double t = s.t[k];
       double p = flip && t > 0.05 ? 1e5 + r * (0.1 - t) : 1e5 + r * t;
-      worst = fmax(worst, fabs(dm_sim_at(&s, k, 0) - p));
+      worst = fmax(worst, fabs(dm_runsim_at(&s, k, 0) - p));
     }
     CHECK(worst < 1.0, "flip %d: pressure error %g Pa", flip, worst);
     CHECK(s.st.steps > 0 && s.st.res_evals > s.st.steps,
           "flip %d: counters %ld steps %ld residuals", flip, s.st.steps,
           s.st.res_evals);
-    dm_sim_free(&s);
+    dm_runsim_free(&s);
   }
 }
 

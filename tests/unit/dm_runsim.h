@@ -1,7 +1,7 @@
 /* Test helper: load a model, simulate it through the public API and keep
  * the series of a few output paths. */
-#ifndef DM_SIM_H
-#define DM_SIM_H
+#ifndef DM_RUNSIM_H
+#define DM_RUNSIM_H
 
 #include <stdlib.h>
 #include <string.h>
@@ -10,7 +10,7 @@
 #include "dm_probe.h"
 #include "dm_solver.h"
 
-typedef struct dm_sim {
+typedef struct dm_runsim {
   size_t n_paths, n, cap;
   double *t; /* n samples */
   double *v; /* n x n_paths */
@@ -19,11 +19,11 @@ typedef struct dm_sim {
   dm_solver_stats st;
   dm_error err;
   int rc;
-} dm_sim;
+} dm_runsim;
 
-static inline int dm_sim_sample(void *user, double t, const double *y,
-                                const double *yp, dm_error *err) {
-  dm_sim *s = user;
+static inline int dm_runsim_sample(void *user, double t, const double *y,
+                                   const double *yp, dm_error *err) {
+  dm_runsim *s = user;
   (void)err;
   if (s->n == s->cap) {
     s->cap = s->cap ? 2 * s->cap : 1024;
@@ -39,11 +39,11 @@ static inline int dm_sim_sample(void *user, double t, const double *y,
 
 /* Returns the error code; s->err holds the message. `extra` is a
  * NULL-terminated list of types registered beside the built-ins, or NULL. */
-static inline int dm_sim_run_with(dm_sim *s,
-                                  const dm_component_type *const *extra,
-                                  const char *path, const char *const *sets,
-                                  size_t n_sets, const char *const *paths,
-                                  size_t n_paths) {
+static inline int dm_runsim_run_with(dm_runsim *s,
+                                     const dm_component_type *const *extra,
+                                     const char *path, const char *const *sets,
+                                     size_t n_sets, const char *const *paths,
+                                     size_t n_paths) {
   memset(s, 0, sizeof *s);
   dm_registry *reg = NULL;
   dm_model *m = NULL;
@@ -61,7 +61,7 @@ static inline int dm_sim_run_with(dm_sim *s,
   for (size_t i = 0; !rc && i < n_paths; i++)
     rc = dm_probe_resolve(s->net, paths[i], NULL, &s->pr[i], &s->err);
   if (!rc)
-    rc = dm_solver_run(s->net, &m->opts, dm_sim_sample, s, &s->st, &s->err);
+    rc = dm_solver_run(s->net, &m->opts, dm_runsim_sample, s, &s->st, &s->err);
   dm_netlist_free(s->net);
   s->net = NULL;
   dm_model_free(m);
@@ -70,19 +70,19 @@ static inline int dm_sim_run_with(dm_sim *s,
   return rc;
 }
 
-static inline int dm_sim_run(dm_sim *s, const char *path,
-                             const char *const *sets, size_t n_sets,
-                             const char *const *paths, size_t n_paths) {
-  return dm_sim_run_with(s, NULL, path, sets, n_sets, paths, n_paths);
+static inline int dm_runsim_run(dm_runsim *s, const char *path,
+                                const char *const *sets, size_t n_sets,
+                                const char *const *paths, size_t n_paths) {
+  return dm_runsim_run_with(s, NULL, path, sets, n_sets, paths, n_paths);
 }
 
-static inline void dm_sim_free(dm_sim *s) {
+static inline void dm_runsim_free(dm_runsim *s) {
   free(s->t);
   free(s->v);
   free(s->pr);
 }
 
-static inline double dm_sim_at(const dm_sim *s, size_t k, size_t path) {
+static inline double dm_runsim_at(const dm_runsim *s, size_t k, size_t path) {
   return s->v[k * s->n_paths + path];
 }
 
