@@ -56,6 +56,12 @@ typedef struct fit_ctx {
   /* per free parameter: the cost's noise seen by the last Jacobian */
   double cost_noise[64];
   char rtol_set[64]; /* "solver.rtol=..." or "" */
+  /* the model prepared once for every file; its targets are the free
+   * parameters' targets in order (target b of parameter k at
+   * tgt0[k] + b), with values per task in tvals[slot] */
+  dm_simexp *x;
+  size_t n_tgt, *tgt0;
+  double **tvals; /* per slot * file: n_tgt values */
   /* batch work queue */
   pthread_mutex_t lock;
   size_t first, next, n_tasks;
@@ -101,46 +107,19 @@ static double fit_u_of_q(const fit_ctx *cx, size_t o, double q) {
 static void fit_task(fit_ctx *cx, size_t s, size_t f) {
   const dm_fit_problem *pb = cx->pb;
   const dm_experiment *e = pb->e;
-  size_t n_t = 0;
-  for (size_t k = 0; k < cx->n_free; k++)
-    n_t += e->free[k].n_targets;
-  size_t n_sets = pb->n_sets + n_t + 1;
-  const char **sets = calloc(n_sets, sizeof *sets);
-  char *buf = calloc(n_t ? n_t : 1, 320);
   dm_error *err = &cx->errs[s * pb->n_data + f];
-  int rc = DM_ENOMEM;
-  if (sets && buf) {
-    size_t j = 0;
-    if (cx->rtol_set[0])
-      sets[j++] = cx->rtol_set;
-    else
-      n_sets--;
-    for (size_t i = 0; i < pb->n_sets; i++)
-      sets[j++] = pb->sets[i];
-    size_t b = 0;
-    for (size_t k = 0; k < cx->n_free; k++) {
-      double th = fit_theta(cx, k, cx->zs[s][k]);
-      /* a per-group copy sets its targets only on its group's files */
-      if (e->free[k].group1 && e->free[k].group1 - 1 != pb->data[f].group) {
-        n_sets -= e->free[k].n_targets;
-        b += e->free[k].n_targets;
-        continue;
-      }
-      for (size_t t = 0; t < e->free[k].n_targets; t++, b++) {
-        snprintf(buf + 320 * b, 320, "%s=%.17g", e->free[k].targets[t], th);
-        sets[j++] = buf + 320 * b;
-      }
-    }
-    dm_simexp_out out = {.pred = cx->pred[s] + f * cx->nc};
-    rc = dm_simexp_run(pb->model, e, &pb->data[f], sets, n_sets, &out, err);
-    cx->valid[s][f] = out.n_valid;
-  } else {
-    dm_error_set(err, DM_ENOMEM, "out of memory");
-    cx->valid[s][f] = 0;
+  double *v = cx->tvals[s * pb->n_data + f];
+  for (size_t k = 0; k < cx->n_free; k++) {
+    double th = fit_theta(cx, k, cx->zs[s][k]);
+    /* a per-group copy sets its targets only on its group's files */
+    if (e->free[k].group1 && e->free[k].group1 - 1 != pb->data[f].group)
+      th = NAN;
+    for (size_t t = 0; t < e->free[k].n_targets; t++)
+      v[cx->tgt0[k] + t] = th;
   }
-  cx->rcs[s * pb->n_data + f] = rc;
-  free(sets);
-  free(buf);
+  dm_simexp_out out = {.pred = cx->pred[s] + f * cx->nc};
+  cx->rcs[s * pb->n_data + f] = dm_simexp_eval(cx->x, f, v, &out, err);
+  cx->valid[s][f] = out.n_valid;
 }
 
 static void *fit_worker(void *arg) {
@@ -383,6 +362,38 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
       if (!(cx->pred[s][j] = calloc(pb->data[j / cx->nc].n, sizeof(double))))
         return dm_error_set(err, DM_ENOMEM, "out of memory");
   }
+  if (!(cx->tgt0 = calloc(cx->n_free + 1, sizeof *cx->tgt0)))
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  for (size_t k = 0; k < cx->n_free; k++) {
+    cx->tgt0[k] = cx->n_tgt;
+    cx->n_tgt += e->free[k].n_targets;
+  }
+  const char **tg = calloc(cx->n_tgt + 1, sizeof *tg);
+  const char **sets = calloc(pb->n_sets + 1, sizeof *sets);
+  cx->tvals = calloc(cx->n_slots * pb->n_data, sizeof *cx->tvals);
+  if (!tg || !sets || !cx->tvals) {
+    free(tg);
+    free(sets);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  for (size_t k = 0; k < cx->n_free; k++)
+    for (size_t t = 0; t < e->free[k].n_targets; t++)
+      tg[cx->tgt0[k] + t] = e->free[k].targets[t];
+  size_t n_sets = 0;
+  if (cx->rtol_set[0])
+    sets[n_sets++] = cx->rtol_set;
+  for (size_t i = 0; i < pb->n_sets; i++)
+    sets[n_sets++] = pb->sets[i];
+  int threads = pb->threads > 1 ? pb->threads : 1;
+  int rc = dm_simexp_open(pb->model, e, pb->data, pb->n_data, sets, n_sets, tg,
+                          cx->n_tgt, threads, &cx->x, err);
+  free(tg);
+  free(sets);
+  if (rc)
+    return rc;
+  for (size_t i = 0; i < cx->n_slots * pb->n_data; i++)
+    if (!(cx->tvals[i] = calloc(cx->n_tgt + 1, sizeof **cx->tvals)))
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
   /* each compared signal is weighed by its measured standard deviation */
   for (size_t c = 0; c < cx->nc; c++) {
     cx->scale[c] = dm_data_std(pb->data, pb->n_data, c);
@@ -400,6 +411,11 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
 }
 
 static void fit_free_ctx(fit_ctx *cx) {
+  dm_simexp_close(cx->x);
+  for (size_t i = 0; cx->tvals && i < cx->n_slots * cx->pb->n_data; i++)
+    free(cx->tvals[i]);
+  free(cx->tvals);
+  free(cx->tgt0);
   for (size_t s = 0; cx->pred && s < cx->n_slots; s++) {
     for (size_t j = 0; cx->pred[s] && j < cx->pb->n_data * cx->nc; j++)
       free(cx->pred[s][j]);

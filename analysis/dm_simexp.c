@@ -5,10 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <pthread.h>
+
 #include "dm_builtin.h"
-#include "dm_probe.h"
-#include "dm_record.h"
-#include "dm_solver.h"
+#include "dm_sim.h"
 
 int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
                    dm_registry **reg, dm_model **m, dm_netlist **net,
@@ -33,95 +33,223 @@ void dm_simexp_unload(dm_registry *reg, dm_model *m, dm_netlist *net) {
   dm_registry_free(reg);
 }
 
-/* A YAML double-quoted scalar of s. */
-static void simexp_quote(char *buf, size_t len, const char *s) {
-  size_t k = 0;
-  if (k + 1 < len)
-    buf[k++] = '"';
-  for (; *s && k + 3 < len; s++) {
-    if (*s == '"' || *s == '\\')
-      buf[k++] = '\\';
-    buf[k++] = *s;
-  }
-  if (k + 1 < len)
-    buf[k++] = '"';
-  buf[k] = '\0';
-}
-
-/* Linear interpolation of the recorded samples at the data's times; only
- * the data times the run reached are filled. */
-static size_t simexp_resample(const dm_record *r, const dm_data *d,
-                              double **pred) {
+/* Linear interpolation of the recorded rows (time, then one value per
+ * compared output) at the data's times; only the data times the run
+ * reached are filled. */
+static size_t simexp_resample(const double *rows, size_t n_rows, size_t w,
+                              const dm_data *d, double **pred) {
   size_t k = 0, filled = 0;
-  if (!r->n)
+  if (!n_rows)
     return 0;
-  double t_first = dm_record_row(r, 0)[0];
-  double t_last = dm_record_row(r, r->n - 1)[0];
+  double t_first = rows[0];
+  double t_last = rows[(n_rows - 1) * w];
   for (size_t i = 0; i < d->n; i++) {
     double t = d->t[i];
     /* the last output time may differ from the data's by rounding */
     if (t > t_last + 1e-9 * (fabs(t_last) + (t_last - t_first)))
       break;
-    while (k + 2 < r->n && dm_record_row(r, k + 1)[0] <= t)
+    while (k + 2 < n_rows && rows[(k + 1) * w] <= t)
       k++;
-    const double *a = dm_record_row(r, k);
-    const double *b = r->n > 1 ? dm_record_row(r, k + 1) : a;
-    double w = r->n > 1 ? (t - a[0]) / (b[0] - a[0]) : 0.0;
-    w = w < 0 ? 0 : (w > 1 ? 1 : w);
-    for (size_t c = 0; c < r->n_probes; c++)
-      pred[c][i] = a[1 + c] + w * (b[1 + c] - a[1 + c]);
+    const double *a = rows + k * w;
+    const double *b = n_rows > 1 ? a + w : a;
+    double u = n_rows > 1 ? (t - a[0]) / (b[0] - a[0]) : 0.0;
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    for (size_t c = 0; c + 1 < w; c++)
+      pred[c][i] = a[1 + c] + u * (b[1 + c] - a[1 + c]);
     filled = i + 1;
   }
   return filled;
 }
 
-/* The overrides of a run on data d: sets, then each drive as a csv input
- * of d's file, then the time span and output step of d. *all and *bufs
- * are allocated (free both); returns the count, 0 when out of memory. */
-static size_t simexp_sets(const dm_experiment *e, const dm_data *d,
-                          const char *const *sets, size_t n_sets,
-                          const char ***all_out, char **bufs_out) {
-  size_t n_all = n_sets + e->n_drive + 3;
-  const char **all = calloc(n_all, sizeof *all);
-  char *bufs = calloc(e->n_drive + 3, 8192);
-  *all_out = all;
-  *bufs_out = bufs;
-  if (!all || !bufs)
-    return 0;
-  size_t k = 0;
-  for (size_t i = 0; i < n_sets; i++)
-    all[k++] = sets[i];
-  char qf[4200], qc[600], qt[600];
-  simexp_quote(qf, sizeof qf, d->path);
-  simexp_quote(qt, sizeof qt, e->time_col);
-  for (size_t i = 0; i < e->n_drive; i++) {
-    char *b = bufs + 8192 * i;
-    simexp_quote(qc, sizeof qc, e->drive[i].column);
+/* One simulation of the pool, with its handles and its rows buffer. */
+typedef struct simexp_copy {
+  dm_sim *sim;
+  int busy;
+  double *rows; /* n_rows x (1 + n_compare) */
+  size_t n_rows, cap;
+} simexp_copy;
+
+struct dm_simexp {
+  const dm_experiment *e;
+  const dm_data *data;
+  size_t n_data, n_copies, n_targets;
+  simexp_copy *copies; /* file f: copies[f * n_copies + j] */
+  int *target_h;       /* per target: its parameter handle */
+  int *out_h;          /* per compared output: its output handle */
+  pthread_mutex_t lock;
+  pthread_cond_t idle;
+};
+
+static int simexp_keep(void *user, double t, const double *v, dm_error *err) {
+  simexp_copy *c = ((void **)user)[0];
+  size_t w = *(size_t *)((void **)user)[1];
+  if (c->n_rows == c->cap) {
+    size_t cap = c->cap ? 2 * c->cap : 1024;
+    double *r = realloc(c->rows, cap * w * sizeof *r);
+    if (!r)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    c->rows = r;
+    c->cap = cap;
+  }
+  double *row = c->rows + c->n_rows++ * w;
+  row[0] = t;
+  memcpy(row + 1, v, (w - 1) * sizeof *v);
+  return DM_OK;
+}
+
+/* The first copy of file f: the model read with sets, driven by the
+ * file's drive columns, its span and step, handles looked up. */
+static int simexp_first(dm_simexp *x, const char *model, size_t f,
+                        const char *const *sets, size_t n_sets,
+                        const char *const *targets, dm_sim **out,
+                        dm_error *err) {
+  const dm_experiment *e = x->e;
+  const dm_data *d = &x->data[f];
+  dm_sim *s;
+  int rc = dm_sim_open(dm_builtin_register, model, sets, n_sets, &s, err);
+  if (rc)
+    return rc;
+  for (size_t i = 0; !rc && i < e->n_drive; i++) {
+    const dm_exp_drive *dr = &e->drive[i];
+    int h;
+    rc = dm_sim_input(s, dr->param, &h, err);
+    dm_sim_interp ip = dr->interp == DM_EXP_SMOOTH   ? DM_SIM_SMOOTH
+                       : dr->interp == DM_EXP_SPLINE ? DM_SIM_SPLINE
+                                                     : DM_SIM_LINEAR;
     /* smoothed with the noise dm_data_load found (or was given), so that
      * the model sees the reconstruction dm_data holds */
-    const dm_exp_drive *dr = &e->drive[i];
-    if (dr->interp == DM_EXP_SMOOTH)
-      snprintf(b, 8192,
-               "%s={type: csv, file: %s, column: %s, time: %s, interp: "
-               "smooth, noise: %.17g}",
-               dr->param, qf, qc, qt, d->drive_noise ? d->drive_noise[i] : 0);
-    else
-      snprintf(b, 8192,
-               "%s={type: csv, file: %s, column: %s, time: %s, "
-               "interp: %s}",
-               dr->param, qf, qc, qt,
-               dr->interp == DM_EXP_SPLINE ? "spline" : "linear");
-    all[k++] = b;
+    if (!rc)
+      rc = dm_sim_set_input(s, h, d->t, d->drive[i], d->n, ip,
+                            d->drive_noise ? d->drive_noise[i] : 0, err);
+    if (rc && dr->where)
+      dm_error_prefix(err, "%s:%d:%d: drive '%s': ", dr->where->file,
+                      dr->where->line, dr->where->col, dr->param);
   }
-  char *b = bufs + 8192 * e->n_drive;
-  double t0 = d->t[0], t1 = d->t[d->n - 1];
-  snprintf(b, 8192, "solver.t_start=%.17g", t0);
-  snprintf(b + 8192, 8192, "solver.t_end=%.17g", t1);
-  snprintf(b + 2 * 8192, 8192, "solver.dt_out=%.17g", dm_data_spacing(d));
-  all[k++] = b;
-  all[k++] = b + 8192;
-  all[k++] = b + 2 * 8192;
-  return k;
+  if (!rc)
+    rc = dm_sim_set_time(s, d->t[0], d->t[d->n - 1], dm_data_spacing(d), err);
+  for (size_t c = 0; !rc && c < e->n_compare; c++) {
+    int h;
+    rc = dm_sim_output(s, e->compare[c].output, &h, err);
+    if (rc && e->compare[c].where)
+      dm_error_prefix(err, "%s:%d:%d: ", e->compare[c].where->file,
+                      e->compare[c].where->line, e->compare[c].where->col);
+    if (!rc && f == 0)
+      x->out_h[c] = h;
+  }
+  for (size_t k = 0; !rc && k < x->n_targets; k++) {
+    int h;
+    rc = dm_sim_param(s, targets[k], &h, err);
+    if (!rc && f == 0)
+      x->target_h[k] = h;
+  }
+  if (rc) {
+    dm_sim_close(s);
+    return rc;
+  }
+  *out = s;
+  return DM_OK;
+}
+
+int dm_simexp_open(const char *model, const dm_experiment *e,
+                   const dm_data *data, size_t n_data, const char *const *sets,
+                   size_t n_sets, const char *const *targets, size_t n_targets,
+                   int copies, dm_simexp **out, dm_error *err) {
+  *out = NULL;
+  dm_simexp *x = calloc(1, sizeof *x);
+  if (!x)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  x->e = e;
+  x->data = data;
+  x->n_data = n_data;
+  x->n_copies = copies > 1 ? (size_t)copies : 1;
+  x->n_targets = n_targets;
+  x->copies = calloc(n_data * x->n_copies + 1, sizeof *x->copies);
+  x->target_h = calloc(n_targets + 1, sizeof *x->target_h);
+  x->out_h = calloc(e->n_compare + 1, sizeof *x->out_h);
+  if (!x->copies || !x->target_h || !x->out_h) {
+    free(x->copies);
+    free(x->target_h);
+    free(x->out_h);
+    free(x);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  pthread_mutex_init(&x->lock, NULL);
+  pthread_cond_init(&x->idle, NULL);
+  int rc = DM_OK;
+  /* handles are the same in every copy: the same lookups in the same
+   * order */
+  for (size_t f = 0; !rc && f < n_data; f++) {
+    simexp_copy *c = &x->copies[f * x->n_copies];
+    rc = simexp_first(x, model, f, sets, n_sets, targets, &c[0].sim, err);
+    for (size_t j = 1; !rc && j < x->n_copies; j++)
+      rc = dm_sim_clone(c[0].sim, &c[j].sim, err);
+  }
+  if (rc) {
+    dm_simexp_close(x);
+    return rc;
+  }
+  *out = x;
+  return DM_OK;
+}
+
+void dm_simexp_close(dm_simexp *x) {
+  if (!x)
+    return;
+  for (size_t i = 0; i < x->n_data * x->n_copies; i++) {
+    dm_sim_close(x->copies[i].sim);
+    free(x->copies[i].rows);
+  }
+  pthread_mutex_destroy(&x->lock);
+  pthread_cond_destroy(&x->idle);
+  free(x->copies);
+  free(x->target_h);
+  free(x->out_h);
+  free(x);
+}
+
+int dm_simexp_eval(dm_simexp *x, size_t f, const double *values,
+                   dm_simexp_out *out, dm_error *err) {
+  out->n_valid = 0;
+  out->steps = 0;
+  const dm_data *d = &x->data[f];
+  simexp_copy *pool = &x->copies[f * x->n_copies], *c = NULL;
+  pthread_mutex_lock(&x->lock);
+  for (;;) {
+    for (size_t j = 0; !c && j < x->n_copies; j++)
+      if (!pool[j].busy)
+        c = &pool[j];
+    if (c)
+      break;
+    pthread_cond_wait(&x->idle, &x->lock);
+  }
+  c->busy = 1;
+  pthread_mutex_unlock(&x->lock);
+
+  int rc = DM_OK;
+  for (size_t k = 0; !rc && k < x->n_targets; k++)
+    if (values && !isnan(values[k]))
+      rc = dm_sim_set(c->sim, x->target_h[k], values[k], err);
+  size_t w = 1 + x->e->n_compare;
+  if (!rc) {
+    c->n_rows = 0;
+    void *ctx[2] = {c, &w};
+    dm_sim_stats st = {0};
+    rc = dm_sim_run(c->sim, x->out_h, x->e->n_compare, simexp_keep, ctx, &st,
+                    err);
+    out->steps = st.steps;
+    out->n_valid = simexp_resample(c->rows, c->n_rows, w, d, out->pred);
+    if (!rc && out->n_valid < d->n)
+      rc = dm_error_set(err, DM_EINTERNAL,
+                        "the run ended at t = %g s before the data's last "
+                        "time %g s",
+                        c->n_rows ? c->rows[(c->n_rows - 1) * w] : d->t[0],
+                        d->t[d->n - 1]);
+  }
+  pthread_mutex_lock(&x->lock);
+  c->busy = 0;
+  pthread_cond_signal(&x->idle);
+  pthread_mutex_unlock(&x->lock);
+  return rc;
 }
 
 int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
@@ -129,82 +257,28 @@ int dm_simexp_run(const char *model, const dm_experiment *e, const dm_data *d,
                   dm_error *err) {
   out->n_valid = 0;
   out->steps = 0;
-  const char **all;
-  char *bufs;
-  size_t k = simexp_sets(e, d, sets, n_sets, &all, &bufs);
-  dm_probe *pr = calloc(e->n_compare, sizeof *pr);
-  if (!k || !pr) {
-    free(all);
-    free(bufs);
-    free(pr);
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
-  double t0 = d->t[0], t1 = d->t[d->n - 1];
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
-  dm_record r = {.probes = pr, .n_probes = e->n_compare};
-  int rc = dm_simexp_load(model, all, k, &reg, &m, &net, err);
-  for (size_t c = 0; !rc && c < e->n_compare; c++)
-    rc = dm_probe_resolve(net, e->compare[c].output, e->compare[c].where,
-                          &pr[c], err);
-  if (!rc) {
-    r.net = net;
-    dm_solver_stats st = {0};
-    rc = dm_solver_run(net, &m->opts, dm_record_sample, &r, &st, err);
-    out->steps = st.steps;
-    out->n_valid = simexp_resample(&r, d, out->pred);
-    if (!rc && out->n_valid < d->n)
-      rc = dm_error_set(err, DM_EINTERNAL,
-                        "the run ended at t = %g s before the data's last "
-                        "time %g s",
-                        r.n ? dm_record_row(&r, r.n - 1)[0] : t0, t1);
-  }
-  dm_simexp_unload(reg, m, net);
-  dm_record_free(&r);
-  free(all);
-  free(bufs);
-  free(pr);
+  dm_simexp *x;
+  int rc = dm_simexp_open(model, e, d, 1, sets, n_sets, NULL, 0, 1, &x, err);
+  if (!rc)
+    rc = dm_simexp_eval(x, 0, NULL, out, err);
+  dm_simexp_close(x);
   return rc;
 }
 
 int dm_simexp_initial(const char *model, const dm_experiment *e,
                       const dm_data *d, const char *const *sets, size_t n_sets,
                       const char *node, double *value, dm_error *err) {
-  const char **all;
-  char *bufs;
-  size_t k = simexp_sets(e, d, sets, n_sets, &all, &bufs);
-  if (!k) {
-    free(all);
-    free(bufs);
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
-  int rc = dm_simexp_load(model, all, k, &reg, &m, &net, err);
-  double *y = NULL, *yp = NULL;
-  if (!rc) {
-    y = calloc(net->n, sizeof *y);
-    yp = calloc(net->n, sizeof *yp);
-    if (!y || !yp)
-      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
+  dm_simexp *x;
+  int rc = dm_simexp_open(model, e, d, 1, sets, n_sets, NULL, 0, 1, &x, err);
+  if (rc)
+    return rc;
+  dm_sim *s = x->copies[0].sim;
+  int h;
+  rc = dm_sim_output(s, node, &h, err);
   if (!rc)
-    rc = dm_solver_initial(net, &m->opts, y, yp, err);
-  if (!rc) {
-    rc = dm_error_set(err, DM_EINTERNAL, "no node '%s'", node);
-    for (size_t i = 0; i < net->n_nodes; i++)
-      if (strcmp(net->nodes[i].name, node) == 0) {
-        *value = y[i];
-        dm_error_clear(err);
-        rc = DM_OK;
-      }
-  }
-  free(y);
-  free(yp);
-  dm_simexp_unload(reg, m, net);
-  free(all);
-  free(bufs);
+    rc = dm_sim_start(s, d->t[0], err);
+  if (!rc)
+    rc = dm_sim_read(s, &h, 1, value, err);
+  dm_simexp_close(x);
   return rc;
 }
