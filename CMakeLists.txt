@@ -47,6 +47,7 @@ find_path(SUITESPARSE_INCLUDE_DIR klu.h btf.h PATH_SUFFIXES suitesparse
 find_library(KLU_LIBRARY klu REQUIRED)
 find_library(BTF_LIBRARY btf REQUIRED)
 find_library(M_LIBRARY m REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(damperlab STATIC
   core/dm_error.c
@@ -81,7 +82,8 @@ target_include_directories(damperlab PUBLIC core
 target_link_libraries(damperlab PUBLIC
   SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse
   SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense SUNDIALS::nvecserial
-  PkgConfig::YAML ${KLU_LIBRARY} ${BTF_LIBRARY} ${M_LIBRARY} ${CMAKE_DL_LIBS})
+  PkgConfig::YAML ${KLU_LIBRARY} ${BTF_LIBRARY} ${M_LIBRARY} ${CMAKE_DL_LIBS}
+  Threads::Threads)
 
 # Built-in components: a separate library so that the engine never depends
 # on a component (the CLI joins them through the registry).
@@ -92,7 +94,6 @@ target_link_libraries(damperlab_components PUBLIC damperlab)
 
 # Learning from measured data (fit, diagnose): on GSL's least squares.
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
-find_package(Threads REQUIRED)
 file(GLOB DM_ANALYSIS_SOURCES CONFIGURE_DEPENDS analysis/*.c)
 add_library(damperlab_analysis STATIC ${DM_ANALYSIS_SOURCES})
 target_include_directories(damperlab_analysis PUBLIC analysis)

@@ -370,32 +370,34 @@ static double diag_drive_effect(const dm_diagnosis *dg,
   size_t n_t = 0;
   for (size_t k = 0; k < e.n_free; k++)
     n_t += e.free[k].n_targets;
-  const char **sets = calloc(o->n_sets + n_t + 1, sizeof *sets);
-  char *buf = calloc(n_t + 1, 320);
+  const char **sets = calloc(o->n_sets + 1, sizeof *sets);
+  const char **tg = calloc(n_t + 1, sizeof *tg);
+  double *val = calloc(n_t + 1, sizeof *val);
   double **pr = calloc(e.n_compare, sizeof *pr);
   double ss = 0, n = 0;
-  int ok = sets && buf && pr;
+  int ok = sets && tg && val && pr;
   size_t ns = 0, b = 0;
+  char rtol[64];
+  snprintf(rtol, sizeof rtol, "solver.rtol=%.3g", dg->rtol);
   for (size_t i = 0; ok && i < o->n_sets; i++)
     sets[ns++] = o->sets[i];
-  if (ok) {
-    snprintf(buf, 320, "solver.rtol=%.3g", dg->rtol);
-    sets[ns++] = buf;
-    b = 1;
-  }
+  if (ok)
+    sets[ns++] = rtol;
   for (size_t k = 0; ok && k < e.n_free; k++)
     for (size_t t = 0; t < e.free[k].n_targets; t++, b++) {
-      snprintf(buf + 320 * b, 320, "%s=%.17g", e.free[k].targets[t],
-               dg->base.value[k]);
-      sets[ns++] = buf + 320 * b;
+      tg[b] = e.free[k].targets[t];
+      val[b] = dg->base.value[k];
     }
+  dm_error err = {0};
+  dm_simexp *x = NULL;
+  ok = ok && dm_simexp_open(s->model, &e, s->data, s->n_data, sets, ns, tg, n_t,
+                            1, &x, &err) == DM_OK;
   for (size_t f = 0; ok && f < s->n_data; f++) {
     const dm_data *d = &s->data[f];
     for (size_t c = 0; ok && c < e.n_compare; c++)
       ok = (pr[c] = malloc(d->n * sizeof **pr)) != NULL;
     dm_simexp_out out = {.pred = pr};
-    dm_error err = {0};
-    if (ok && dm_simexp_run(s->model, &e, d, sets, ns, &out, &err) == DM_OK) {
+    if (ok && dm_simexp_eval(x, f, val, &out, &err) == DM_OK) {
       const double *p0 = dg->base.pred[f * e.n_compare];
       double m = 0;
       for (size_t i = 0; i < d->n; i++)
@@ -413,9 +415,11 @@ static double diag_drive_effect(const dm_diagnosis *dg,
       pr[c] = NULL;
     }
   }
+  dm_simexp_close(x);
   free(pr);
   free(sets);
-  free(buf);
+  free(tg);
+  free(val);
   return ok && n > 0 ? sqrt(ss / n) : NAN;
 }
 

@@ -5,8 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <pthread.h>
-
 #include "dm_builtin.h"
 #include "dm_sim.h"
 
@@ -61,39 +59,34 @@ static size_t simexp_resample(const double *rows, size_t n_rows, size_t w,
   return filled;
 }
 
-/* One simulation of the pool, with its handles and its rows buffer. */
-typedef struct simexp_copy {
-  dm_sim *sim;
-  int busy;
-  double *rows; /* n_rows x (1 + n_compare) */
-  size_t n_rows, cap;
-} simexp_copy;
+/* The rows a run records: time, then one value per compared output. */
+typedef struct simexp_rows {
+  double *rows;
+  size_t n, cap, w;
+} simexp_rows;
 
 struct dm_simexp {
   const dm_experiment *e;
   const dm_data *data;
-  size_t n_data, n_copies, n_targets;
-  simexp_copy *copies; /* file f: copies[f * n_copies + j] */
+  size_t n_data, n_targets;
+  dm_sim_pool **pools; /* per file */
   int *target_h;       /* per target: its parameter handle */
   int *out_h;          /* per compared output: its output handle */
-  pthread_mutex_t lock;
-  pthread_cond_t idle;
 };
 
 static int simexp_keep(void *user, double t, const double *v, dm_error *err) {
-  simexp_copy *c = ((void **)user)[0];
-  size_t w = *(size_t *)((void **)user)[1];
-  if (c->n_rows == c->cap) {
-    size_t cap = c->cap ? 2 * c->cap : 1024;
-    double *r = realloc(c->rows, cap * w * sizeof *r);
-    if (!r)
+  simexp_rows *r = user;
+  if (r->n == r->cap) {
+    size_t cap = r->cap ? 2 * r->cap : 1024;
+    double *p = realloc(r->rows, cap * r->w * sizeof *p);
+    if (!p)
       return dm_error_set(err, DM_ENOMEM, "out of memory");
-    c->rows = r;
-    c->cap = cap;
+    r->rows = p;
+    r->cap = cap;
   }
-  double *row = c->rows + c->n_rows++ * w;
+  double *row = r->rows + r->n++ * r->w;
   row[0] = t;
-  memcpy(row + 1, v, (w - 1) * sizeof *v);
+  memcpy(row + 1, v, (r->w - 1) * sizeof *v);
   return DM_OK;
 }
 
@@ -161,28 +154,21 @@ int dm_simexp_open(const char *model, const dm_experiment *e,
   x->e = e;
   x->data = data;
   x->n_data = n_data;
-  x->n_copies = copies > 1 ? (size_t)copies : 1;
   x->n_targets = n_targets;
-  x->copies = calloc(n_data * x->n_copies + 1, sizeof *x->copies);
+  x->pools = calloc(n_data + 1, sizeof *x->pools);
   x->target_h = calloc(n_targets + 1, sizeof *x->target_h);
   x->out_h = calloc(e->n_compare + 1, sizeof *x->out_h);
-  if (!x->copies || !x->target_h || !x->out_h) {
-    free(x->copies);
-    free(x->target_h);
-    free(x->out_h);
-    free(x);
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  }
-  pthread_mutex_init(&x->lock, NULL);
-  pthread_cond_init(&x->idle, NULL);
-  int rc = DM_OK;
+  int rc = x->pools && x->target_h && x->out_h
+               ? DM_OK
+               : dm_error_set(err, DM_ENOMEM, "out of memory");
   /* handles are the same in every copy: the same lookups in the same
    * order */
   for (size_t f = 0; !rc && f < n_data; f++) {
-    simexp_copy *c = &x->copies[f * x->n_copies];
-    rc = simexp_first(x, model, f, sets, n_sets, targets, &c[0].sim, err);
-    for (size_t j = 1; !rc && j < x->n_copies; j++)
-      rc = dm_sim_clone(c[0].sim, &c[j].sim, err);
+    dm_sim *s;
+    rc = simexp_first(x, model, f, sets, n_sets, targets, &s, err);
+    if (!rc)
+      rc = dm_sim_pool_new(s, copies > 1 ? (size_t)copies : 1, &x->pools[f],
+                           err);
   }
   if (rc) {
     dm_simexp_close(x);
@@ -195,13 +181,9 @@ int dm_simexp_open(const char *model, const dm_experiment *e,
 void dm_simexp_close(dm_simexp *x) {
   if (!x)
     return;
-  for (size_t i = 0; i < x->n_data * x->n_copies; i++) {
-    dm_sim_close(x->copies[i].sim);
-    free(x->copies[i].rows);
-  }
-  pthread_mutex_destroy(&x->lock);
-  pthread_cond_destroy(&x->idle);
-  free(x->copies);
+  for (size_t f = 0; x->pools && f < x->n_data; f++)
+    dm_sim_pool_free(x->pools[f]);
+  free(x->pools);
   free(x->target_h);
   free(x->out_h);
   free(x);
@@ -212,43 +194,26 @@ int dm_simexp_eval(dm_simexp *x, size_t f, const double *values,
   out->n_valid = 0;
   out->steps = 0;
   const dm_data *d = &x->data[f];
-  simexp_copy *pool = &x->copies[f * x->n_copies], *c = NULL;
-  pthread_mutex_lock(&x->lock);
-  for (;;) {
-    for (size_t j = 0; !c && j < x->n_copies; j++)
-      if (!pool[j].busy)
-        c = &pool[j];
-    if (c)
-      break;
-    pthread_cond_wait(&x->idle, &x->lock);
-  }
-  c->busy = 1;
-  pthread_mutex_unlock(&x->lock);
-
+  dm_sim *s = dm_sim_pool_take(x->pools[f]);
   int rc = DM_OK;
   for (size_t k = 0; !rc && k < x->n_targets; k++)
     if (values && !isnan(values[k]))
-      rc = dm_sim_set(c->sim, x->target_h[k], values[k], err);
-  size_t w = 1 + x->e->n_compare;
+      rc = dm_sim_set(s, x->target_h[k], values[k], err);
+  simexp_rows r = {.w = 1 + x->e->n_compare};
   if (!rc) {
-    c->n_rows = 0;
-    void *ctx[2] = {c, &w};
     dm_sim_stats st = {0};
-    rc = dm_sim_run(c->sim, x->out_h, x->e->n_compare, simexp_keep, ctx, &st,
-                    err);
+    rc = dm_sim_run(s, x->out_h, x->e->n_compare, simexp_keep, &r, &st, err);
     out->steps = st.steps;
-    out->n_valid = simexp_resample(c->rows, c->n_rows, w, d, out->pred);
+    out->n_valid = simexp_resample(r.rows, r.n, r.w, d, out->pred);
     if (!rc && out->n_valid < d->n)
-      rc = dm_error_set(err, DM_EINTERNAL,
-                        "the run ended at t = %g s before the data's last "
-                        "time %g s",
-                        c->n_rows ? c->rows[(c->n_rows - 1) * w] : d->t[0],
-                        d->t[d->n - 1]);
+      rc =
+          dm_error_set(err, DM_EINTERNAL,
+                       "the run ended at t = %g s before the data's last "
+                       "time %g s",
+                       r.n ? r.rows[(r.n - 1) * r.w] : d->t[0], d->t[d->n - 1]);
   }
-  pthread_mutex_lock(&x->lock);
-  c->busy = 0;
-  pthread_cond_signal(&x->idle);
-  pthread_mutex_unlock(&x->lock);
+  dm_sim_pool_give(x->pools[f], s);
+  free(r.rows);
   return rc;
 }
 
@@ -272,7 +237,7 @@ int dm_simexp_initial(const char *model, const dm_experiment *e,
   int rc = dm_simexp_open(model, e, d, 1, sets, n_sets, NULL, 0, 1, &x, err);
   if (rc)
     return rc;
-  dm_sim *s = x->copies[0].sim;
+  dm_sim *s = dm_sim_pool_at(x->pools[0], 0);
   int h;
   rc = dm_sim_output(s, node, &h, err);
   if (!rc)

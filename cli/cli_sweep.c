@@ -10,8 +10,9 @@
 #include "cli.h"
 #include "cli_resdir.h"
 #include "cli_svg.h"
+#include "dm_builtin.h"
 #include "dm_csv.h"
-#include "dm_solver.h"
+#include "dm_sim.h"
 #include "dm_units.h"
 
 static const char sweep_usage[] =
@@ -50,31 +51,38 @@ typedef struct sweep_run {
   char msg[sizeof(((dm_error *)0)->msg)];
 } sweep_run;
 
+/* The model prepared once per --over value (its value set when the model
+ * is read, so that any parameter can be swept, a disc stack's text too),
+ * one copy per thread; the drive, x, v and force handles are the same in
+ * every copy. */
+typedef struct sweep_prep {
+  dm_sim_pool *pool;
+  int rc;
+  char msg[sizeof(((dm_error *)0)->msg)];
+} sweep_prep;
+
 typedef struct sweep_ctx {
   const char *model, *drive, *force, *over_key, *dir;
   const char *timeout; /* "solver.max_wall_time=T", or NULL */
   double stroke;
   int cycles;
   sweep_run *runs;
-  size_t n_runs;
+  size_t n_runs, n_vel;
+  sweep_prep *prep; /* per --over value */
+  int h_drive, h_out[3];
   int partial; /* interrupted before every run was done */
   pthread_mutex_t lock;
 } sweep_ctx;
 
 typedef struct sweep_loop {
-  dm_netlist *net;
-  dm_probe pr[3]; /* x, v, F */
   double t_keep, t_last_cycle;
   double fmax, fmin;
   sweep_run *r; /* the loop is kept in memory, written with the set */
 } sweep_loop;
 
-static int sweep_sample(void *user, double t, const double *y, const double *yp,
-                        dm_error *err) {
+static int sweep_sample(void *user, double t, const double *v, dm_error *err) {
   sweep_loop *s = user;
-  double row[4] = {t, 0, 0, 0};
-  if (dm_probe_eval(s->net, s->pr, 3, t, y, yp, row + 1))
-    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
+  double row[4] = {t, v[0], v[1], v[2]};
   if (t >= s->t_keep) {
     s->fmax = fmax(s->fmax, row[3]);
     s->fmin = fmin(s->fmin, row[3]);
@@ -94,49 +102,64 @@ static int sweep_sample(void *user, double t, const double *y, const double *yp,
   return 0;
 }
 
-static void sweep_one(void *ctx, size_t k) {
-  sweep_ctx *cx = ctx;
-  sweep_run *r = &cx->runs[k];
-  double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
-  char drive[512], tend[64], dt[64],
-      over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
-  snprintf(drive, sizeof drive,
-           "%s={type: sine, amplitude: %.17g, frequency: %.17g}", cx->drive,
-           cx->stroke, f);
-  snprintf(tend, sizeof tend, "solver.t_end=%.17g", cx->cycles * T);
-  snprintf(dt, sizeof dt, "solver.dt_out=%.17g", T / 400);
-  const char *sets[5] = {drive, tend, dt};
-  size_t n_sets = 3;
+/* Reads the model for --over value a (serially, before the runs). */
+static void sweep_prepare(sweep_ctx *cx, size_t a, const char *over_text,
+                          size_t copies) {
+  sweep_prep *pp = &cx->prep[a];
+  char over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
+  const char *sets[2];
+  size_t n_sets = 0;
   if (cx->over_key) {
-    snprintf(over, sizeof over, "%s=%s", cx->over_key, r->over_text);
+    snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
     sets[n_sets++] = over;
   }
   if (cx->timeout)
     sets[n_sets++] = cx->timeout;
   dm_error err = {0};
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
+  dm_sim *s = NULL;
+  int rc = dm_sim_open(dm_builtin_register, cx->model, sets, n_sets, &s, &err);
+  char px[CLI_MAX_PATH + 8], pv[CLI_MAX_PATH + 8];
+  const char *dot = strrchr(cx->drive, '.');
+  snprintf(px, sizeof px, "%.*s.a.x", (int)(dot - cx->drive), cx->drive);
+  snprintf(pv, sizeof pv, "%.*s.a.v", (int)(dot - cx->drive), cx->drive);
+  const char *outs[3] = {px, pv, cx->force};
+  if (!rc)
+    rc = dm_sim_input(s, cx->drive, &cx->h_drive, &err);
+  for (int i = 0; !rc && i < 3; i++)
+    rc = dm_sim_output(s, outs[i], &cx->h_out[i], &err);
+  if (!rc)
+    rc = dm_sim_pool_new(s, copies, &pp->pool, &err);
+  else
+    dm_sim_close(s);
+  pp->rc = rc;
+  if (rc)
+    snprintf(pp->msg, sizeof pp->msg, "%s", err.msg);
+}
+
+static void sweep_one(void *ctx, size_t k) {
+  sweep_ctx *cx = ctx;
+  sweep_run *r = &cx->runs[k];
+  const sweep_prep *pp = &cx->prep[k / cx->n_vel];
+  double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
+  dm_error err = {0};
   sweep_loop s = {.fmax = -HUGE_VAL, .fmin = HUGE_VAL, .r = r};
-  int rc = cli_load(cx->model, sets, n_sets, &reg, &m, &net, &err);
-  if (!rc) {
-    s.net = net;
+  dm_sim_stats st = {0};
+  int rc = pp->rc;
+  if (rc)
+    dm_error_set(&err, rc, "%s", pp->msg);
+  else {
+    dm_sim *sim = dm_sim_pool_take(pp->pool);
+    double t0;
+    dm_sim_get_time(sim, &t0, NULL, NULL);
     s.t_keep = T * (1.0 - 1e-9);
     s.t_last_cycle = (cx->cycles - 1) * T * (1.0 - 1e-9);
-    char px[CLI_MAX_PATH + 8], pv[CLI_MAX_PATH + 8];
-    const char *dot = strrchr(cx->drive, '.');
-    snprintf(px, sizeof px, "%.*s.a.x", (int)(dot - cx->drive), cx->drive);
-    snprintf(pv, sizeof pv, "%.*s.a.v", (int)(dot - cx->drive), cx->drive);
-    rc = dm_probe_resolve(net, px, NULL, &s.pr[0], &err);
+    rc = dm_sim_set_input_sine(sim, cx->h_drive, cx->stroke, f, 0, 0, &err);
     if (!rc)
-      rc = dm_probe_resolve(net, pv, NULL, &s.pr[1], &err);
+      rc = dm_sim_set_time(sim, t0, cx->cycles * T, T / 400, &err);
     if (!rc)
-      rc = dm_probe_resolve(net, cx->force, NULL, &s.pr[2], &err);
+      rc = dm_sim_run(sim, cx->h_out, 3, sweep_sample, &s, &st, &err);
+    dm_sim_pool_give(pp->pool, sim);
   }
-  dm_solver_stats st = {0};
-  if (!rc)
-    rc = dm_solver_run(net, &m->opts, sweep_sample, &s, &st, &err);
-  cli_unload(reg, m, net);
   pthread_mutex_lock(&cx->lock);
   if (rc) { /* only a run that finished keeps its loop */
     free(r->loop);
@@ -396,6 +419,17 @@ int cli_sweep(int argc, char **argv) {
       snprintf(r->over_text, sizeof r->over_text, "%s",
                overs[a] ? overs[a] : "");
     }
+  cx.n_vel = n_vel;
+  cx.prep = calloc(n_over, sizeof *cx.prep);
+  if (!cx.prep) {
+    free(over_vals);
+    free(vels);
+    free(cx.runs);
+    return DM_ENOMEM;
+  }
+  for (size_t a = 0; a < n_over && !cli_stop; a++)
+    sweep_prepare(&cx, a, overs[a] ? overs[a] : "",
+                  (size_t)jobs < n_vel ? (size_t)jobs : n_vel);
   free(over_vals);
   free(vels);
   pthread_mutex_init(&cx.lock, NULL);
@@ -484,6 +518,9 @@ int cli_sweep(int argc, char **argv) {
   for (size_t k = 0; k < cx.n_runs; k++)
     free(cx.runs[k].loop);
   free(cx.runs);
+  for (size_t a = 0; a < n_over; a++)
+    dm_sim_pool_free(cx.prep[a].pool);
+  free(cx.prep);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;

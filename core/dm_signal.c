@@ -531,3 +531,15 @@ int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err) {
   }
   return DM_OK;
 }
+
+int dm_signal_new_sine(double amplitude, double frequency, double phase,
+                       double offset, dm_signal **out, dm_error *err) {
+  int rc = signal_alloc(SIG_SINE, out, err);
+  if (!rc) {
+    (*out)->amp = amplitude;
+    (*out)->freq = frequency;
+    (*out)->phase = phase;
+    (*out)->offset = offset;
+  }
+  return rc;
+}

@@ -33,6 +33,9 @@ int dm_signal_new_series(const double *t, const double *v, size_t n,
 int dm_signal_new_linear(double t_ref, double value, double rate,
                          dm_signal **out, dm_error *err);
 int dm_signal_set_linear(dm_signal *s, double t_ref, double value, double rate);
+/* offset + amplitude sin(2 pi frequency t + phase), as {type: sine}. */
+int dm_signal_new_sine(double amplitude, double frequency, double phase,
+                       double offset, dm_signal **out, dm_error *err);
 int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err);
 void dm_signal_free(dm_signal *s);
 

@@ -1,6 +1,7 @@
 #include "dm_sim.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +31,9 @@ typedef struct sim_param {
 typedef enum sim_spec_kind {
   SIM_SPEC_MODEL = 0, /* as the model file says */
   SIM_SPEC_SERIES,
-  SIM_SPEC_LINEAR
+  SIM_SPEC_LINEAR,
+  SIM_SPEC_SINE /* offset in value, amplitude in rate, frequency in t_ref,
+                   phase in noise */
 } sim_spec_kind;
 
 typedef struct sim_input {
@@ -556,6 +559,31 @@ int dm_sim_set_input(dm_sim *s, int h, const double *t, const double *v,
   return DM_OK;
 }
 
+int dm_sim_set_input_sine(dm_sim *s, int h, double amplitude, double frequency,
+                          double phase, double offset, dm_error *err) {
+  if (h < 0 || (size_t)h >= s->n_inputs)
+    return sim_bad_handle(s, "input", h, err);
+  sim_input *in = &s->inputs[h];
+  if (!isfinite(amplitude) || !isfinite(phase) || !isfinite(offset) ||
+      !(frequency > 0) || !isfinite(frequency))
+    return dm_error_set(err, DM_EINPUT,
+                        "%s: input '%s': a sine needs a finite amplitude, "
+                        "phase and offset and a positive frequency (%g Hz)",
+                        s->m->file, in->path, frequency);
+  dm_signal *sig;
+  int rc = dm_signal_new_sine(amplitude, frequency, phase, offset, &sig, err);
+  if (!rc)
+    rc = sim_install(s, in, sig, err);
+  if (!rc) {
+    in->spec = SIM_SPEC_SINE;
+    in->value = offset;
+    in->rate = amplitude;
+    in->t_ref = frequency;
+    in->noise = phase;
+  }
+  return rc;
+}
+
 int dm_sim_set_input_value(dm_sim *s, int h, double t_ref, double value,
                            double rate, dm_error *err) {
   if (h < 0 || (size_t)h >= s->n_inputs)
@@ -824,6 +852,9 @@ int dm_sim_clone(const dm_sim *s, dm_sim **out, dm_error *err) {
                             err);
     else if (!rc && in->spec == SIM_SPEC_LINEAR)
       rc = dm_sim_set_input_value(c, h, in->t_ref, in->value, in->rate, err);
+    else if (!rc && in->spec == SIM_SPEC_SINE)
+      rc = dm_sim_set_input_sine(c, h, in->rate, in->t_ref, in->noise,
+                                 in->value, err);
   }
   for (size_t i = c->n_outputs; !rc && i < s->n_outputs; i++) {
     int h;
@@ -836,4 +867,89 @@ int dm_sim_clone(const dm_sim *s, dm_sim **out, dm_error *err) {
   c->restart = 0;
   *out = c;
   return DM_OK;
+}
+
+/* ---- pools ---- */
+
+struct dm_sim_pool {
+  size_t n;
+  dm_sim **sims;
+  unsigned char *busy;
+  pthread_mutex_t lock;
+  pthread_cond_t idle;
+};
+
+int dm_sim_pool_new(dm_sim *s, size_t copies, dm_sim_pool **out,
+                    dm_error *err) {
+  *out = NULL;
+  dm_sim_pool *p = calloc(1, sizeof *p);
+  size_t n = copies ? copies : 1;
+  if (p) {
+    p->sims = calloc(n, sizeof *p->sims);
+    p->busy = calloc(n, 1);
+  }
+  if (!p || !p->sims || !p->busy) {
+    if (p) {
+      free(p->sims);
+      free(p->busy);
+    }
+    free(p);
+    dm_sim_close(s);
+    return sim_oom(err);
+  }
+  pthread_mutex_init(&p->lock, NULL);
+  pthread_cond_init(&p->idle, NULL);
+  p->sims[0] = s;
+  p->n = 1;
+  int rc = DM_OK;
+  while (!rc && p->n < n) {
+    rc = dm_sim_clone(s, &p->sims[p->n], err);
+    p->n += rc == DM_OK;
+  }
+  if (rc) {
+    dm_sim_pool_free(p);
+    return rc;
+  }
+  *out = p;
+  return DM_OK;
+}
+
+dm_sim *dm_sim_pool_take(dm_sim_pool *p) {
+  pthread_mutex_lock(&p->lock);
+  for (;;) {
+    for (size_t i = 0; i < p->n; i++)
+      if (!p->busy[i]) {
+        p->busy[i] = 1;
+        pthread_mutex_unlock(&p->lock);
+        return p->sims[i];
+      }
+    pthread_cond_wait(&p->idle, &p->lock);
+  }
+}
+
+void dm_sim_pool_give(dm_sim_pool *p, dm_sim *s) {
+  pthread_mutex_lock(&p->lock);
+  for (size_t i = 0; i < p->n; i++)
+    if (p->sims[i] == s)
+      p->busy[i] = 0;
+  pthread_cond_signal(&p->idle);
+  pthread_mutex_unlock(&p->lock);
+}
+
+dm_sim *dm_sim_pool_at(dm_sim_pool *p, size_t i) {
+  return i < p->n ? p->sims[i] : NULL;
+}
+
+size_t dm_sim_pool_size(const dm_sim_pool *p) { return p->n; }
+
+void dm_sim_pool_free(dm_sim_pool *p) {
+  if (!p)
+    return;
+  for (size_t i = 0; i < p->n; i++)
+    dm_sim_close(p->sims[i]);
+  pthread_mutex_destroy(&p->lock);
+  pthread_cond_destroy(&p->idle);
+  free(p->sims);
+  free(p->busy);
+  free(p);
 }

@@ -114,6 +114,11 @@ int dm_sim_set_input(dm_sim *s, int h, const double *t, const double *v,
 int dm_sim_set_input_value(dm_sim *s, int h, double t_ref, double value,
                            double rate, dm_error *err);
 
+/* An input as a sine: offset + amplitude sin(2 pi frequency t + phase),
+ * as `{type: sine}` in a model (a dyno program). */
+int dm_sim_set_input_sine(dm_sim *s, int h, double amplitude, double frequency,
+                          double phase, double offset, dm_error *err);
+
 /* The time span and output step of dm_sim_run (s); the model's `solver:`
  * section gives the initial ones. */
 int dm_sim_set_time(dm_sim *s, double t_start, double t_end, double dt_out,
@@ -135,6 +140,20 @@ typedef int (*dm_sim_sample_fn)(void *user, double t, const double *values,
  * component. */
 int dm_sim_run(dm_sim *s, const int *outputs, size_t n_out, dm_sim_sample_fn fn,
                void *user, dm_sim_stats *st, dm_error *err);
+
+/* A pool of copies of one simulation for a parallel study (a sweep's runs,
+ * a fit's simulations): dm_sim_pool_take waits for an idle copy and hands
+ * it out; dm_sim_pool_give returns it. The copies are clones of s made
+ * when the pool is created (s itself is the first; the pool owns it). */
+typedef struct dm_sim_pool dm_sim_pool;
+int dm_sim_pool_new(dm_sim *s, size_t copies, dm_sim_pool **out, dm_error *err);
+dm_sim *dm_sim_pool_take(dm_sim_pool *p);
+void dm_sim_pool_give(dm_sim_pool *p, dm_sim *s);
+/* Copy i (0 .. copies - 1), to set every copy alike between studies
+ * (while none is taken). */
+dm_sim *dm_sim_pool_at(dm_sim_pool *p, size_t i);
+size_t dm_sim_pool_size(const dm_sim_pool *p);
+void dm_sim_pool_free(dm_sim_pool *p);
 
 /* Co-simulation. dm_sim_start computes the consistent initial point at t0;
  * dm_sim_step integrates to t (> the current time), handling events on the

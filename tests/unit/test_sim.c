@@ -426,7 +426,74 @@ static void test_string(void) {
         "%s", err.msg);
 }
 
+typedef struct pool_job {
+  dm_sim_pool *p;
+  double clicks;
+  series out;
+  int rc;
+} pool_job;
+
+static void *pool_run(void *arg) {
+  pool_job *j = arg;
+  dm_error err = {0};
+  dm_sim *s = dm_sim_pool_take(j->p);
+  j->rc = dm_sim_set(s, 0, j->clicks, &err);
+  if (!j->rc)
+    j->rc = dm_sim_run(s, NULL, 0, sim_keep, &j->out, NULL, &err);
+  dm_sim_pool_give(j->p, s);
+  return NULL;
+}
+
+/* A sine set through the API is the model's own sine; a pool of two runs
+ * four jobs on four threads, each equal to the same run alone. */
+static void test_sine_and_pool(void) {
+  const char *sets[] = {"solver.t_end=0.3"};
+  dm_sim *s = sim_open(MONO, sets, 1);
+  dm_error err = {0};
+  int hc, hi;
+  CHECK(dm_sim_param(s, "bleed.clicks", &hc, &err) == DM_OK && hc == 0, "%s",
+        err.msg);
+  CHECK(dm_sim_input(s, "stroke", &hi, &err) == DM_OK, "%s", err.msg);
+  size_t w = dm_sim_n_model_outputs(s);
+  series a = {.w = w}, b = {.w = w};
+  CHECK(dm_sim_run(s, NULL, 0, sim_keep, &a, NULL, &err) == DM_OK, "%s",
+        err.msg);
+  CHECK(dm_sim_set_input_sine(s, hi, 0.025, 1.91, 0, 0, &err) == DM_OK, "%s",
+        err.msg);
+  CHECK(dm_sim_run(s, NULL, 0, sim_keep, &b, NULL, &err) == DM_OK, "%s",
+        err.msg);
+  double worst = 0;
+  for (size_t k = 0; k < w; k++)
+    worst = fmax(worst, series_diff(&a, &b, k));
+  CHECK(worst == 0.0, "the API's sine differs from the model's by %g", worst);
+  CHECK(dm_sim_set_input_sine(s, hi, 0.025, 0, 0, 0, &err) == DM_EINPUT &&
+            strstr(err.msg, "positive frequency"),
+        "%s", err.msg);
+  series_free(&a);
+  series_free(&b);
+  dm_sim_pool *p;
+  CHECK(dm_sim_pool_new(s, 2, &p, &err) == DM_OK, "%s", err.msg);
+  CHECK(dm_sim_pool_size(p) == 2, "%zu copies", dm_sim_pool_size(p));
+  pool_job j[4];
+  pthread_t th[4];
+  for (int i = 0; i < 4; i++) {
+    j[i] = (pool_job){.p = p, .clicks = i % 2 ? 20 : 10, .out = {.w = w}};
+    pthread_create(&th[i], NULL, pool_run, &j[i]);
+  }
+  for (int i = 0; i < 4; i++)
+    pthread_join(th[i], NULL);
+  for (int i = 0; i < 4; i++)
+    CHECK(j[i].rc == DM_OK && series_diff(&j[i].out, &j[i % 2].out, 2) == 0 &&
+              j[i].out.n == j[0].out.n,
+          "job %d", i);
+  CHECK(series_diff(&j[0].out, &j[1].out, 2) > 1, "clicks had no effect");
+  for (int i = 0; i < 4; i++)
+    series_free(&j[i].out);
+  dm_sim_pool_free(p);
+}
+
 int main(void) {
+  test_sine_and_pool();
   test_same_as_engine();
   test_values_and_errors();
   test_input_arrays();
