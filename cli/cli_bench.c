@@ -11,8 +11,10 @@
 
 #include "cli.h"
 #include "cli_svg.h"
+#include "dm_builtin.h"
 #include "dm_csv.h"
 #include "dm_hyst.h"
+#include "dm_sim.h"
 #include "dm_solver.h"
 #include "dm_units.h"
 
@@ -61,25 +63,25 @@ typedef struct bench_ctx {
   const char *user_sets[BENCH_MAX_SETS]; /* --set */
   size_t n_user_sets;
   bench_run *runs;
-  size_t n_runs;
+  size_t n_runs, n_q;
+  /* the model prepared once per --over value, a copy per thread; the
+   * input and output handles are the same in every copy */
+  dm_sim_pool **pools;
+  int *prep_rc;
+  char (*prep_msg)[sizeof(((dm_error *)0)->msg)];
+  int h_input, h_out[3], n_out;
   pthread_mutex_t lock;
 } bench_ctx;
 
 typedef struct bench_rec {
-  dm_netlist *net;
-  dm_probe pr[3]; /* flow, dp, lift */
-  int n_pr;
+  int n_out; /* 3 with a lift, else 2 */
   double t_keep;
   double *t, *q, *dp, *lift;
   size_t n, cap;
 } bench_rec;
 
-static int bench_sample(void *user, double t, const double *y, const double *yp,
-                        dm_error *err) {
+static int bench_sample(void *user, double t, const double *v, dm_error *err) {
   bench_rec *s = user;
-  double v[3] = {0, 0, 0};
-  if (dm_probe_eval(s->net, s->pr, (size_t)s->n_pr, t, y, yp, v))
-    return dm_error_set(err, DM_ESOLVER, "an output failed at t = %g s", t);
   if (t < s->t_keep)
     return 0;
   if (s->n == s->cap) {
@@ -105,21 +107,9 @@ static int bench_sample(void *user, double t, const double *y, const double *yp,
   s->t[s->n] = t;
   s->q[s->n] = v[0];
   s->dp[s->n] = v[1];
-  s->lift[s->n] = v[2];
+  s->lift[s->n] = s->n_out > 2 ? v[2] : 0.0;
   s->n++;
   return 0;
-}
-
-/* The flow program as an inline table input: 0, Qmax, 0, Qmax, ... 0. */
-static int bench_program(const bench_ctx *cx, double qmax, char *buf,
-                         size_t size) {
-  int len = snprintf(buf, size, "%s={type: table, points: [[0, 0]", cx->input);
-  for (int k = 1; k <= 2 * cx->ramps && len > 0 && (size_t)len < size; k++)
-    len += snprintf(buf + len, size - (size_t)len, ", [%.17g, %.17g]",
-                    k * cx->t_ramp, k % 2 ? qmax : 0.0);
-  if (len > 0 && (size_t)len < size)
-    len += snprintf(buf + len, size - (size_t)len, "]}");
-  return len > 0 && (size_t)len < size ? 0 : -1;
 }
 
 static int bench_measure(const bench_ctx *cx, bench_run *r, dm_error *err) {
@@ -164,58 +154,82 @@ static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
   return dm_csv_writer_close(w, err);
 }
 
-/* The model of one run: the flow program, its duration and sampling, the
- * --over value (over_text NULL: none), and the recorder's probes. */
-static int bench_load(const bench_ctx *cx, double qmax, const char *over_text,
-                      dm_registry **reg, dm_model **m, dm_netlist **net,
-                      bench_rec *s, dm_error *err) {
-  char input[16384], tend[64], dt[64], over[1200];
-  /* the user's --set first, so that the program's own settings win */
-  const char *sets[BENCH_MAX_SETS + 4];
+/* The model with the user's --set and the --over value (over_text NULL:
+ * none), its flow input and outputs looked up; copies of it in a pool. */
+static int bench_prepare(bench_ctx *cx, const char *over_text, size_t copies,
+                         dm_sim_pool **out, dm_error *err) {
+  const char *sets[BENCH_MAX_SETS + 1];
+  char over[1200];
   size_t n_sets = 0;
+  *out = NULL;
   for (size_t i = 0; i < cx->n_user_sets; i++)
     sets[n_sets++] = cx->user_sets[i];
-  sets[n_sets++] = input;
-  sets[n_sets++] = tend;
-  sets[n_sets++] = dt;
-  *reg = NULL;
-  *m = NULL;
-  *net = NULL;
-  if (bench_program(cx, qmax, input, sizeof input))
-    return dm_error_set(err, DM_EUSAGE, "--ramps %d: program too long",
-                        cx->ramps);
-  snprintf(tend, sizeof tend, "solver.t_end=%.17g",
-           2.0 * cx->ramps * cx->t_ramp);
-  snprintf(dt, sizeof dt, "solver.dt_out=%.17g", cx->t_ramp / 400);
   if (cx->over_key && over_text) {
     snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
     sets[n_sets++] = over;
   }
-  int rc = cli_load(cx->model, sets, n_sets, reg, m, net, err);
+  dm_sim *s;
+  int rc = dm_sim_open(dm_builtin_register, cx->model, sets, n_sets, &s, err);
   if (rc)
     return rc;
-  s->net = *net;
-  s->t_keep = 2.0 * (cx->ramps - 1) * cx->t_ramp * (1.0 - 1e-9);
   const char *paths[3] = {cx->flow, cx->dp, cx->lift};
-  s->n_pr = cx->lift ? 3 : 2;
-  for (int i = 0; !rc && i < s->n_pr; i++)
-    rc = dm_probe_resolve(*net, paths[i], NULL, &s->pr[i], err);
+  cx->n_out = cx->lift ? 3 : 2;
+  rc = dm_sim_input(s, cx->input, &cx->h_input, err);
+  for (int i = 0; !rc && i < cx->n_out; i++)
+    rc = dm_sim_output(s, paths[i], &cx->h_out[i], err);
+  if (rc) {
+    dm_sim_close(s);
+    return rc;
+  }
+  return dm_sim_pool_new(s, copies, out, err);
+}
+
+/* One run: the flow program 0, Qmax, 0, Qmax, ... 0 as a table, its
+ * duration and sampling; the last up-and-down ramp is recorded. */
+static int bench_sim(const bench_ctx *cx, dm_sim *sim, double qmax,
+                     bench_rec *s, dm_sim_stats *st, dm_error *err) {
+  size_t n = 2 * (size_t)cx->ramps + 1;
+  double *t = malloc(n * sizeof *t), *q = malloc(n * sizeof *q);
+  if (!t || !q) {
+    free(t);
+    free(q);
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  }
+  for (size_t k = 0; k < n; k++) {
+    t[k] = (double)k * cx->t_ramp;
+    q[k] = k % 2 ? qmax : 0.0;
+  }
+  double t0;
+  dm_sim_get_time(sim, &t0, NULL, NULL);
+  int rc = dm_sim_set_input(sim, cx->h_input, t, q, n, DM_SIM_LINEAR, 0, err);
+  free(t);
+  free(q);
+  if (!rc)
+    rc = dm_sim_set_time(sim, t0, 2.0 * cx->ramps * cx->t_ramp,
+                         cx->t_ramp / 400, err);
+  s->t_keep = 2.0 * (cx->ramps - 1) * cx->t_ramp * (1.0 - 1e-9);
+  s->n_out = cx->n_out;
+  if (!rc)
+    rc =
+        dm_sim_run(sim, cx->h_out, (size_t)cx->n_out, bench_sample, s, st, err);
   return rc;
 }
 
 static void bench_one(void *ctx, size_t k) {
   bench_ctx *cx = ctx;
   bench_run *r = &cx->runs[k];
+  size_t a = k / cx->n_q;
   dm_error err = {0};
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
   bench_rec s = {0};
-  int rc = bench_load(cx, r->qmax, r->over_text, &reg, &m, &net, &s, &err);
-  dm_solver_stats st = {0};
-  if (!rc)
-    rc = dm_solver_run(net, &m->opts, bench_sample, &s, &st, &err);
-  cli_unload(reg, m, net);
+  dm_sim_stats st = {0};
+  int rc = cx->prep_rc[a];
+  if (rc)
+    dm_error_set(&err, rc, "%s", cx->prep_msg[a]);
+  else {
+    dm_sim *sim = dm_sim_pool_take(cx->pools[a]);
+    rc = bench_sim(cx, sim, r->qmax, &s, &st, &err);
+    dm_sim_pool_give(cx->pools[a], sim);
+  }
   r->t = s.t;
   r->q = s.q;
   r->dp = s.dp;
@@ -569,20 +583,44 @@ int cli_bench(int argc, char **argv) {
     free(over_key);
     return DM_EIO;
   }
+  cx.n_q = n_q;
+  cx.pools = calloc(n_over, sizeof *cx.pools);
+  cx.prep_rc = calloc(n_over, sizeof *cx.prep_rc);
+  cx.prep_msg = calloc(n_over, sizeof *cx.prep_msg);
+  if (!cx.pools || !cx.prep_rc || !cx.prep_msg) {
+    free(cx.pools);
+    free(cx.prep_rc);
+    free(cx.prep_msg);
+    free(cx.runs);
+    free(qs);
+    free(over_key);
+    return DM_ENOMEM;
+  }
+  size_t copies = (size_t)jobs < n_q ? (size_t)jobs : n_q;
   {
+    /* without --over: the one preparation is the check, and kept */
     dm_error err = {0};
-    dm_registry *reg;
-    dm_model *m;
-    dm_netlist *net;
-    bench_rec s = {0};
-    int rc = bench_load(&cx, cx.runs[0].qmax, NULL, &reg, &m, &net, &s, &err);
-    cli_unload(reg, m, net);
+    dm_sim_pool *p0;
+    int rc = bench_prepare(&cx, NULL, cx.over_key ? 1 : copies, &p0, &err);
     if (rc) {
+      free(cx.pools);
+      free(cx.prep_rc);
+      free(cx.prep_msg);
       free(cx.runs);
       free(qs);
       free(over_key);
       return cli_fail(&err);
     }
+    if (cx.over_key)
+      dm_sim_pool_free(p0);
+    else
+      cx.pools[0] = p0;
+  }
+  for (size_t a = 0; cx.over_key && a < n_over && !cli_stop; a++) {
+    dm_error err = {0};
+    cx.prep_rc[a] = bench_prepare(&cx, cx.runs[a * n_q].over_text, copies,
+                                  &cx.pools[a], &err);
+    snprintf(cx.prep_msg[a], sizeof cx.prep_msg[a], "%s", err.msg);
   }
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
@@ -619,6 +657,11 @@ int cli_bench(int argc, char **argv) {
     free(cx.runs[k].lift);
   }
   free(cx.runs);
+  for (size_t a = 0; a < n_over; a++)
+    dm_sim_pool_free(cx.pools[a]);
+  free(cx.pools);
+  free(cx.prep_rc);
+  free(cx.prep_msg);
   free(qs);
   free(over_key);
   pthread_mutex_destroy(&cx.lock);
