@@ -4,6 +4,7 @@ project(damperlab VERSION 0.1.0 LANGUAGES C)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -48,7 +49,15 @@ find_library(KLU_LIBRARY klu REQUIRED)
 find_library(BTF_LIBRARY btf REQUIRED)
 find_library(M_LIBRARY m REQUIRED)
 
+# Position-independent objects: the static libraries (for the CLI and the
+# tests) and libdamperlab.so (and an FMU) are made from the same objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The version header (dm_version.h), generated from the project version.
+configure_file(core/dm_version.h.in ${PROJECT_BINARY_DIR}/include/dm_version.h
+               @ONLY)
+
 add_library(damperlab STATIC
+  core/dm_version.c
   core/dm_error.c
   core/dm_units.c
   core/dm_csv.c
@@ -76,7 +85,7 @@ add_library(damperlab STATIC
 # The vector loops IDA runs every step: vectorized (element-wise, so the
 # results are the same; reductions keep their order without -ffast-math).
 set_source_files_properties(core/dm_nvector.c PROPERTIES COMPILE_OPTIONS -O3)
-target_include_directories(damperlab PUBLIC core
+target_include_directories(damperlab PUBLIC core ${PROJECT_BINARY_DIR}/include
                            PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(damperlab PUBLIC
   SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse
@@ -99,6 +108,38 @@ target_include_directories(damperlab_analysis PUBLIC analysis)
 target_link_libraries(damperlab_analysis PUBLIC damperlab_components
                       PkgConfig::GSL Threads::Threads)
 
+# The libraries' symbols are hidden: only what the public headers mark
+# DM_API (core/dm_export.h) is exported, from libdamperlab.so and, for the
+# plugins it loads, from the damper executable.
+set_target_properties(damperlab damperlab_components damperlab_analysis
+                      PROPERTIES C_VISIBILITY_PRESET hidden)
+
+# libdamperlab.so: the engine, the built-in components and the analysis in
+# one shared library with a versioned SONAME (libdamperlab.so.0), from the
+# objects of the three static libraries. Its public header is
+# core/damperlab.h (docs/api.md).
+add_library(damperlab_shared SHARED $<TARGET_OBJECTS:damperlab>
+            $<TARGET_OBJECTS:damperlab_components>
+            $<TARGET_OBJECTS:damperlab_analysis>)
+set_target_properties(damperlab_shared PROPERTIES
+  OUTPUT_NAME damperlab EXPORT_NAME damperlab
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(damperlab_shared PRIVATE
+  SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse
+  SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense SUNDIALS::nvecserial
+  PkgConfig::YAML PkgConfig::GSL Threads::Threads ${KLU_LIBRARY}
+  ${BTF_LIBRARY} ${M_LIBRARY} ${CMAKE_DL_LIBS})
+target_include_directories(damperlab_shared INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/components>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/damperlab>)
+if(NOT DM_SANITIZE AND NOT DM_FUZZ)
+  # Every symbol resolved when the library is linked (the sanitizers'
+  # runtimes are resolved by the program instead).
+  target_link_options(damperlab_shared PRIVATE -Wl,--no-undefined)
+endif()
+
 add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
@@ -106,17 +147,17 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c)
 target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)
-target_compile_definitions(damper PRIVATE
-                           DM_VERSION="${PROJECT_VERSION}")
+# --version names the KLU it was built with (klu.h)
+target_include_directories(damper PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).
 set_target_properties(damper PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                       ${CMAKE_BINARY_DIR} ENABLE_EXPORTS ON)
 
-# Installed: the CLI and the headers a plugin builds against, with a CMake
-# package so that `find_package(damperlab)` gives the target
+# Installed: the CLI, libdamperlab.so, the public headers (under
+# include/damperlab/), a pkg-config file (damperlab.pc) and a CMake package:
+# `find_package(damperlab)` gives damperlab::damperlab (the library) and
 # damperlab::plugin (include directories only: a plugin's calls into the
-# engine are resolved by the damper executable that loads it).
-include(GNUInstallDirs)
+# engine are resolved by the program that loads it).
 include(CMakePackageConfigHelpers)
 add_library(damperlab_plugin INTERFACE)
 target_include_directories(damperlab_plugin INTERFACE
@@ -125,10 +166,37 @@ target_include_directories(damperlab_plugin INTERFACE
 set_target_properties(damperlab_plugin PROPERTIES EXPORT_NAME plugin)
 install(TARGETS damper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS damperlab_plugin EXPORT damperlabTargets)
-install(FILES core/dm_component.h core/dm_error.h
+install(TARGETS damperlab_shared EXPORT damperlabTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The public headers: damperlab.h and exactly what it includes (each
+# compiles on its own: tests/install/test_install.sh).
+set(DM_PUBLIC_HEADERS core/damperlab.h core/dm_export.h core/dm_error.h
+    core/dm_component.h core/dm_sim.h components/dm_builtin_register.h
+    ${PROJECT_BINARY_DIR}/include/dm_version.h)
+install(FILES ${DM_PUBLIC_HEADERS}
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/damperlab)
+# pkg-config: relative to where the file is installed (${pcfiledir}), so
+# that `cmake --install build --prefix DIR` needs no reconfiguration.
+file(RELATIVE_PATH DM_PC_TO_PREFIX
+     /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR
+   IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(DM_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  set(DM_PC_PREFIX "\${pcfiledir}/${DM_PC_TO_PREFIX}")
+endif()
+configure_file(cmake/damperlab.pc.in ${PROJECT_BINARY_DIR}/damperlab.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/damperlab.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT damperlabTargets NAMESPACE damperlab::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/damperlab)
+# The component ABI, for the package (damperlab_ABI_VERSION = major.minor).
+file(STRINGS core/dm_component.h DM_ABI_LINES
+     REGEX "^#define DM_ABI_(MAJOR|MINOR) [0-9]+$")
+string(REGEX REPLACE ".*DM_ABI_MAJOR ([0-9]+).*" "\\1" DM_ABI_MAJOR
+       "${DM_ABI_LINES}")
+string(REGEX REPLACE ".*DM_ABI_MINOR ([0-9]+).*" "\\1" DM_ABI_MINOR
+       "${DM_ABI_LINES}")
 configure_package_config_file(cmake/damperlabConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/damperlabConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/damperlab)

@@ -1,14 +1,12 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <klu.h>
 #include <sundials/sundials_config.h>
 
 #include "cli.h"
 #include "dm_component.h"
-
-#ifndef DM_VERSION
-#define DM_VERSION "unknown"
-#endif
+#include "dm_version.h"
 
 /* One table of commands: it dispatches and it writes the usage, so that a
  * command cannot be missing from `damper --help`. */
@@ -75,8 +73,12 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(cmd, "--version") == 0) {
-    printf("damper %s (SUNDIALS %s, IDA with KLU; plugin ABI %d)\n", DM_VERSION,
-           SUNDIALS_VERSION, DM_ABI_VERSION);
+    printf("damper %s (SUNDIALS %s, IDA with KLU %d.%d.%d of SuiteSparse "
+           "%d.%d.%d; plugin ABI %d.%d)\n",
+           dm_version(), SUNDIALS_VERSION, KLU_MAIN_VERSION, KLU_SUB_VERSION,
+           KLU_SUBSUB_VERSION, SUITESPARSE_MAIN_VERSION,
+           SUITESPARSE_SUB_VERSION, SUITESPARSE_SUBSUB_VERSION, DM_ABI_MAJOR,
+           DM_ABI_MINOR);
     return 0;
   }
   for (const struct main_cmd *c = main_cmds; c->name; c++)

@@ -2,6 +2,7 @@
 #ifndef DM_BUILTIN_H
 #define DM_BUILTIN_H
 
+#include "dm_builtin_register.h"
 #include "dm_component.h"
 #include "dm_registry.h"
 
@@ -16,9 +17,6 @@ extern const dm_component_type *const dm_types_valves[];
 extern const dm_component_type *const dm_types_mechanics[];
 /* All groups, NULL-terminated. */
 extern const dm_component_type *const *const dm_builtin_groups[];
-
-/* Adds every built-in type to reg. */
-int dm_builtin_register(dm_registry *reg, dm_error *err);
 
 extern const dm_component_type dm_type_chamber;
 extern const dm_component_type dm_type_orifice;

@@ -19,9 +19,26 @@
 #include <stddef.h>
 
 #include "dm_error.h"
+#include "dm_export.h"
 
-/* Bumped on any incompatible change; the struct below is append-only. */
-#define DM_ABI_VERSION 1
+/* The version of this interface, major.minor (SQLite's iVersion rule).
+ *   major  bumped on an incompatible change: a type built for another
+ *          major is refused ("rebuild it");
+ *   minor  bumped when fields are appended to struct dm_component_type
+ *          (which is append-only): a type built for an older minor of the
+ *          same major is accepted, and the fields its shorter table lacks
+ *          read as absent (NULL, 0); a newer minor than the library's is
+ *          refused.
+ * A type stores both in abi_version, major in the low 16 bits and minor
+ * above (so the 1 of the first plugins reads as 1.0). History: 1.0 the
+ * table up to destroy; 1.1 appended rate. */
+#define DM_ABI_MAJOR 1
+#define DM_ABI_MINOR 1
+#define DM_ABI_MAKE(major, minor)                                              \
+  ((int)((unsigned)(major) | (unsigned)(minor) << 16))
+#define DM_ABI_MAJOR_OF(v) ((int)((unsigned)(v)&0xffffu))
+#define DM_ABI_MINOR_OF(v) ((int)((unsigned)(v) >> 16 & 0x7fffu))
+#define DM_ABI_VERSION DM_ABI_MAKE(DM_ABI_MAJOR, DM_ABI_MINOR)
 
 /* Append-only (plugins store these numbers). Through is always INTO the
  * component; core/dm_domain.h holds the names, units and scales. */
@@ -105,7 +122,7 @@ typedef struct dm_output_def {
 /* A function of time (input): value and derivative (dvdt may be NULL).
  * Opaque. */
 typedef struct dm_signal dm_signal;
-double dm_signal_eval(const dm_signal *s, double t, double *dvdt);
+DM_API double dm_signal_eval(const dm_signal *s, double t, double *dvdt);
 
 typedef struct dm_component_type dm_component_type;
 
@@ -134,15 +151,15 @@ typedef struct dm_builder dm_builder;
  * Returns 0, or DM_ENOMEM / DM_EINTERNAL (index out of range). The pattern
  * is what setup declares (possibly empty); a type without setup gets a
  * dense local block. */
-int dm_builder_depends(dm_builder *b, int row, int col);
+DM_API int dm_builder_depends(dm_builder *b, int row, int col);
 /* Declares every entry of the local block, or the n listed (row, col)
  * entries; on failure err names the entry. */
-int dm_builder_depends_dense(dm_builder *b, dm_error *err);
-int dm_builder_depends_list(dm_builder *b, const int (*entries)[2], size_t n,
-                            dm_error *err);
+DM_API int dm_builder_depends_dense(dm_builder *b, dm_error *err);
+DM_API int dm_builder_depends_list(dm_builder *b, const int (*entries)[2],
+                                   size_t n, dm_error *err);
 
 struct dm_component_type {
-  int abi_version; /* DM_ABI_VERSION */
+  int abi_version; /* DM_ABI_VERSION: major and minor, see above */
   const char *name;
   const char *doc;
   const dm_port_def *ports;
@@ -187,9 +204,25 @@ struct dm_component_type {
    * other ports are ignored). The engine hands it to every component on
    * that node in place of IDA's y', so a prescribed motion driving a
    * damper stays an index-1 DAE. Optional: without it, IDA's y' (a BDF
-   * difference of the prescribed values) is used. */
+   * difference of the prescribed values) is used. Since ABI 1.1 (a 1.0
+   * table has none). */
   int (*rate)(dm_instance *inst, double t, double *rate);
+  /* ABI 1.1 ends here. A new field goes below, with DM_ABI_MINOR bumped and
+   * the new table size listed in core/dm_registry.c. */
 };
+
+/* The registry a simulation looks types up in (core/dm_sim.h: a
+ * dm_sim_types_fn fills it). Opaque. */
+typedef struct dm_registry dm_registry;
+/* Validates a type table (ABI version, names, units, ranges, defaults)
+ * and adds it; errors name the type and the field. The table must outlive
+ * the registry (a static const table does). */
+DM_API int dm_registry_add(dm_registry *reg, const dm_component_type *type,
+                           dm_error *err);
+/* Adds each type of a NULL-terminated list. */
+DM_API int dm_registry_add_all(dm_registry *reg,
+                               const dm_component_type *const *types,
+                               dm_error *err);
 
 static inline size_t dm_type_n_local(const dm_component_type *t) {
   return t->n_ports + t->n_vars;

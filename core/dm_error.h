@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "dm_export.h"
+
 /* Codes double as the CLI's exit codes (see docs/cli.md). */
 enum dm_code {
   DM_OK = 0,
@@ -27,13 +29,12 @@ typedef struct dm_error {
 
 /* Sets code and message (printf format); returns code so that callers can
  * write `return dm_error_set(err, DM_EINPUT, ...)`. A NULL err is allowed. */
-int dm_error_set(dm_error *err, int code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
+DM_API int dm_error_set(dm_error *err, int code, const char *fmt, ...)
+    DM_PRINTF(3, 4);
 
 /* Prefixes the current message with more context ("in model.yaml: ..."). */
-int dm_error_prefix(dm_error *err, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
+DM_API int dm_error_prefix(dm_error *err, const char *fmt, ...) DM_PRINTF(2, 3);
 
-void dm_error_clear(dm_error *err);
+DM_API void dm_error_clear(dm_error *err);
 
 #endif

@@ -18,12 +18,12 @@ int dm_plugin_load(dm_registry *reg, const char *path, dm_error *err) {
                       "plugin '%s' does not export %s (see "
                       "docs/custom-components.md)",
                       path, !abi ? "dm_plugin_abi" : "dm_plugin_types");
-  else if (*abi != DM_ABI_VERSION)
-    rc = dm_error_set(err, DM_EINPUT,
-                      "plugin '%s' was built for component ABI %d, this "
-                      "damperlab has ABI %d; rebuild it against this "
-                      "version",
-                      path, *abi, DM_ABI_VERSION);
+  else {
+    char what[sizeof err->msg];
+    snprintf(what, sizeof what, "plugin '%s'", path);
+    rc = dm_registry_abi_check(*abi, what, "rebuild it against this version",
+                               err);
+  }
   size_t before = dm_registry_count(reg);
   if (!rc && (rc = dm_registry_add_all(reg, types, err)))
     dm_error_prefix(err, "plugin '%s': ", path);

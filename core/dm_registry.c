@@ -3,6 +3,7 @@
 #include <ctype.h>
 #include <dlfcn.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +12,9 @@
 #include "dm_units.h"
 
 struct dm_registry {
-  const dm_component_type **types;
+  const dm_component_type **types; /* what the engine reads */
+  const dm_component_type **given; /* what was added (types[i], or the
+                                      older-minor table it copies) */
   size_t n, cap;
   void **handles; /* plugin libraries, closed last */
   size_t n_handles;
@@ -24,14 +27,49 @@ int dm_registry_new(dm_registry **out, dm_error *err) {
   return DM_OK;
 }
 
+/* Frees entry i's copy, if it has one. */
+static void registry_drop(dm_registry *reg, size_t i) {
+  if (reg->types[i] != reg->given[i])
+    free((void *)reg->types[i]);
+}
+
 void dm_registry_free(dm_registry *reg) {
   if (!reg)
     return;
+  for (size_t i = 0; i < reg->n; i++)
+    registry_drop(reg, i);
   for (size_t i = 0; i < reg->n_handles; i++)
     dlclose(reg->handles[i]);
   free(reg->handles);
   free(reg->types);
+  free(reg->given);
   free(reg);
+}
+
+/* The bytes of struct dm_component_type that each minor version of ABI
+ * major DM_ABI_MAJOR has: a table built for minor k is
+ * registry_table_size[k] bytes long, and nothing after them may be read.
+ * One line per minor: appending a field to the struct means bumping
+ * DM_ABI_MINOR and adding its line here (the assertion checks). */
+static const size_t registry_table_size[] = {
+    offsetof(dm_component_type, rate), /* 1.0: up to destroy */
+    sizeof(dm_component_type),         /* 1.1: rate */
+};
+_Static_assert(sizeof registry_table_size / sizeof *registry_table_size ==
+                   DM_ABI_MINOR + 1,
+               "one table size per minor ABI version");
+
+int dm_registry_abi_check(int abi, const char *what, const char *rebuild,
+                          dm_error *err) {
+  int major = DM_ABI_MAJOR_OF(abi), minor = DM_ABI_MINOR_OF(abi);
+  if (major == DM_ABI_MAJOR && minor <= DM_ABI_MINOR)
+    return DM_OK;
+  return dm_error_set(err, DM_EINPUT,
+                      "%s was built for component ABI %d.%d, this damperlab "
+                      "has ABI %d.%d; %s%s",
+                      what, major, minor, DM_ABI_MAJOR, DM_ABI_MINOR,
+                      major == DM_ABI_MAJOR ? "update damperlab or " : "",
+                      rebuild);
 }
 
 int dm_registry_keep_handle(dm_registry *reg, void *handle, dm_error *err) {
@@ -270,21 +308,6 @@ static int registry_check_vars_outputs(const dm_component_type *t,
 /* Every field before any is used: a plugin's table is whatever its author
  * wrote, and a NULL where a count promises entries would crash later. */
 static int registry_validate(const dm_component_type *t, dm_error *err) {
-  if (!t)
-    return dm_error_set(err, DM_EINPUT, "a component type is NULL");
-  const char *why = registry_name_problem(t->name);
-  if (why && (!t->name || !*t->name))
-    return dm_error_set(err, DM_EINPUT, "a component type %s", why);
-  if (why) {
-    char q[64];
-    registry_quote(q, sizeof q, t->name);
-    return dm_error_set(err, DM_EINPUT, "component type %s %s", q, why);
-  }
-  if (t->abi_version != DM_ABI_VERSION)
-    return dm_error_set(err, DM_EINPUT,
-                        "type '%s' was built for component ABI %d, this "
-                        "damperlab has ABI %d; rebuild it",
-                        t->name, t->abi_version, DM_ABI_VERSION);
   if (!t->residual)
     return dm_error_set(err, DM_EINPUT, "type '%s' has no residual function",
                         t->name);
@@ -318,23 +341,64 @@ static int registry_validate(const dm_component_type *t, dm_error *err) {
   return DM_OK;
 }
 
+/* The name and the ABI version, the only fields read before the version
+ * says how long the table is. */
+static int registry_check_head(const dm_component_type *t, dm_error *err) {
+  if (!t)
+    return dm_error_set(err, DM_EINPUT, "a component type is NULL");
+  const char *why = registry_name_problem(t->name);
+  if (why && (!t->name || !*t->name))
+    return dm_error_set(err, DM_EINPUT, "a component type %s", why);
+  if (why) {
+    char q[64];
+    registry_quote(q, sizeof q, t->name);
+    return dm_error_set(err, DM_EINPUT, "component type %s %s", q, why);
+  }
+  char what[160];
+  snprintf(what, sizeof what, "type '%s'", t->name);
+  return dm_registry_abi_check(t->abi_version, what, "rebuild it", err);
+}
+
 int dm_registry_add(dm_registry *reg, const dm_component_type *type,
                     dm_error *err) {
-  int rc = registry_validate(type, err);
+  int rc = registry_check_head(type, err);
   if (rc)
     return rc;
-  if (dm_registry_find(reg, type->name))
-    return dm_error_set(err, DM_EINPUT, "component type '%s' is defined twice",
-                        type->name);
-  if (reg->n == reg->cap) {
+  /* An older minor's table is shorter: the engine reads a copy of it
+   * whose appended fields are zero (absent). */
+  const dm_component_type *use = type;
+  size_t bytes = registry_table_size[DM_ABI_MINOR_OF(type->abi_version)];
+  if (bytes < sizeof *type) {
+    dm_component_type *copy = calloc(1, sizeof *copy);
+    if (!copy)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    memcpy(copy, type, bytes);
+    use = copy;
+  }
+  rc = registry_validate(use, err);
+  if (!rc && dm_registry_find(reg, use->name))
+    rc = dm_error_set(err, DM_EINPUT, "component type '%s' is defined twice",
+                      use->name);
+  if (!rc && reg->n == reg->cap) {
     size_t cap = reg->cap ? 2 * reg->cap : 32;
     const dm_component_type **t = realloc(reg->types, cap * sizeof *t);
-    if (!t)
-      return dm_error_set(err, DM_ENOMEM, "out of memory");
-    reg->types = t;
-    reg->cap = cap;
+    if (t)
+      reg->types = t;
+    const dm_component_type **g = t ? realloc(reg->given, cap * sizeof *g) : 0;
+    if (g)
+      reg->given = g;
+    if (!t || !g)
+      rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+    else
+      reg->cap = cap;
   }
-  reg->types[reg->n++] = type;
+  if (rc) {
+    if (use != type)
+      free((void *)use);
+    return rc;
+  }
+  reg->types[reg->n] = use;
+  reg->given[reg->n++] = type;
   return DM_OK;
 }
 
@@ -360,15 +424,20 @@ size_t dm_registry_count(const dm_registry *reg) { return reg->n; }
 
 void dm_registry_remove(dm_registry *reg, const dm_component_type *type) {
   for (size_t i = 0; i < reg->n; i++)
-    if (reg->types[i] == type) {
+    if (reg->types[i] == type || reg->given[i] == type) {
+      registry_drop(reg, i);
       memmove(&reg->types[i], &reg->types[i + 1],
               (reg->n - i - 1) * sizeof *reg->types);
+      memmove(&reg->given[i], &reg->given[i + 1],
+              (reg->n - i - 1) * sizeof *reg->given);
       reg->n--;
       return;
     }
 }
 
 void dm_registry_truncate(dm_registry *reg, size_t n) {
+  for (size_t i = n; i < reg->n; i++)
+    registry_drop(reg, i);
   if (n < reg->n)
     reg->n = n;
 }

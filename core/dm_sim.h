@@ -27,8 +27,10 @@
 
 #include <stddef.h>
 
+#include "dm_component.h"
 #include "dm_error.h"
-#include "dm_registry.h"
+
+DM_API_BEGIN
 
 typedef struct dm_sim dm_sim;
 
@@ -149,5 +151,7 @@ int dm_sim_read(dm_sim *s, const int *outputs, size_t n, double *values,
 double dm_sim_time(const dm_sim *s);
 void dm_sim_stats_get(const dm_sim *s, dm_sim_stats *st);
 void dm_sim_reset(dm_sim *s);
+
+DM_API_END
 
 #endif

@@ -50,17 +50,26 @@ dm_test(test_friction components/test_friction.c)
 dm_test(test_end_stop components/test_end_stop.c)
 dm_test(test_motion_source components/test_motion_source.c)
 
-# Plugins: a component type in a shared library, and one built for another
-# ABI that must be refused.
+# Plugins: a component type in a shared library, and the same built for
+# other ABI versions: another major and a newer minor must be refused, the
+# older minor 1.0 accepted (dm_component.h).
 add_library(plugin_conductance MODULE plugin/plugin_conductance.c)
 target_include_directories(plugin_conductance PRIVATE ${CMAKE_SOURCE_DIR}/core)
-add_library(plugin_bad_abi MODULE plugin/plugin_conductance.c)
-target_include_directories(plugin_bad_abi PRIVATE ${CMAKE_SOURCE_DIR}/core)
-target_compile_definitions(plugin_bad_abi PRIVATE PLUGIN_BAD_ABI)
+foreach(abi bad_abi:PLUGIN_BAD_ABI newer_minor:PLUGIN_NEWER_MINOR
+            older_minor:PLUGIN_OLDER_MINOR)
+  string(REPLACE ":" ";" parts ${abi})
+  list(GET parts 0 name)
+  list(GET parts 1 def)
+  add_library(plugin_${name} MODULE plugin/plugin_conductance.c)
+  target_include_directories(plugin_${name} PRIVATE ${CMAKE_SOURCE_DIR}/core)
+  target_compile_definitions(plugin_${name} PRIVATE ${def})
+endforeach()
 add_test(NAME plugins
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin.sh
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_conductance>
-                 $<TARGET_FILE:plugin_bad_abi>)
+                 $<TARGET_FILE:plugin_bad_abi>
+                 $<TARGET_FILE:plugin_newer_minor>
+                 $<TARGET_FILE:plugin_older_minor>)
 
 add_library(plugin_bad_tables MODULE plugin/plugin_bad_tables.c)
 target_include_directories(plugin_bad_tables PRIVATE ${CMAKE_SOURCE_DIR}/core)

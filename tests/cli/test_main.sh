@@ -15,8 +15,12 @@ done
 v=$(sed -n 's/^project(damperlab VERSION \([0-9.]*\) .*/\1/p' "$root/CMakeLists.txt")
 out=$("$damper" --version)
 expect "--version exits 0" [ $? -eq 0 ]
-expect "--version names $v, SUNDIALS and the plugin ABI ($out)" \
-  sh -c 'printf "%s\n" "$1" | grep -Eq "^damper $2 \(SUNDIALS [0-9.]+, IDA with KLU; plugin ABI [0-9]+\)$"' - "$out" "$v"
+expect "--version names $v, SUNDIALS, KLU and the plugin ABI ($out)" \
+  sh -c 'printf "%s\n" "$1" | grep -Eq "^damper $2 \(SUNDIALS [0-9]+\.[0-9]+\.[0-9]+, IDA with KLU [0-9]+\.[0-9]+\.[0-9]+ of SuiteSparse [0-9]+\.[0-9]+\.[0-9]+; plugin ABI [0-9]+\.[0-9]+\)$"' - "$out" "$v"
+# the ABI printed is the one in dm_component.h
+abi=$(sed -n 's/^#define DM_ABI_MAJOR \([0-9]*\)$/\1/p' "$root/core/dm_component.h").$(sed -n 's/^#define DM_ABI_MINOR \([0-9]*\)$/\1/p' "$root/core/dm_component.h")
+expect "--version's ABI is dm_component.h's $abi" \
+  sh -c 'printf "%s\n" "$1" | grep -q "; plugin ABI $2)$"' - "$out" "$abi"
 "$damper" nope >/dev/null 2>err.txt
 expect "an unknown command exits 1" [ $? -eq 1 ]
 expect "and names it" grep -q "^damper: unknown command 'nope'" err.txt

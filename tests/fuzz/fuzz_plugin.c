@@ -12,6 +12,7 @@
  * second registration of the same type is not refused. */
 #include <ctype.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,7 +146,8 @@ static void fz_unit_ok(const char *u) {
 
 /* What an accepted type must be. */
 static void fz_check_accepted(const dm_component_type *t) {
-  if (!fz_ident(t->name) || t->abi_version != DM_ABI_VERSION || !t->residual)
+  if (!fz_ident(t->name) || DM_ABI_MAJOR_OF(t->abi_version) != DM_ABI_MAJOR ||
+      DM_ABI_MINOR_OF(t->abi_version) > DM_ABI_MINOR || !t->residual)
     abort();
   if ((t->n_ports && !t->ports) || (t->n_params && !t->params) ||
       (t->n_vars && !t->vars) || (t->n_outputs && !t->outputs))
@@ -200,8 +202,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   memset(&t, 0, sizeof t);
   size_t alloc;
   unsigned flags = rd_byte(&r);
-  t.abi_version =
-      flags & 1 ? DM_ABI_VERSION + (int)rd_byte(&r) : DM_ABI_VERSION;
+  /* another major, a newer or an older minor (ABI rule, dm_component.h) */
+  unsigned ab = flags & 1 ? rd_byte(&r) : 0;
+  t.abi_version = flags & 1 ? DM_ABI_MAKE(DM_ABI_MAJOR + (int)(ab & 3) - 1,
+                                          (int)(ab >> 2) % (DM_ABI_MINOR + 2))
+                            : DM_ABI_VERSION;
   t.name = rd_string(&r, &a);
   t.doc = rd_string(&r, &a);
   t.residual = flags & 2 ? NULL : fz_residual;
@@ -261,7 +266,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       abort();
   } else {
     fz_check_accepted(&t);
-    if (dm_registry_find(reg, t.name) != &t)
+    /* an older minor's table is read through a copy: the same fields, the
+     * ones it lacks absent */
+    const dm_component_type *got = dm_registry_find(reg, t.name);
+    if (DM_ABI_MINOR_OF(t.abi_version) == DM_ABI_MINOR
+            ? got != &t
+            : !got || got == &t || got->rate ||
+                  memcmp(got, &t, offsetof(dm_component_type, rate)) != 0)
       abort();
     dm_error e2 = {0};
     if (dm_registry_add(reg, &t, &e2) == DM_OK || !e2.msg[0])

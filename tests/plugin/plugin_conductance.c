@@ -1,6 +1,18 @@
 /* A test plugin: one component type in a shared library, loaded from YAML
- * under `plugins:`. A linear hydraulic conductance Q = G (p_a - p_b). */
+ * under `plugins:`. A linear hydraulic conductance Q = G (p_a - p_b). Built
+ * also for other ABI versions (tests/CMakeLists.txt): another major and a
+ * newer minor (both refused), and 1.0 (accepted). */
 #include "dm_component.h"
+
+#if defined(PLUGIN_BAD_ABI)
+#define PLUGIN_ABI DM_ABI_MAKE(DM_ABI_MAJOR + 1, 0)
+#elif defined(PLUGIN_NEWER_MINOR)
+#define PLUGIN_ABI DM_ABI_MAKE(DM_ABI_MAJOR, DM_ABI_MINOR + 1)
+#elif defined(PLUGIN_OLDER_MINOR)
+#define PLUGIN_ABI 1 /* what the first plugins were built with: ABI 1.0 */
+#else
+#define PLUGIN_ABI DM_ABI_VERSION
+#endif
 
 static const dm_port_def cond_ports[] = {
     {"a", DM_HYDRAULIC, 0u, "inlet"},
@@ -43,7 +55,7 @@ static int cond_output(dm_instance *in, const dm_eval *ev, double *out) {
 }
 
 static const dm_component_type cond_type = {
-    .abi_version = DM_ABI_VERSION,
+    .abi_version = PLUGIN_ABI,
     .name = "plugin_conductance",
     .doc = "Test plugin: linear conductance Q = G (p_a - p_b).",
     .ports = cond_ports,
@@ -58,9 +70,5 @@ static const dm_component_type cond_type = {
     .output = cond_output,
 };
 
-#ifdef PLUGIN_BAD_ABI
-const int dm_plugin_abi = DM_ABI_VERSION + 1;
-#else
-const int dm_plugin_abi = DM_ABI_VERSION;
-#endif
+const int dm_plugin_abi = PLUGIN_ABI;
 const dm_component_type *const dm_plugin_types[] = {&cond_type, NULL};

@@ -1,10 +1,13 @@
 /* Engine pieces: registry, netlist structure, id vector, sparsity, signals,
  * probes and overrides, through the public API. */
+#include <stddef.h>
 #include <string.h>
 
 #include "dm_runsim.h"
+#include "dm_sim.h"
 #include "dm_strmap.h"
 #include "dm_test.h"
+#include "dm_version.h"
 
 static dm_registry *eng_registry(void) {
   dm_registry *reg;
@@ -22,20 +25,180 @@ static void test_registry(void) {
   CHECK(dm_registry_add(reg, ch, &err) == DM_EINPUT &&
             strcmp(err.msg, "component type 'chamber' is defined twice") == 0,
         "%s", err.msg);
-  dm_component_type old = *ch;
-  old.name = "old_valve";
-  old.abi_version = DM_ABI_VERSION + 1;
-  CHECK(dm_registry_add(reg, &old, &err) == DM_EINPUT, "ABI accepted");
-  char want[200];
-  snprintf(want, sizeof want,
-           "type 'old_valve' was built for component ABI %d, this damperlab "
-           "has ABI %d; rebuild it",
-           DM_ABI_VERSION + 1, DM_ABI_VERSION);
-  CHECK(strcmp(err.msg, want) == 0, "%s", err.msg);
   CHECK(strcmp(dm_registry_suggest(reg, "chambre"), "chamber") == 0,
         "suggestion");
   CHECK(dm_registry_suggest(reg, "xyzzyq") == NULL, "far suggestion");
   dm_registry_free(reg);
+}
+
+/* The ABI rule (dm_component.h): another major and a newer minor are
+ * refused with the version in the message; an older minor is accepted, the
+ * fields its shorter table lacks read as absent (rate: NULL), and it runs.
+ * The tables are copies of position_source whose rate counts its calls. */
+static int abi_rate_calls;
+static int abi_counting_rate(dm_instance *inst, double t, double *rate) {
+  abi_rate_calls++;
+  return dm_type_position_source.rate(inst, t, rate);
+}
+static dm_component_type abi_current, abi_older;
+static void *abi_short; /* exactly the bytes of ABI 1.0's table */
+static int abi_types(dm_registry *reg, dm_error *err) {
+  int rc = dm_builtin_register(reg, err);
+  if (!rc)
+    rc = dm_registry_add(reg, &abi_current, err);
+  if (!rc)
+    rc = dm_registry_add(reg, &abi_older, err);
+  if (!rc)
+    rc = dm_registry_add(reg, abi_short, err);
+  return rc;
+}
+
+typedef struct abi_run {
+  double d, worst, vmax;
+  size_t n;
+} abi_run;
+static int abi_sample(void *user, double t, const double *v, dm_error *err) {
+  (void)t;
+  (void)err;
+  abi_run *r = user;
+  /* the damper's force d v, against the actuator's force */
+  r->worst = fmax(r->worst, fabs(fabs(v[0]) - r->d * fabs(v[1])));
+  r->vmax = fmax(r->vmax, fabs(v[1]));
+  r->n++;
+  return 0;
+}
+
+/* Runs a position source of the given type against a linear damper (d =
+ * 1000 N*s/m, 10 mm at 2 Hz); returns the calls of its rate. */
+static int abi_run_type(const char *type, abi_run *r) {
+  char yaml[1024];
+  snprintf(yaml, sizeof yaml,
+           "components:\n"
+           "  dyno: {type: %s, x: {type: sine, amplitude: 10 mm, frequency: "
+           "2 Hz}}\n"
+           "  damper: {type: linear_damper, d: 1000 N*s/m}\n"
+           "  body: {type: fixed}\n"
+           "connections:\n"
+           "  rod: [dyno.a, damper.b]\n"
+           "  ground: [body.a, damper.a]\n"
+           "outputs: [dyno.F, dyno.v]\n"
+           "solver: {t_end: 0.5 s, dt_out: 5 ms, rtol: 1e-8}\n",
+           type);
+  dm_sim *s = NULL;
+  dm_error err = {0};
+  memset(r, 0, sizeof *r);
+  r->d = 1000;
+  abi_rate_calls = 0;
+  int rc =
+      dm_sim_open_string(abi_types, yaml, strlen(yaml), type, NULL, &s, &err);
+  if (!rc)
+    rc = dm_sim_run(s, NULL, 0, abi_sample, r, NULL, &err);
+  CHECK(rc == 0, "%s: %s", type, err.msg);
+  dm_sim_close(s);
+  return abi_rate_calls;
+}
+
+static void test_abi(void) {
+  CHECK(DM_ABI_MAKE(1, 0) == 1, "the first plugins' ABI 1 is not 1.0");
+  CHECK(DM_ABI_MAJOR_OF(DM_ABI_VERSION) == DM_ABI_MAJOR &&
+            DM_ABI_MINOR_OF(DM_ABI_VERSION) == DM_ABI_MINOR,
+        "ABI %d", DM_ABI_VERSION);
+  CHECK(dm_abi_version() == DM_ABI_VERSION, "library ABI %d", dm_abi_version());
+  dm_registry *reg = eng_registry();
+  dm_error err = {0};
+  char want[300];
+  dm_component_type t = dm_type_chamber;
+
+  /* another major: refused, rebuild */
+  t.name = "new_major";
+  t.abi_version = DM_ABI_MAKE(DM_ABI_MAJOR + 1, 0);
+  CHECK(dm_registry_add(reg, &t, &err) == DM_EINPUT, "other major accepted");
+  snprintf(want, sizeof want,
+           "type 'new_major' was built for component ABI %d.0, this "
+           "damperlab has ABI %d.%d; rebuild it",
+           DM_ABI_MAJOR + 1, DM_ABI_MAJOR, DM_ABI_MINOR);
+  CHECK(strcmp(err.msg, want) == 0, "%s", err.msg);
+  t.name = "old_major";
+  t.abi_version = DM_ABI_MAKE(DM_ABI_MAJOR - 1, DM_ABI_MINOR);
+  CHECK(dm_registry_add(reg, &t, &err) == DM_EINPUT, "older major accepted");
+  snprintf(want, sizeof want,
+           "type 'old_major' was built for component ABI %d.%d, this "
+           "damperlab has ABI %d.%d; rebuild it",
+           DM_ABI_MAJOR - 1, DM_ABI_MINOR, DM_ABI_MAJOR, DM_ABI_MINOR);
+  CHECK(strcmp(err.msg, want) == 0, "%s", err.msg);
+  t.name = "negative";
+  t.abi_version = -1;
+  CHECK(dm_registry_add(reg, &t, &err) == DM_EINPUT, "ABI -1 accepted");
+
+  /* a newer minor: refused, update or rebuild */
+  t.name = "new_minor";
+  t.abi_version = DM_ABI_MAKE(DM_ABI_MAJOR, DM_ABI_MINOR + 1);
+  CHECK(dm_registry_add(reg, &t, &err) == DM_EINPUT, "newer minor accepted");
+  snprintf(want, sizeof want,
+           "type 'new_minor' was built for component ABI %d.%d, this "
+           "damperlab has ABI %d.%d; update damperlab or rebuild it",
+           DM_ABI_MAJOR, DM_ABI_MINOR + 1, DM_ABI_MAJOR, DM_ABI_MINOR);
+  CHECK(strcmp(err.msg, want) == 0, "%s", err.msg);
+  CHECK(dm_registry_find(reg, "new_minor") == NULL &&
+            dm_registry_find(reg, "new_major") == NULL,
+        "a refused type registered");
+
+  /* the current minor: registered as given */
+  t.name = "same_minor";
+  t.abi_version = DM_ABI_VERSION;
+  CHECK(dm_registry_add(reg, &t, &err) == DM_OK, "%s", err.msg);
+  CHECK(dm_registry_find(reg, "same_minor") == &t, "current table copied");
+  dm_registry_remove(reg, &t);
+  dm_registry_free(reg);
+
+  /* an older minor (1.0: no rate), three ways: a full table whose rate is
+   * set, and a table of exactly 1.0's bytes (ASan sees a read past it) */
+  abi_current = dm_type_position_source;
+  abi_current.name = "current_position_source";
+  abi_current.rate = abi_counting_rate;
+  abi_older = abi_current;
+  abi_older.name = "older_position_source";
+  abi_older.abi_version = DM_ABI_MAKE(DM_ABI_MAJOR, 0);
+  size_t bytes = offsetof(dm_component_type, rate);
+  dm_component_type head = abi_older;
+  head.name = "short_position_source";
+  abi_short = malloc(bytes);
+  memcpy(abi_short, &head, bytes);
+  dm_registry_new(&reg, &err);
+  CHECK(abi_types(reg, &err) == DM_OK, "%s", err.msg);
+  const dm_component_type *older = dm_registry_find(reg, abi_older.name);
+  const dm_component_type *shrt = dm_registry_find(reg, head.name);
+  CHECK(older && older != &abi_older && older->rate == NULL &&
+            memcmp(older, &abi_older, bytes) == 0,
+        "1.0 table not read as 1.0");
+  CHECK(shrt && shrt->rate == NULL && shrt->residual == abi_older.residual &&
+            shrt->n_ports == 1,
+        "short 1.0 table");
+  CHECK(dm_registry_find(reg, abi_current.name) == &abi_current,
+        "current table");
+  /* removed by the table given, its copy freed (ASan: no leak) */
+  size_t n = dm_registry_count(reg);
+  dm_registry_remove(reg, &abi_older);
+  CHECK(dm_registry_count(reg) == n - 1 &&
+            !dm_registry_find(reg, abi_older.name),
+        "older table not removed");
+  dm_registry_free(reg);
+
+  abi_run cur, old, sh;
+  int calls = abi_run_type("current_position_source", &cur);
+  CHECK(calls > 0, "the current table's rate not called");
+  CHECK(cur.n == 101 && cur.worst < 1e-5 * cur.d * cur.vmax,
+        "current: %zu samples, F - d v %g N", cur.n, cur.worst);
+  calls = abi_run_type("older_position_source", &old);
+  CHECK(calls == 0, "a 1.0 table's rate called %d times", calls);
+  /* without the exact rate the damper sees IDA's differenced x': close
+   * (measured: 3e-6 of d v_max with the rate, 3e-5 without) */
+  CHECK(old.n == 101 && old.worst < 1e-3 * old.d * old.vmax,
+        "older: %zu samples, F - d v %g N", old.n, old.worst);
+  calls = abi_run_type("short_position_source", &sh);
+  CHECK(calls == 0 && sh.n == 101 && sh.worst == old.worst,
+        "short: %d calls, %zu samples, %g N", calls, sh.n, sh.worst);
+  free(abi_short);
 }
 
 static void test_structure(void) {
@@ -244,6 +407,7 @@ static void test_strmap(void) {
 
 int main(void) {
   test_registry();
+  test_abi();
   test_structure();
   test_signals();
   test_csv_input();
