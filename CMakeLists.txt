@@ -183,6 +183,7 @@ if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR
    IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
   set(DM_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
 else()
+  string(REGEX REPLACE "/$" "" DM_PC_TO_PREFIX "${DM_PC_TO_PREFIX}")
   set(DM_PC_PREFIX "\${pcfiledir}/${DM_PC_TO_PREFIX}")
 endif()
 configure_file(cmake/damperlab.pc.in ${PROJECT_BINARY_DIR}/damperlab.pc @ONLY)

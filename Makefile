@@ -6,7 +6,11 @@ CMAKE_FLAGS += -DDM_WERROR=ON
 endif
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build run test bench sanitize valgrind fuzz format clean
+# `make install PREFIX=DIR`: the CLI, libdamperlab.so, the headers, the
+# pkg-config file and the CMake package under DIR (docs/api.md).
+PREFIX ?= /usr/local
+
+.PHONY: all deps build run test install bench sanitize valgrind fuzz format clean
 
 all: build
 
@@ -24,6 +28,9 @@ run: build
 test: build
 	@sh scripts/install-deps.sh test
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE 'bench|slow'
+
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 bench: build
 	cd $(BUILD) && ctest --output-on-failure -L bench -V

@@ -77,6 +77,19 @@ add_test(NAME plugin_tables_validated
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin_tables.sh
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_bad_tables>)
 
+# The installed library (libdamperlab.so, damperlab.h, damperlab.pc, the
+# CMake package): a program built against a temporary prefix with
+# pkg-config and with find_package runs the monotube through the API.
+set(DM_CONSUMER_FLAGS "")
+if(DM_SANITIZE)
+  set(DM_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME installed_library
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+                 ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_C_COMPILER}
+                 "${DM_CONSUMER_FLAGS}")
+set_tests_properties(installed_library PROPERTIES TIMEOUT 300)
+
 # The example plugin, built like a user would: against the installed
 # package (find_package(damperlab)), then loaded from YAML.
 add_test(NAME example_custom_valve
