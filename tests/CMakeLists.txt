@@ -50,23 +50,45 @@ dm_test(test_friction components/test_friction.c)
 dm_test(test_end_stop components/test_end_stop.c)
 dm_test(test_motion_source components/test_motion_source.c)
 
-# Plugins: a component type in a shared library, and one built for another
-# ABI that must be refused.
+# Plugins: a component type in a shared library, and the same built for
+# other ABI versions: another major and a newer minor must be refused, the
+# older minor 1.0 accepted (dm_component.h).
 add_library(plugin_conductance MODULE plugin/plugin_conductance.c)
 target_include_directories(plugin_conductance PRIVATE ${CMAKE_SOURCE_DIR}/core)
-add_library(plugin_bad_abi MODULE plugin/plugin_conductance.c)
-target_include_directories(plugin_bad_abi PRIVATE ${CMAKE_SOURCE_DIR}/core)
-target_compile_definitions(plugin_bad_abi PRIVATE PLUGIN_BAD_ABI)
+foreach(abi bad_abi:PLUGIN_BAD_ABI newer_minor:PLUGIN_NEWER_MINOR
+            older_minor:PLUGIN_OLDER_MINOR)
+  string(REPLACE ":" ";" parts ${abi})
+  list(GET parts 0 name)
+  list(GET parts 1 def)
+  add_library(plugin_${name} MODULE plugin/plugin_conductance.c)
+  target_include_directories(plugin_${name} PRIVATE ${CMAKE_SOURCE_DIR}/core)
+  target_compile_definitions(plugin_${name} PRIVATE ${def})
+endforeach()
 add_test(NAME plugins
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin.sh
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_conductance>
-                 $<TARGET_FILE:plugin_bad_abi>)
+                 $<TARGET_FILE:plugin_bad_abi>
+                 $<TARGET_FILE:plugin_newer_minor>
+                 $<TARGET_FILE:plugin_older_minor>)
 
 add_library(plugin_bad_tables MODULE plugin/plugin_bad_tables.c)
 target_include_directories(plugin_bad_tables PRIVATE ${CMAKE_SOURCE_DIR}/core)
 add_test(NAME plugin_tables_validated
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_plugin_tables.sh
                  $<TARGET_FILE:damper> $<TARGET_FILE:plugin_bad_tables>)
+
+# The installed library (libdamperlab.so, damperlab.h, damperlab.pc, the
+# CMake package): a program built against a temporary prefix with
+# pkg-config and with find_package runs the monotube through the API.
+set(DM_CONSUMER_FLAGS "")
+if(DM_SANITIZE)
+  set(DM_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME installed_library
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh
+                 ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_C_COMPILER}
+                 "${DM_CONSUMER_FLAGS}")
+set_tests_properties(installed_library PROPERTIES TIMEOUT 300)
 
 # The example plugin, built like a user would: against the installed
 # package (find_package(damperlab)), then loaded from YAML.
