@@ -104,8 +104,11 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
-               cli/cli_diag_report.c)
-target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)
+               cli/cli_diag_report.c cli/cli_out.c cli/cli_mat.c)
+# Results as MATLAB files (damper run -o OUT.mat): libmatio
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads
+                      PkgConfig::MATIO)
 target_compile_definitions(damper PRIVATE
                            DM_VERSION="${PROJECT_VERSION}")
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).

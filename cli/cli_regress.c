@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_out.h"
 #include "dm_csv.h"
 #include "dm_file.h"
 #include "dm_record.h"
@@ -64,23 +65,19 @@ static void regress_one(const char *dir, const char *refs, const char *file,
     snprintf(res->msg, sizeof res->msg, "cannot run: %s", err.msg);
     goto done;
   }
-  if (update) {
-    const char **cols = calloc(n_cols, sizeof *cols);
+  if (update) { /* the header of `damper run`: names with units */
+    char **cols = NULL;
     dm_csv_writer *w = NULL;
-    rc = cols ? 0 : DM_ENOMEM;
-    if (!rc) {
-      cols[0] = "time";
-      for (size_t j = 1; j < n_cols; j++)
-        cols[j] = paths[j - 1];
-      rc = dm_csv_writer_open(&w, ref, n_cols, cols, &err);
-    }
+    rc = cli_out_header(paths, probes, n_probes, &cols, &err);
+    if (!rc)
+      rc = dm_csv_writer_open(&w, ref, n_cols, (const char *const *)cols, &err);
     for (size_t i = 0; !rc && i < s.n; i++)
       rc = dm_csv_writer_row(w, dm_record_row(&s, i), &err);
     if (w && rc)
       dm_csv_writer_abort(w);
     else if (w)
       rc = dm_csv_writer_close(w, &err);
-    free(cols);
+    cli_out_free_header(cols, n_probes);
     res->ok = rc == 0;
     snprintf(res->msg, sizeof res->msg, "%s",
              rc ? err.msg : "reference written");
@@ -101,13 +98,28 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   }
   double worst = 0;
   size_t wcol = 0, wrow = 0;
+  double *refcol = malloc(csv.n_rows * sizeof *refcol);
+  if (!refcol)
+    snprintf(res->msg, sizeof res->msg, "out of memory");
   for (size_t j = 0; j < n_cols && !res->msg[0]; j++) {
+    /* names compare without their units: a reference written before the
+     * headers had units ("dyno.F") compares as one with them ("dyno.F
+     * [N]"); a column with a unit is read in it ("[bar]" is fine) */
     const char *want = j ? paths[j - 1] : "time";
     if (strcmp(csv.names[j], want) != 0) {
       snprintf(res->msg, sizeof res->msg,
                "column %zu is '%s', reference has '%s'", j + 1, want,
                csv.names[j]);
       break;
+    }
+    const char *unit = j ? probes[j - 1].unit : "s";
+    if (csv.units[j] && unit && *unit) {
+      if (dm_csv_column_si(&csv, j, unit, refcol, &err)) {
+        snprintf(res->msg, sizeof res->msg, "%s", err.msg);
+        break;
+      }
+      for (size_t i = 0; i < csv.n_rows; i++)
+        csv.data[i * csv.n_cols + j] = refcol[i];
     }
     double scale = 0;
     for (size_t i = 0; i < csv.n_rows; i++)
@@ -135,6 +147,7 @@ static void regress_one(const char *dir, const char *refs, const char *file,
              "reference %.10g",
              worst, csv.names[wcol], dm_record_row(&s, wrow)[0], v, r);
   }
+  free(refcol);
   dm_csv_free(&csv);
 done:
   cli_free_probes(paths, probes, n_probes);

@@ -3,21 +3,24 @@
 #include <time.h>
 
 #include "cli.h"
-#include "dm_csv.h"
+#include "cli_out.h"
 #include "dm_file.h"
 #include "dm_solver.h"
 
 static const char run_usage[] =
-    "usage: damper run MODEL.yaml [-o OUT.csv] [--set comp.param=VALUE ...] "
-    "[--timeout T] [-q]\n"
+    "usage: damper run MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE "
+    "...] [--timeout T] [-q]\n"
     "\n"
     "Simulates the model from solver.t_start to solver.t_end and writes the\n"
     "model's outputs (every node and internal unknown if it lists none) at\n"
-    "each output time as CSV: a 'time' column, then one column per path.\n"
-    "  -o OUT.csv    output file (default: MODEL's name with .csv, here);\n"
-    "                '-' is standard output (the summary then goes to\n"
-    "                stderr). Refused: a directory, a file that is not a\n"
-    "                regular file, one of the model's own input files\n"
+    "each output time as CSV: a 'time [s]' column, then one column per path\n"
+    "with its unit ('dyno.F [N]'); or as a MATLAB file (OUT.mat).\n"
+    "  -o OUT        output file, its format by its extension: .csv or .mat\n"
+    "                (default: MODEL's name with .csv, here); '-' is CSV on\n"
+    "                standard output (the summary then goes to stderr).\n"
+    "                Refused: another extension (exit 1), a directory, a\n"
+    "                file that is not a regular file, one of the model's\n"
+    "                own input files (exit 6)\n"
     "  --set A.B=V   override parameter B of component A (or solver.KEY)\n"
     "                with a value such as '35 bar'; may be repeated\n"
     "  --timeout T   stop after T of wall-clock time (e.g. '10 s'), as\n"
@@ -35,7 +38,7 @@ typedef struct run_out {
   size_t n;
   double *row; /* time + n values */
   double *first, *last;
-  dm_csv_writer *w;
+  cli_out *w;
 } run_out;
 
 static int run_sample(void *user, double t, const double *y, const double *yp,
@@ -49,7 +52,7 @@ static int run_sample(void *user, double t, const double *y, const double *yp,
   if (o->first[0] != o->first[0])
     memcpy(o->first, o->row, (o->n + 1) * sizeof *o->row);
   memcpy(o->last, o->row, (o->n + 1) * sizeof *o->row);
-  return dm_csv_writer_row(o->w, o->row, err);
+  return cli_out_row(o->w, o->row, err);
 }
 
 static char *run_default_out(const char *model) {
@@ -130,24 +133,19 @@ int cli_run(int argc, char **argv) {
   int to_stdout = out_path && strcmp(out_path, "-") == 0;
   if (!rc && !to_stdout)
     rc = dm_file_check_output(out_path, &err);
+  /* the format by the extension: an unknown one is a usage error */
+  cli_out_format fmt = CLI_OUT_CSV;
+  if (!rc)
+    rc = cli_out_format_of(out_path, &fmt, &err);
   FILE *info = to_stdout ? stderr : stdout;
-  const char **cols = NULL;
   if (!rc) {
     ro.first = ro.row + n_paths + 1;
     ro.last = ro.first + n_paths + 1;
     ro.first[0] = NAN;
-    cols = calloc(n_paths + 1, sizeof *cols);
-    if (!cols)
-      rc = dm_error_set(&err, DM_ENOMEM, "out of memory");
-  }
-  if (!rc) {
-    cols[0] = "time";
-    for (size_t i = 0; i < n_paths; i++)
-      cols[i + 1] = paths[i];
-    rc = to_stdout
-             ? dm_csv_writer_open_stream(&ro.w, stdout, "standard output",
-                                         n_paths + 1, cols, &err)
-             : dm_csv_writer_open(&ro.w, out_path, n_paths + 1, cols, &err);
+    cli_out_info oi = {model, m->name, m->opts.t0, m->opts.t_end};
+    rc = cli_out_open(&ro.w, to_stdout ? "standard output" : out_path,
+                      to_stdout ? stdout : NULL, fmt, paths, ro.probes, n_paths,
+                      &oi, &err);
   }
   dm_solver_stats st = {0};
   if (!rc) {
@@ -161,7 +159,7 @@ int cli_run(int argc, char **argv) {
      * and leaves an earlier one in place. */
     int crc = 0;
     if (rc && st.n_samples == 0) {
-      dm_csv_writer_abort(ro.w);
+      cli_out_abort(ro.w);
       crc = -1;
     } else {
       if (rc) { /* the mark of a partial file, in the file itself */
@@ -179,12 +177,12 @@ int cli_run(int argc, char **argv) {
                    "t_end = %.9g s; %.*s",
                    st.n_samples, st.t_reached, m->opts.t_end,
                    nl ? (int)(nl - err.msg) : (int)strlen(err.msg), err.msg);
-        crc = dm_csv_writer_note(ro.w, note, &cerr);
+        crc = cli_out_note(ro.w, note, &cerr);
       }
       if (crc)
-        dm_csv_writer_abort(ro.w);
+        cli_out_abort(ro.w);
       else
-        crc = dm_csv_writer_close(ro.w, &cerr);
+        crc = cli_out_close(ro.w, &cerr);
     }
     if (crc > 0 && !rc) {
       rc = crc;
@@ -228,7 +226,6 @@ int cli_run(int argc, char **argv) {
   }
   if (rc)
     cli_fail(&err);
-  free(cols);
   cli_free_probes(paths, ro.probes, n_paths);
   free(ro.row);
   free(def_out);
