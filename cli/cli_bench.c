@@ -147,7 +147,8 @@ static int bench_measure(const bench_ctx *cx, bench_run *r, dm_error *err) {
 
 static int bench_write_loop(const bench_ctx *cx, size_t k, dm_error *err) {
   const bench_run *r = &cx->runs[k];
-  static const char *const cols[] = {"time", "Q", "dp", "lift", "branch"};
+  static const char *const cols[] = {"time [s]", "Q [m^3/s]", "dp [Pa]",
+                                     "lift [m]", "branch"};
   char path[4096];
   snprintf(path, sizeof path, "%s/loop_%zu.csv", cx->dir, k + 1);
   dm_csv_writer *w = NULL;
@@ -377,9 +378,11 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
                              dm_error *err) {
   char path[4096];
   snprintf(path, sizeof path, "%s/bench.csv", cx->dir);
-  static const char *const cols[] = {"run",    "over",   "Qmax",  "H",
-                                     "p_open", "p_knee", "p_max", "area",
-                                     "Q_at_H", "steps",  "ok"};
+  static const char *const cols[] = {
+      "run",        "over",        "Qmax [m^3/s]",
+      "H [%]",      "p_open [Pa]", "p_knee [Pa]",
+      "p_max [Pa]", "area [W]",    "Q_at_H [m^3/s]",
+      "steps",      "ok"};
   dm_csv_writer *w = NULL;
   int rc = dm_csv_writer_open(&w, path, 11, cols, err);
   for (size_t k = 0; !rc && k < cx->n_runs; k++) {

@@ -410,7 +410,8 @@ int cli_sweep(int argc, char **argv) {
     sweep_run *r = &cx.runs[k];
     if (!r->done || r->rc)
       continue;
-    static const char *const lcols[] = {"time", "x", "v", "F"};
+    static const char *const lcols[] = {"time [s]", "x [m]", "v [m/s]",
+                                        "F [N]"};
     char lpath[4096];
     snprintf(lpath, sizeof lpath, "%s/loop_%zu.csv", cx.dir, k + 1);
     dm_csv_writer *lw = NULL;
@@ -426,8 +427,9 @@ int cli_sweep(int argc, char **argv) {
    * whatever the number of threads). */
   char path[4096];
   snprintf(path, sizeof path, "%s/sweep.csv", cx.dir);
-  const char *cols[] = {"run",           "over",  "v", "F_rebound",
-                        "F_compression", "steps", "ok"};
+  const char *cols[] = {
+      "run",   "over", "v [m/s]", "F_rebound [N]", "F_compression [N]",
+      "steps", "ok"};
   dm_csv_writer *w = NULL;
   if (!rc)
     rc = dm_csv_writer_open(&w, path, 7, cols, &err);

@@ -59,7 +59,7 @@ expect "p_max above the opening" awk -F, 'NR > 1 { if (!($7 > $5)) bad = 1 } END
 # the files: a loop per run (rising then falling, up to Qmax), the plot
 # with a solid and a dashed branch per run, H against the --over value,
 # the report with both plots and the table
-expect "loop_3.csv: header" [ "$(head -1 "$tmp/p/loop_3.csv")" = "time,Q,dp,lift,branch" ]
+expect "loop_3.csv: header" [ "$(head -1 "$tmp/p/loop_3.csv")" = "time [s],Q [m^3/s],dp [Pa],lift [m],branch" ]
 expect "loop_3.csv: rising to 30 l/min, then falling" awk -F, 'NR > 1 { if ($2 > q) q = $2; if ($5 == 1 && seen) bad = 1; if ($5 == -1) seen = 1 } END { exit !(!bad && seen && q > 0.000499 && q < 0.000501) }' "$tmp/p/loop_3.csv"
 expect "dpq.svg: 6 branches" [ "$(grep -c '<polyline class="series"' "$tmp/p/dpq.svg")" -eq 6 ]
 expect "dpq.svg: 3 dashed (falling)" [ "$(grep -c 'stroke-dasharray' "$tmp/p/dpq.svg")" -eq 3 ]

@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 # run writes the model's outputs as columns, one row per output time
 "$damper" run "$src/models/default.yaml" -o "$tmp/d.csv" >"$tmp/run.out" 2>&1
 expect "run exits 0" [ $? -eq 0 ]
-expect "header" [ "$(head -n 1 "$tmp/d.csv")" = "time,chamber.p,orifice.Q,orifice.dp,pump.Q,tank.Q" ]
+expect "header" [ "$(head -n 1 "$tmp/d.csv")" = "time [s],chamber.p [Pa],orifice.Q [m^3/s],orifice.dp [Pa],pump.Q [m^3/s],tank.Q [m^3/s]" ]
 expect "501 rows + header" [ "$(wc -l <"$tmp/d.csv")" -eq 502 ]
 expect "last time 0.5" [ "$(tail -n 1 "$tmp/d.csv" | cut -d, -f1)" = "0.5" ]
 expect "first pressure 50 bar" [ "$(sed -n 2p "$tmp/d.csv" | cut -d, -f2)" = "5000000" ]
@@ -130,7 +130,7 @@ connections:
 solver: {t_end: 10 ms}
 YAML
 "$damper" run "$tmp/all.yaml" -o "$tmp/all.csv" -q
-expect "all unknowns" [ "$(head -n 1 "$tmp/all.csv")" = "time,up.p,down.p,tank.Q" ]
+expect "all unknowns" [ "$(head -n 1 "$tmp/all.csv")" = "time [s],up.p [Pa],down.p [Pa],tank.Q [m^3/s]" ]
 
 # a solver failure keeps the samples computed so far and exits 4
 cat >"$tmp/fail.yaml" <<'YAML'

@@ -25,7 +25,7 @@ run() { # NAME MODEL [--set ...]
 expect "composite bench runs" run c "$m/composite_bench.yaml" || cat "$tmp/c.err"
 expect "flat bench runs" run f "$m/composite_bench_flat.yaml"
 expect "composite == flat, bit for bit" same "$tmp/c" "$tmp/f"
-expect "inner paths in the header" [ "$(head -n 1 "$tmp/c.csv")" = "time,column.p,valve.rebound.stack.Q,valve.rebound.stack.lift,valve.rebound.bleed.Q,valve.rebound.mid.p,valve.compression.port.Q,valve.compression.stack.lift,valve.compression.stack.b.p,tank.Q" ]
+expect "inner paths in the header" [ "$(head -n 1 "$tmp/c.csv")" = "time [s],column.p [Pa],valve.rebound.stack.Q [m^3/s],valve.rebound.stack.lift [m],valve.rebound.bleed.Q [m^3/s],valve.rebound.mid.p [Pa],valve.compression.port.Q [m^3/s],valve.compression.stack.lift [m],valve.compression.stack.b.p [Pa],tank.Q [m^3/s]" ]
 
 # the twin-tube damper of models/ against its flat version
 expect "twin_tube runs" run t "$src/models/twin_tube.yaml"

@@ -57,7 +57,7 @@ ln -s target.csv link.csv
 "$damper" run csv_input.yaml -q -o link.csv
 expect "-o a link to a file: exit 0" [ $? -eq 0 ]
 expect "the link is still a link" [ -L link.csv ]
-expect "its target holds the result" [ "$(head -n 1 target.csv)" = "time,pump.Q,ch.p" ]
+expect "its target holds the result" [ "$(head -n 1 target.csv)" = "time [s],pump.Q [m^3/s],ch.p [Pa]" ]
 
 # bad -o, refused before the integration (the message, no summary)
 mkdir d
