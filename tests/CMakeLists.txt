@@ -311,3 +311,11 @@ add_test(NAME io_signals
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_signals.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 20)
 set_tests_properties(io_signals PROPERTIES TIMEOUT 180)
+# Results in the formats simulation users read (issue 12, item 6): CSV
+# headers with units, `run -o OUT.mat` read back with scipy.io.loadmat and
+# compared with the CSV of the same run, an unknown extension refused,
+# regress references and {type: csv} inputs with and without units.
+add_test(NAME cli_output_formats
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_formats.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON})
+set_tests_properties(cli_output_formats PROPERTIES TIMEOUT 120)
