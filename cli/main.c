@@ -18,8 +18,8 @@ static const struct main_cmd {
   const char *args, *what; /* for the usage */
 } main_cmds[] = {
     {"run", cli_run,
-     "MODEL.yaml [-o OUT.csv] [--set comp.param=VALUE ...] [-q]",
-     "simulate a model and write its outputs as CSV"},
+     "MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE ...] [-q]",
+     "simulate a model and write its outputs as CSV or a MATLAB file"},
     {"check", cli_check, "MODEL.yaml",
      "structural check and Jacobians against finite differences at the "
      "initial point"},
