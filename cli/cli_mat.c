@@ -1,12 +1,14 @@
 /* The results of a run as a MATLAB file, with libmatio: see cli_mat.h. */
 #include "cli_mat.h"
 
+#include <errno.h>
 #include <math.h>
 #include <matio.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "dm_file.h"
@@ -344,8 +346,11 @@ static int mat_write(cli_mat *w, const char *file, dm_error *err) {
            "%d.%d.%d) on %s",
            DM_VERSION, major, minor, release, created);
   mat_log[0] = '\0';
+  errno = 0;
   mat_t *mat = Mat_CreateVer(file, hdr, MAT_FT_MAT5);
   int bad = !mat;
+  if (!mat && !mat_log[0] && errno)
+    snprintf(mat_log, sizeof mat_log, "%s", strerror(errno));
   for (size_t j = 0; !bad && j < w->n_cols; j++) {
     for (size_t i = 0; i < w->n_rows; i++)
       col[i] = w->rows[i * w->n_cols + j];
@@ -378,8 +383,17 @@ int cli_mat_close(cli_mat *w, dm_error *err) {
   /* libmatio opens files by name: the temporary file's descriptor under
    * /proc names the unnamed file (what dm_file links into place) */
   char file[64];
-  snprintf(file, sizeof file, "/proc/self/fd/%d", fileno(w->fp));
+  int fd = fileno(w->fp);
+  snprintf(file, sizeof file, "/proc/self/fd/%d", fd);
+  /* opened again by name, the file must be writable by its mode: a
+   * read-only file replaced keeps its mode, set back once written */
+  struct stat st;
+  int have_mode = fstat(fd, &st) == 0;
+  if (have_mode && (st.st_mode & 0600) != 0600)
+    (void)fchmod(fd, (st.st_mode & 07777) | 0600);
   int rc = mat_write(w, file, err);
+  if (have_mode && (st.st_mode & 0600) != 0600)
+    (void)fchmod(fd, st.st_mode & 07777);
   if (rc)
     dm_file_abort(w->h);
   else

@@ -56,6 +56,12 @@ assert m['created'] == '1970-01-01T00:00:00Z', m"
 chmod 600 e1.mat
 "$damper" run default.yaml -q -o e1.mat
 expect ".mat replaced: mode kept" [ "$(stat -c %a e1.mat)" = 600 ]
+if [ "$(id -u)" -ne 0 ]; then # root may write any file: nothing to test
+  chmod 444 e1.mat
+  "$damper" run default.yaml -q -o e1.mat 2>ro.err
+  expect ".mat replacing a read-only file: exit 0" [ $? -eq 0 ] || cat ro.err
+  expect ".mat replacing a read-only file: mode kept" [ "$(stat -c %a e1.mat)" = 444 ]
+fi
 ln -s e2.mat link.mat
 "$damper" run default.yaml -q -o link.mat
 expect ".mat through a link: the link stays" [ -L link.mat ]
