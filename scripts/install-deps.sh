@@ -6,9 +6,9 @@
 # "valgrind", valgrind (make valgrind); with "fuzz", clang and llvm
 # (libFuzzer, and llvm-cov for scripts/fuzz-coverage.sh; make fuzz).
 set -eu
-pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev"
+pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev libmatio-dev"
 if [ "${1:-}" = "test" ]; then
-  pkgs="$pkgs chromium python3-numpy python3-scipy"
+  pkgs="$pkgs chromium python3-numpy python3-scipy python3-pytest"
 fi
 if [ "${1:-}" = "valgrind" ]; then
   pkgs="$pkgs valgrind"

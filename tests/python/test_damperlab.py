@@ -39,8 +39,9 @@ def test_same_numbers_as_damper_run(tmp_path):
     assert len(r.time) == len(cli)
     for name in ("dyno.F", "rebound.p", "gas.p"):
         col = cli[:, head.index(name)]
-        # the CSV holds 17 significant digits: the same doubles
-        assert np.max(np.abs(r[name] - col)) <= 1e-12 * np.max(np.abs(col))
+        # the CSV holds 10 significant digits of the same doubles
+        tol = 6e-10 * np.abs(col) + 1e-12 * np.max(np.abs(col))
+        assert np.all(np.abs(r[name] - col) <= tol)
 
 
 def test_parameters_with_units_and_errors():
