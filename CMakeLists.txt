@@ -169,6 +169,11 @@ target_include_directories(damperlab_plugin INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/damperlab>)
 set_target_properties(damperlab_plugin PROPERTIES EXPORT_NAME plugin)
 install(TARGETS damper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The Python module (ctypes on libdamperlab.so; docs/python.md), where
+# Debian's python3 looks: PREFIX/lib/python3/dist-packages.
+install(DIRECTORY python/damperlab
+        DESTINATION lib/python3/dist-packages
+        PATTERN "__pycache__" EXCLUDE)
 install(TARGETS damperlab_plugin EXPORT damperlabTargets)
 install(TARGETS damperlab_shared EXPORT damperlabTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

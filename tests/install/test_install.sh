@@ -124,4 +124,28 @@ expect "the CMake build uses the installed libdamperlab.so.0" \
 expect "the CMake build runs the monotube (its rpath finds the library)" [ $? -eq 0 ]
 cat "$tmp/cm.out"
 expect "both builds give the same numbers" cmp -s "$tmp/pc.out" "$tmp/cm.out"
+
+# 3. The Python module from the prefix: it finds the installed library by
+# itself (no DAMPERLAB_LIB) and the installed damper for fit/diagnose.
+# Skipped without numpy (python3-numpy is a test dependency) or under the
+# sanitizers (python3 is not instrumented).
+py=/usr/bin/python3
+if [ -z "$cflags" ] && "$py" -c 'import numpy' 2>/dev/null; then
+  env -u DAMPERLAB_LIB -u DAMPERLAB_DAMPER \
+    PYTHONPATH="$prefix/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 \
+    "$py" - "$src/models/monotube.yaml" "$prefix" >"$tmp/py.out" 2>&1 <<'PY'
+import sys, damperlab
+model, prefix = sys.argv[1], sys.argv[2]
+assert damperlab._lib._name.startswith(prefix), damperlab._lib._name
+assert damperlab._damper().startswith(prefix), damperlab._damper()
+m = damperlab.Model(model, set={"solver.t_end": 0.5})
+f10 = m.run(outputs="dyno.F")["dyno.F"].max()
+m.set("bleed.clicks", 20)
+f20 = m.run(outputs="dyno.F")["dyno.F"].max()
+print("python: peak rebound %.1f N at 10 clicks, %.1f N at 20" % (f10, f20))
+assert f20 < f10
+PY
+  expect "the installed Python module runs the monotube on the installed library" [ $? -eq 0 ]
+  cat "$tmp/py.out"
+fi
 expect_summary
