@@ -4,6 +4,8 @@ project(damperlab VERSION 0.1.0 LANGUAGES C)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+# The static libraries also go into shared objects (the FMU binary).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -104,8 +106,13 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
-               cli/cli_diag_report.c)
-target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads)
+               cli/cli_diag_report.c cli/cli_fmu.c fmu/fmu_export.c
+               fmu/fmu_desc.c)
+# FMU export writes its archive with libzip.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+target_include_directories(damper PRIVATE fmu)
+target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads
+                      PkgConfig::LIBZIP)
 target_compile_definitions(damper PRIVATE
                            DM_VERSION="${PROJECT_VERSION}")
 # Plugins call back into the engine (dm_signal_eval, dm_builder_depends).
@@ -118,6 +125,34 @@ set_target_properties(damper PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 # engine are resolved by the damper executable that loads it).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+
+# The FMU binary (docs/fmu.md): FMI 2.0 Co-Simulation on the prepared
+# simulation, one shared object for every exported model, which `damper
+# fmu` packs as binaries/linux64/<modelIdentifier>.so. It exports only the
+# fmi2 functions (fmu/fmu.map) and links dynamically to the system's
+# SUNDIALS, KLU and libyaml.
+add_library(damperlab_fmu MODULE fmu/fmu_runtime.c fmu/fmu_desc.c)
+target_link_libraries(damperlab_fmu PRIVATE damperlab_components
+                      Threads::Threads)
+set_target_properties(damperlab_fmu PROPERTIES PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  C_VISIBILITY_PRESET hidden
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu.map
+  # FMI 2.0, section 2.3: shared objects an FMU binary loads are found
+  # next to it
+  BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
+target_link_options(damperlab_fmu PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmu/fmu.map)
+if(NOT DM_SANITIZE AND NOT DM_FUZZ)
+  target_link_options(damperlab_fmu PRIVATE -Wl,--no-undefined)
+endif()
+add_dependencies(damper damperlab_fmu)
+file(RELATIVE_PATH DM_FMU_RUNTIME_REL /prefix/${CMAKE_INSTALL_BINDIR}
+     /prefix/${CMAKE_INSTALL_LIBDIR}/damperlab/damperlab_fmu.so)
+target_compile_definitions(damper PRIVATE
+                           DM_FMU_RUNTIME_REL="${DM_FMU_RUNTIME_REL}")
+install(TARGETS damperlab_fmu
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/damperlab)
 add_library(damperlab_plugin INTERFACE)
 target_include_directories(damperlab_plugin INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core>

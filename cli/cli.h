@@ -20,6 +20,7 @@ int cli_bench(int argc, char **argv);
 int cli_stack(int argc, char **argv);
 int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
+int cli_fmu(int argc, char **argv);
 /* damper stack writing to the given streams (for tests). */
 int cli_stack_to(int argc, char **argv, FILE *out, FILE *errf);
 

@@ -40,6 +40,9 @@ static const struct main_cmd {
     {"diagnose", cli_diagnose, "MODEL.yaml --data A.csv [...] [-o DIR]",
      "name the physical cause of the model's misfit, extend the model and "
      "measure the gain"},
+    {"fmu", cli_fmu,
+     "MODEL.yaml [-o OUT.fmu] [--input P] [--output P] [--parameter C.P]",
+     "export the model as an FMI 2.0 Co-Simulation FMU (x86_64 Linux)"},
     {NULL, NULL, NULL, NULL}};
 
 static void main_usage(FILE *f) {

@@ -311,3 +311,19 @@ add_test(NAME io_signals
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/test_signals.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 20)
 set_tests_properties(io_signals PROPERTIES TIMEOUT 180)
+
+# FMU export (docs/fmu.md): the monotube's FMU imported by a small master
+# (unzip, dlopen, the standard's calling sequence) against `damper run`,
+# two instances at once, reset, a tunable parameter, a failing step; the
+# command's refusals and modelDescription.xml against the standard's rules.
+add_library(dm_fmu_master STATIC fmu/fmu_master.c)
+target_include_directories(dm_fmu_master PUBLIC fmu ${CMAKE_SOURCE_DIR}/fmu)
+target_link_libraries(dm_fmu_master PUBLIC PkgConfig::LIBZIP ${CMAKE_DL_LIBS})
+add_executable(test_fmu fmu/test_fmu.c)
+target_link_libraries(test_fmu PRIVATE damperlab_components dm_fmu_master
+                      Threads::Threads m)
+target_include_directories(test_fmu PRIVATE unit)
+add_dependencies(test_fmu damper damperlab_fmu)
+add_test(NAME test_fmu
+         COMMAND test_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_fmu PROPERTIES TIMEOUT 300)
