@@ -87,7 +87,7 @@ fuzz: deps
 	fi; exit $$status
 
 format:
-	clang-format -i core/*.[ch] components/*.[ch] analysis/*.[ch] cli/*.[ch] examples/*/*.c \
+	clang-format -i core/*.[ch] components/*.[ch] analysis/*.[ch] cli/*.[ch] fmu/*.[ch] examples/*/*.c \
 	  tests/*/*.[ch]
 
 clean:

@@ -66,10 +66,10 @@ static char *ex_strdup(const char *s) {
   return d;
 }
 
-/* The shortest decimal text that reads back as v (1e-05, not
- * 1.0000000000000001e-05). */
+/* Decimal text that reads back as v, short where it can be (1e-05, not
+ * 1.0000000000000001e-05; 10, not 1e+01). */
 static const char *ex_num(double v, char *b, size_t len) {
-  for (int prec = 1; prec <= 17; prec++) {
+  for (int prec = 15; prec <= 17; prec++) {
     snprintf(b, len, "%.*g", prec, v);
     if (strtod(b, NULL) == v)
       break;
@@ -224,10 +224,23 @@ static int ex_outputs(ex_ctx *x, dm_error *err) {
 static int ex_params(ex_ctx *x, dm_error *err) {
   for (size_t i = 0; i < x->o->n_params; i++) {
     const char *path = x->o->params[i];
+    long k, c = ex_slot(x->m, path, &k);
+    dm_param_kind kind =
+        c < 0 ? DM_PARAM_REAL : x->m->comps[c].type->params[k].kind;
+    if (kind == DM_PARAM_SIGNAL)
+      return dm_error_set(err, DM_EINPUT,
+                          "--parameter %s: '%s' is a function of time; make "
+                          "it an input of the FMU with --input %s",
+                          path, path, path);
+    if (kind == DM_PARAM_TEXT)
+      return dm_error_set(err, DM_EINPUT,
+                          "--parameter %s: '%s' is text that shapes the "
+                          "component's equations; fix it in the FMU with "
+                          "--set %s=VALUE",
+                          path, path, path);
     int h, rc = dm_sim_param(x->s, path, &h, err);
     if (rc)
       return dm_error_prefix(err, "--parameter %s: ", path);
-    long k, c = ex_slot(x->m, path, &k);
     if (c < 0)
       return dm_error_set(err, DM_EINTERNAL, "--parameter %s: not found", path);
     const dm_param_def *pd = &x->m->comps[c].type->params[k];
@@ -256,11 +269,22 @@ static int ex_unique(ex_ctx *x, dm_error *err) {
     for (size_t j = 0; j < i; j++)
       if (strcmp(x->vars[i].path, x->vars[j].path) == 0) {
         const ex_var *a = &x->vars[j], *b = &x->vars[i];
+        char who[512];
+        if (b->option)
+          snprintf(who, sizeof who, "%s %s", b->option, b->path);
+        else
+          snprintf(who, sizeof who, "%s: %s %s (the model's)", x->m->file,
+                   fmu_causality_name(b->causality), b->path);
+        if (a->causality == b->causality)
+          return dm_error_set(err, DM_EUSAGE, "%s: given twice", who);
         return dm_error_set(err, DM_EUSAGE,
-                            "%s %s: '%s' is already the FMU's %s%s%s",
-                            b->option ? b->option : "the model's", b->path,
-                            b->path, fmu_causality_name(a->causality),
-                            a->option ? " " : "", a->option ? a->option : "");
+                            "%s: '%s' is already an %s of the FMU (names "
+                            "are unique); name the %ss with %s",
+                            who, b->path, fmu_causality_name(a->causality),
+                            fmu_causality_name(b->causality),
+                            b->causality == FMU_OUTPUT  ? "--output"
+                            : b->causality == FMU_INPUT ? "--input"
+                                                        : "--parameter");
       }
   return DM_OK;
 }

@@ -6,7 +6,7 @@
 # "valgrind", valgrind (make valgrind); with "fuzz", clang and llvm
 # (libFuzzer, and llvm-cov for scripts/fuzz-coverage.sh; make fuzz).
 set -eu
-pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev"
+pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev libzip-dev"
 if [ "${1:-}" = "test" ]; then
   pkgs="$pkgs chromium python3-numpy python3-scipy"
 fi

@@ -327,3 +327,9 @@ add_dependencies(test_fmu damper damperlab_fmu)
 add_test(NAME test_fmu
          COMMAND test_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_fmu PROPERTIES TIMEOUT 300)
+add_test(NAME fmu_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fmu/test_fmu_cli.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 $<TARGET_FILE:plugin_conductance>)
+# it installs into a staging prefix, as example_custom_valve does
+set_tests_properties(fmu_cli PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)

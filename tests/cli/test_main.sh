@@ -7,7 +7,7 @@ damper=$1 root=$2
 . "$root/tests/lib/expect.sh"
 help=$("$damper" --help)
 expect "--help exits 0" [ $? -eq 0 ]
-for c in run check list sweep bench regress stack fit diagnose; do
+for c in run check list sweep bench regress stack fit diagnose fmu; do
   "$damper" "$c" --help >/dev/null 2>&1
   expect "'$c --help' exits 0" [ $? -eq 0 ]
   expect "--help lists '$c'" sh -c 'printf "%s\n" "$1" | grep -q "^  $2 "' - "$help" "$c"
