@@ -333,3 +333,10 @@ add_test(NAME fmu_cli
                  $<TARGET_FILE:plugin_conductance>)
 # it installs into a staging prefix, as example_custom_valve does
 set_tests_properties(fmu_cli PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+# The FMU's cost per 1 ms communication step against damper run (make bench).
+add_executable(bench_fmu bench/bench_fmu.c)
+target_link_libraries(bench_fmu PRIVATE damperlab_components dm_fmu_master m)
+add_dependencies(bench_fmu damper damperlab_fmu)
+add_test(NAME bench_fmu
+         COMMAND bench_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_fmu PROPERTIES LABELS bench TIMEOUT 600)
