@@ -76,7 +76,7 @@ static char *fmu_default_out(const char *model) {
 }
 
 static void fmu_list(const char *label, const char *const *v, size_t n) {
-  printf("  %-11s", label);
+  printf("  %-12s", label);
   for (size_t i = 0; i < n; i++)
     printf("%s%s", i ? ", " : "", v[i]);
   printf("%s\n", n ? "" : "(none)");
