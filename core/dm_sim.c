@@ -381,10 +381,11 @@ int dm_sim_input(dm_sim *s, const char *path, int *handle, dm_error *err) {
   const char *unit = sim_def(s, at[0])->unit;
   for (size_t i = 1; i < n_at; i++)
     if (strcmp(sim_def(s, at[i])->unit, unit) != 0) {
-      free(at);
-      return dm_error_set(err, DM_EINPUT,
-                          "%s: input '%s' drives parameters in %s and in %s",
-                          s->m->file, path, unit, sim_def(s, at[i])->unit);
+      int rc = dm_error_set(err, DM_EINPUT,
+                            "%s: input '%s' drives parameters in %s and in %s",
+                            s->m->file, path, unit, sim_def(s, at[i])->unit);
+      free(at); /* after the message, which names at[i]'s unit */
+      return rc;
     }
   sim_input *in = sim_push(&s->inputs, &s->n_inputs, sizeof *in);
   if (!in || !(in->path = sim_strdup(path))) {

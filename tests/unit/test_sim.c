@@ -418,6 +418,30 @@ static void test_string(void) {
         worst);
   series_free(&o);
   dm_sim_close(s);
+  /* one input driving parameters of two units is refused as an input */
+  const char *two =
+      "components:\n"
+      "  ch: {type: chamber, V: 1 l, K: 1 GPa, p0: 1 bar}\n"
+      "  pump: {type: flow_source, Q: u}\n"
+      "  o: {type: orifice, Cd: 0.7, A: 1 mm^2}\n"
+      "  tank: {type: pressure_source, p: u}\n"
+      "inputs: {u: {type: sine, amplitude: 1e-5, frequency: 1 Hz, offset: "
+      "1e5}}\n"
+      "connections:\n"
+      "  n: [ch.a, pump.a, o.a]\n"
+      "  m: [o.b, tank.a]\n"
+      "outputs: [ch.p]\n";
+  rc = dm_sim_open_string(dm_builtin_register, two, strlen(two), "two.yaml",
+                          ".", &s, &err);
+  CHECK(rc == DM_OK, "%s", err.msg);
+  if (!rc) {
+    int h;
+    CHECK(dm_sim_input(s, "u", &h, &err) == DM_EINPUT &&
+              strcmp(err.msg, "two.yaml: input 'u' drives parameters in "
+                              "m^3/s and in Pa") == 0,
+          "%s", err.msg);
+    dm_sim_close(s);
+  }
   const char *bad = "components:\n  x: {type: chamberr}\n";
   rc = dm_sim_open_string(dm_builtin_register, bad, strlen(bad), NULL, NULL, &s,
                           &err);
