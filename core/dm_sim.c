@@ -387,7 +387,7 @@ int dm_sim_input(dm_sim *s, const char *path, int *handle, dm_error *err) {
       int rc = dm_error_set(err, DM_EINPUT,
                             "%s: input '%s' drives parameters in %s and in %s",
                             s->m->file, path, unit, sim_def(s, at[i])->unit);
-      free(at);
+      free(at); /* after the message, which names at[i]'s unit */
       return rc;
     }
   sim_input *in = sim_push(&s->inputs, &s->n_inputs, sizeof *in);

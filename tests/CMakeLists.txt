@@ -352,3 +352,32 @@ if(NOT DM_SANITIZE AND NOT DM_FUZZ)
   set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${CMAKE_SOURCE_DIR}/python;DAMPERLAB_LIB=$<TARGET_FILE:damperlab_shared>;DAMPERLAB_DAMPER=$<TARGET_FILE:damper>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# FMU export (docs/fmu.md): the monotube's FMU imported by a small master
+# (unzip, dlopen, the standard's calling sequence) against `damper run`,
+# two instances at once, reset, a tunable parameter, a failing step; the
+# command's refusals and modelDescription.xml against the standard's rules.
+add_library(dm_fmu_master STATIC fmu/fmu_master.c)
+target_include_directories(dm_fmu_master PUBLIC fmu ${CMAKE_SOURCE_DIR}/fmu)
+target_link_libraries(dm_fmu_master PUBLIC PkgConfig::LIBZIP ${CMAKE_DL_LIBS})
+add_executable(test_fmu fmu/test_fmu.c)
+target_link_libraries(test_fmu PRIVATE damperlab_components dm_fmu_master
+                      Threads::Threads m)
+target_include_directories(test_fmu PRIVATE unit)
+add_dependencies(test_fmu damper damperlab_fmu)
+add_test(NAME test_fmu
+         COMMAND test_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_fmu PROPERTIES TIMEOUT 300)
+add_test(NAME fmu_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fmu/test_fmu_cli.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 $<TARGET_FILE:plugin_conductance>)
+# it installs into a staging prefix, as example_custom_valve does
+set_tests_properties(fmu_cli PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+# The FMU's cost per 1 ms communication step against damper run (make bench).
+add_executable(bench_fmu bench/bench_fmu.c)
+target_link_libraries(bench_fmu PRIVATE damperlab_components dm_fmu_master m)
+add_dependencies(bench_fmu damper damperlab_fmu)
+add_test(NAME bench_fmu
+         COMMAND bench_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_fmu PROPERTIES LABELS bench TIMEOUT 600)
