@@ -381,3 +381,9 @@ add_dependencies(bench_fmu damper damperlab_fmu)
 add_test(NAME bench_fmu
          COMMAND bench_fmu $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bench_fmu PROPERTIES LABELS bench TIMEOUT 600)
+
+# A fit's cost per simulation, bench and dyno baselines (make bench).
+add_test(NAME bench_fit
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_fit.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON})
+set_tests_properties(bench_fit PROPERTIES LABELS bench TIMEOUT 3600)
