@@ -191,7 +191,9 @@ typedef struct es_side {
   double alpha;   /* Hunt-Crossley damping of this contact [s/m] */
   double v_i;     /* impact speed of this contact [m/s] */
   double t0;      /* time it began [s] */
-  double c_h;     /* hold: damping [N*s/m] */
+  double c_h;     /* hold: damping [N*s/m], faded in over tau from t_y */
+  double t_y;     /* hold: time of the yield [s] */
+  double tau;     /* hold: fade-in time of the damping [s] */
   double f_eps;   /* hold: released when the force would pull by this */
 } es_side;
 
@@ -239,19 +241,33 @@ static double es_pow(const double *p, double d, double *dP) {
   return copysign(k * dref * a * q, d);
 }
 
-/* Compressive force of one side in its state at penetration d, rate dd;
- * partials. */
-static double es_side_force(const double *p, const es_side *sd, double d,
-                            double dd, double *dF_dd, double *dF_ddd) {
+/* The hold's damping at time t: c_h faded in from the yield over tau
+ * (C1, 3x^2 - 2x^3), so that the hold starts at force 0 exactly whatever
+ * the velocity the solver's re-initialization gives the body. */
+static double es_hold_c(const es_side *sd, double t) {
+  const double x = sd->tau > 0.0 ? (t - sd->t_y) / sd->tau : 1.0;
+  if (x <= 0.0)
+    return 0.0;
+  if (x >= 1.0)
+    return sd->c_h;
+  return sd->c_h * x * x * (3.0 - 2.0 * x);
+}
+
+/* Compressive force of one side in its state at penetration d, rate dd,
+ * time t; partials. */
+static double es_side_force(const double *p, const es_side *sd, double t,
+                            double d, double dd, double *dF_dd,
+                            double *dF_ddd) {
   *dF_dd = *dF_ddd = 0.0;
   if (sd->state == ES_FREE)
     return 0.0;
   double dP;
   const double P = es_pow(p, d - sd->u, &dP);
   if (sd->state == ES_HOLD) { /* released by its root before it pulls */
+    const double c = es_hold_c(sd, t);
     *dF_dd = dP;
-    *dF_ddd = sd->c_h;
-    return P + sd->c_h * dd;
+    *dF_ddd = c;
+    return P + c * dd;
   }
   if (es_plastic(p)) { /* loading of the plastic stop: elastic */
     *dF_dd = dP;
@@ -264,8 +280,8 @@ static double es_side_force(const double *p, const es_side *sd, double d,
 }
 
 /* The three root functions of one side (see the event for their use). */
-static void es_side_roots(const double *p, const es_side *sd, double d,
-                          double dd, double *g) {
+static void es_side_roots(const double *p, const es_side *sd, double t,
+                          double d, double dd, double *g) {
   const int plastic = es_plastic(p);
   double dP;
   switch (sd->state) {
@@ -283,7 +299,7 @@ static void es_side_roots(const double *p, const es_side *sd, double d,
     break;
   default: /* ES_HOLD: released when the force would pull by f_eps */
     g[0] = 1.0;
-    g[1] = es_pow(p, d - sd->u, &dP) + sd->c_h * dd + sd->f_eps;
+    g[1] = es_pow(p, d - sd->u, &dP) + es_hold_c(sd, t) * dd + sd->f_eps;
     g[2] = 1.0;
     break;
   }
@@ -313,31 +329,25 @@ static void es_release(const double *p, const es_data *D, es_side *sd, double t,
   sd->u = 0.0;
 }
 
-/* Inverse of es_pow: the penetration at which P = f. */
-static double es_pow_inv(const double *p, double f) {
-  const double k = p[END_STOP_K], e = p[END_STOP_E];
-  if (e == 1.0)
-    return f / k;
-  const double dref = p[END_STOP_DREF];
-  return copysign(dref * pow(fabs(f) / (k * dref), 1.0 / e), f);
-}
-
-/* Plastic yield at maximum penetration d, rate dd (0 up to the solver's
+/* Plastic yield at maximum penetration d (d' = 0 up to the solver's
  * error): the surface moves to the body, which is then held by
  * P(d - u) + c_h d'. c_h = (4/pi) P'(d - u_old) t_load is 2 sqrt(k m)
  * for a body of mass m stopped on a linear stop in the quarter period
- * t_load = (pi/2) sqrt(m/k): critical damping. u is placed so that the
- * hold starts at force 0 exactly (P(d - u) = -c_h dd). The hold lets go
- * when its force falls below -f_eps, 1e-6 of the force at the yield, so
- * that a body left at rest with a velocity of the order of the solver's
- * error is held, not released (and caught again) by noise. */
-static void es_yield(const double *p, es_side *sd, double t, double d,
-                     double dd) {
+ * t_load = (pi/2) sqrt(m/k): critical damping. It fades in over
+ * tau = t_load / 10, so that the hold starts at force 0 exactly: the
+ * body's velocity after the re-initialization is 0 only up to the
+ * solver's error, and c_h times that error would start the hold pulling
+ * or pushing. The hold lets go when its force falls below -f_eps, 1e-6
+ * of the force at the yield, so that a body left at rest (moving at the
+ * solver's error) is held, not released and caught again by noise. */
+static void es_yield(const double *p, es_side *sd, double t, double d) {
   double dP;
   const double P = es_pow(p, d - sd->u, &dP);
   sd->c_h = fmax(4.0 / 3.14159265358979323846 * dP * (t - sd->t0), 0.0);
+  sd->t_y = t;
+  sd->tau = 0.1 * fmax(t - sd->t0, 0.0);
   sd->f_eps = 1e-6 * fabs(P) + 1e-12 * p[END_STOP_K] * p[END_STOP_DREF];
-  sd->u = d - es_pow_inv(p, -sd->c_h * dd);
+  sd->u = d;
   sd->state = ES_HOLD;
 }
 
@@ -367,7 +377,7 @@ static int es_side_event(const double *p, es_data *D, es_side *sd, double t,
       return 1;
     }
     if (plastic && which[2] < 0) {
-      es_yield(p, sd, t, d, dd);
+      es_yield(p, sd, t, d);
       return 1;
     }
     return 0;
@@ -399,18 +409,18 @@ static int es_nsides(const double *p) {
 /* ---- both laws ---------------------------------------------------------- */
 
 /* Net force N pushing the ends apart and dN/ds, dN/ds'. */
-static double end_stop_net(const dm_instance *inst, double s, double sd,
-                           double *dN_ds, double *dN_dsd) {
+static double end_stop_net(const dm_instance *inst, double t, double s,
+                           double sd, double *dN_ds, double *dN_dsd) {
   const double *p = inst->p;
   double a1, b1, a2 = 0.0, b2 = 0.0, F1, F2 = 0.0;
   if (es_on(p)) {
     const es_data *D = inst->data;
     double d, dd;
     es_pen(p, 0, s, sd, &d, &dd);
-    F1 = es_side_force(p, &D->side[0], d, dd, &a1, &b1);
+    F1 = es_side_force(p, &D->side[0], t, d, dd, &a1, &b1);
     if (es_nsides(p) == 2) {
       es_pen(p, 1, s, sd, &d, &dd);
-      F2 = es_side_force(p, &D->side[1], d, dd, &a2, &b2);
+      F2 = es_side_force(p, &D->side[1], t, d, dd, &a2, &b2);
     }
   } else {
     F1 = end_stop_side(p, p[END_STOP_S_MIN] - s, -sd, &a1, &b1);
@@ -499,7 +509,7 @@ static int end_stop_init(dm_instance *inst, double t0, double *y, double *yp,
 
 static int end_stop_residual(dm_instance *inst, const dm_eval *ev, double *F) {
   double dNs, dNsd;
-  const double N = end_stop_net(inst, ev->y[1] - ev->y[0],
+  const double N = end_stop_net(inst, ev->t, ev->y[1] - ev->y[0],
                                 ev->yp[1] - ev->yp[0], &dNs, &dNsd);
   F[0] = N;
   F[1] = -N;
@@ -509,8 +519,8 @@ static int end_stop_residual(dm_instance *inst, const dm_eval *ev, double *F) {
 static int end_stop_jacobian(dm_instance *inst, const dm_eval *ev, double cj,
                              double *J) {
   double dNs, dNsd;
-  (void)end_stop_net(inst, ev->y[1] - ev->y[0], ev->yp[1] - ev->yp[0], &dNs,
-                     &dNsd);
+  (void)end_stop_net(inst, ev->t, ev->y[1] - ev->y[0], ev->yp[1] - ev->yp[0],
+                     &dNs, &dNsd);
   const double g = dNs + cj * dNsd; /* dN/dx_b; dN/dx_a = -g */
   J[0] = -g;                        /* dF0/dx_a */
   J[1] = g;                         /* dF0/dx_b */
@@ -531,7 +541,7 @@ static int end_stop_roots(dm_instance *inst, const dm_eval *ev, double *g) {
     }
     double d, dd;
     es_pen(p, i, s, sd, &d, &dd);
-    es_side_roots(p, &D->side[i], d, dd, gi);
+    es_side_roots(p, &D->side[i], ev->t, d, dd, gi);
   }
   return 0;
 }
@@ -560,7 +570,7 @@ static int end_stop_output(dm_instance *inst, const dm_eval *ev, double *out) {
   const double *p = inst->p;
   const double s = ev->y[1] - ev->y[0], sd = ev->yp[1] - ev->yp[0];
   double dNs, dNsd;
-  out[0] = end_stop_net(inst, s, sd, &dNs, &dNsd);
+  out[0] = end_stop_net(inst, ev->t, s, sd, &dNs, &dNsd);
   double pen = fmax(0.0, p[END_STOP_S_MIN] - s);
   if (isfinite(p[END_STOP_S_MAX]))
     pen = fmax(pen, s - p[END_STOP_S_MAX]);

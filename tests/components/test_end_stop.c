@@ -287,6 +287,534 @@ static void test_jacobian_onset(void) {
   dm_registry_free(reg);
 }
 
+/* ---- restitution mode (events) ----------------------------------------- */
+
+/* The Hunt-Crossley damping that gives restitution r: the p = alpha v0
+ * with hc_restitution(p) = r (falling in p, and p < 1/r since q < 1). */
+static double hc_p(double r) {
+  double lo = 0, hi = 1 / r;
+  for (int i = 0; i < 200; i++) {
+    const double mid = 0.5 * (lo + hi);
+    if (hc_restitution(mid) > r)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+static const double es_rs[] = {0.9, 0.8, 0.6, 0.5, 0.3, 0.1, 0.0};
+#define ES_NR (sizeof es_rs / sizeof es_rs[0])
+static const double es_tols[] = {1e-4, 1e-6, 1e-8};
+
+/* The bump stop of issue 14 (tests/models/end_stop_bump.yaml): 40 kg,
+ * 2e5 N/m, 1.5 m/s. Paths in this order: */
+static const char *const bump_paths[] = {
+    "body.a.x",         "body.v",          "stop.F",
+    "stop.penetration", "stop.in_contact", "stop.P",
+    "stop.contacts",    "stop.dent",       "stop.v_impact"};
+enum { BX, BV, BF, BPEN, BIN, BP, BNC, BDENT, BVI, BN };
+#define BUMP_M 40.0
+#define BUMP_K 2e5
+
+static int bump_run(dm_runsim *s, const char *const *sets, size_t n_sets) {
+  int rc = dm_runsim_run(s, MODELS "end_stop_bump.yaml", sets, n_sets,
+                         bump_paths, BN);
+  CHECK(rc == 0, "%s", s->err.msg);
+  return rc;
+}
+
+/* The impact speeds of the contacts of a run, in order (v_impact where the
+ * contact count steps up); returns how many. */
+static size_t bump_impacts(const dm_runsim *s, double *vi, size_t cap) {
+  size_t n = 0;
+  double last = 0;
+  for (size_t k = 0; k < s->n; k++) {
+    const double c = dm_runsim_at(s, k, BNC);
+    if (c > last && n < cap)
+      vi[n++] = dm_runsim_at(s, k, BVI);
+    last = c;
+  }
+  return n;
+}
+
+/* Reference for a contact with a force acting (written from the law, not
+ * from the component): m d'' = Fx(d) - k d (1 + alpha d') from d = 0,
+ * d' = vi, by RK4 with steps of h, until d returns to 0 or the factor to
+ * 0 (separation; then, if go_out, free motion under Fx until d = 0), the
+ * speed there (linear interpolation over the last step); -1 if the body
+ * stays in contact for t_max. Fx(d) = F0 + F1 d (into the stop > 0). */
+static double ref_rebound(double m, double k, double alpha, double F0,
+                          double F1, double vi, double h, double t_max) {
+  double d = 0, v = vi, t = 0;
+  int contact = 1;
+  while (t < t_max) {
+    double kd[4], kv[4], dd = d, vv = v;
+    for (int j = 0; j < 4; j++) {
+      const double fc = contact ? k * dd * (1 + alpha * vv) : 0;
+      kd[j] = vv;
+      kv[j] = (F0 + F1 * dd - fc) / m;
+      const double c = j < 2 ? 0.5 * h : h;
+      if (j < 3) {
+        dd = d + c * kd[j];
+        vv = v + c * kv[j];
+      }
+    }
+    const double dn = d + h / 6 * (kd[0] + 2 * kd[1] + 2 * kd[2] + kd[3]);
+    const double vn = v + h / 6 * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
+    t += h;
+    if (dn < 0) /* out at d = 0 */
+      return -(v + (vn - v) * d / (d - dn));
+    if (contact && 1 + alpha * vn < 0) /* let go inside */
+      contact = 0;
+    d = dn;
+    v = vn;
+  }
+  return -1;
+}
+
+/* A free body (nothing else acts) onto the stop at 1.5 m/s, for each
+ * restitution and tolerance, linear and progressive: it rebounds at
+ * exactly r times its impact speed (the restitution relation is exact for
+ * the Hunt-Crossley law whatever the force law and the mass); the plastic
+ * stop (r = 0) yields at the elastic peak penetration v0 sqrt(m/k)
+ * (linear) or ((e+1) m v0^2 / (2 k d_ref^(1-e)))^(1/(e+1)) and holds the
+ * body there at rest; one contact each, the stop never pulls. */
+static void test_es_free(void) {
+  const char *laws[][2] = {{"stop.e=1", "stop.d_ref=1 mm"},
+                           {"stop.e=2", "stop.d_ref=10 mm"}};
+  const double tol_r[] = {1e-3, 1e-5, 1e-5};
+  for (int il = 0; il < 2; il++) {
+    double worst[3] = {0};
+    for (size_t ir = 0; ir < ES_NR; ir++)
+      for (size_t it = 0; it < 3; it++) {
+        const double r = es_rs[ir], n = il ? 2.0 : 1.0, dref = il ? 1e-2 : 1e-3;
+        char rs[48], ts[48];
+        snprintf(rs, sizeof rs, "stop.restitution=%g", r);
+        snprintf(ts, sizeof ts, "solver.rtol=%g", es_tols[it]);
+        const char *sets[] = {laws[il][0], laws[il][1], rs, ts};
+        dm_runsim s;
+        if (bump_run(&s, sets, 4))
+          continue;
+        const size_t e = s.n - 1;
+        double Fmin = HUGE_VAL, Fmax = 0;
+        for (size_t k = 0; k < s.n; k++) {
+          Fmin = fmin(Fmin, dm_runsim_at(&s, k, BF));
+          Fmax = fmax(Fmax, dm_runsim_at(&s, k, BF));
+        }
+        const double vi = dm_runsim_at(&s, e, BVI), v = dm_runsim_at(&s, e, BV);
+        CHECK(fabs(vi - 1.5) < 1e-9, "impact speed %g", vi);
+        CHECK(dm_runsim_at(&s, e, BNC) == 1, "r = %g: %g contacts", r,
+              dm_runsim_at(&s, e, BNC));
+        CHECK(Fmin >= -1e-6 * Fmax, "r = %g: the stop pulled, %g N", r, Fmin);
+        if (r > 0) {
+          const double er = v / vi;
+          worst[it] = fmax(worst[it], fabs(er - r));
+          CHECK(fabs(er - r) < tol_r[it], "e = %g, r = %g, rtol %g: rebound %g",
+                n, r, es_tols[it], er);
+          CHECK(dm_runsim_at(&s, e, BIN) == 0, "still in contact");
+        } else {
+          /* elastic loading to the peak: m v0^2 / 2 = k d_ref^(1-n)
+           * d^(n+1) / (n+1) */
+          const double dpk =
+              pow((n + 1) * BUMP_M * vi * vi / (2 * BUMP_K * pow(dref, 1 - n)),
+                  1 / (n + 1));
+          double pen = 0;
+          for (size_t k = 0; k < s.n; k++)
+            pen = fmax(pen, dm_runsim_at(&s, k, BPEN));
+          printf("plastic, e = %g, rtol %g: at the end %.2e m/s, %s, yielded "
+                 "at %.7g mm (closed form %.7g mm), %ld events\n",
+                 n, es_tols[it], v,
+                 dm_runsim_at(&s, e, BIN) ? "held" : "let go", pen * 1e3,
+                 dpk * 1e3, s.st.events);
+          /* held at rest; or, where the solver's own velocity error after
+           * the yield moves the body out (rtol 1e-4: 2e-5 of the impact
+           * speed), let go at that speed */
+          CHECK(fabs(v) < 1e-4 * vi, "plastic stop: rebound %g m/s", v);
+          CHECK(fabs(pen - dpk) < (it ? 2e-5 : 1e-3) * dpk,
+                "yield at %g, closed form %g", pen, dpk);
+          CHECK(it == 0 || dm_runsim_at(&s, e, BIN) == 1,
+                "plastic stop let go");
+          CHECK(s.st.events == 2 + (dm_runsim_at(&s, e, BIN) == 0),
+                "%ld events (contact and yield expected)", s.st.events);
+        }
+        dm_runsim_free(&s);
+      }
+    printf("restitution mode, free body, e = %d: worst |v_out/v_in - r| over "
+           "r = 0.9 .. 0.1: %.2e (rtol 1e-4), %.2e (1e-6), %.2e (1e-8)\n",
+           il ? 2 : 1, worst[0], worst[1], worst[2]);
+  }
+}
+
+/* Energy: over the contact the work the stop absorbs (its power output
+ * integrated over the samples) is the kinetic energy the body lost,
+ * m v0^2 (1 - r^2) / 2 for the free impact (all of it when plastic). */
+static void test_es_energy(void) {
+  double worst = 0;
+  for (size_t ir = 0; ir < ES_NR; ir++) {
+    const double r = es_rs[ir];
+    char rs[48];
+    snprintf(rs, sizeof rs, "stop.restitution=%g", r);
+    const char *sets[] = {rs, "solver.rtol=1e-8", "solver.dt_out=0.01 ms"};
+    dm_runsim s;
+    if (bump_run(&s, sets, 3))
+      continue;
+    double W = 0;
+    for (size_t k = 1; k < s.n; k++)
+      W += 0.5 * (s.t[k] - s.t[k - 1]) *
+           (dm_runsim_at(&s, k, BP) + dm_runsim_at(&s, k - 1, BP));
+    const double dE = 0.5 * BUMP_M * 1.5 * 1.5 * (1 - r * r);
+    worst = fmax(worst, fabs(W - dE) / (0.5 * BUMP_M * 1.5 * 1.5));
+    CHECK(fabs(W - dE) < 1e-5 * 0.5 * BUMP_M * 1.5 * 1.5,
+          "r = %g: stop work %.9g J, kinetic energy lost %.9g J", r, W, dE);
+    dm_runsim_free(&s);
+  }
+  printf("restitution mode: work of the stop over the impact against m v0^2 "
+         "(1 - r^2)/2, r = 0.9 .. 0: worst error %.2e of the impact "
+         "energy\n",
+         worst);
+}
+
+/* Pushed onto the stop by a constant 400 N from 0.1125 m (impact at
+ * sqrt(2 F h / m) = 1.5 m/s), bouncing until the stop keeps it, then
+ * pulled off by 600 N from t = 4 s. The flight between contacts is
+ * ballistic, so each impact speed is the rebound of the contact before:
+ * their ratios against the law integrated independently (RK4, the force
+ * acting during the contact lowers the rebound below r), the body at
+ * rest at the end of the push on the stop at F/k (plastic: in the dent
+ * at the elastic peak under the push, (F + sqrt(F^2 + k m v0^2))/k, plus
+ * F/k), no chatter (a plastic stop: one contact, four events: contact,
+ * yield, release, out of the stop's range), and off the stop at the end. */
+static void test_es_pushed(void) {
+  const double F = 400, vmin = 0.01;
+  double worst = 0;
+  size_t runs = 0, ok = 0;
+  for (size_t ir = 0; ir < ES_NR; ir++)
+    for (size_t it = 0; it < 3; it++) {
+      const double r = es_rs[ir];
+      char rs[48], ts[48];
+      snprintf(rs, sizeof rs, "stop.restitution=%g", r);
+      snprintf(ts, sizeof ts, "solver.rtol=%g", es_tols[it]);
+      const char *sets[] = {
+          rs,
+          ts,
+          "push.F={type: ramp, from: -400 N, to: 600 N, start: 4 s, "
+          "duration: 10 ms}",
+          "body.x0=0.1125 m",
+          "body.v0=0",
+          "solver.t_end=4.5 s",
+          "solver.dt_out=0.5 ms"};
+      dm_runsim s;
+      runs++;
+      if (bump_run(&s, sets, 7))
+        continue;
+      ok++;
+      double vi[64], Fmin = HUGE_VAL, Fmax = 0;
+      const size_t nc = bump_impacts(&s, vi, 64);
+      size_t kp = 0; /* last sample of the push */
+      for (size_t k = 0; k < s.n; k++) {
+        Fmin = fmin(Fmin, dm_runsim_at(&s, k, BF));
+        Fmax = fmax(Fmax, dm_runsim_at(&s, k, BF));
+        if (s.t[k] <= 4.0)
+          kp = k;
+      }
+      CHECK(nc >= 1 && fabs(vi[0] - 1.5) < 1e-4, "first impact %g m/s",
+            nc ? vi[0] : 0);
+      const double p = r > 0 ? hc_p(r) : 0;
+      for (size_t c = 0; r > 0 && c < nc; c++) {
+        const double alpha = p / fmax(vi[c], vmin);
+        const double ref =
+            ref_rebound(BUMP_M, BUMP_K, alpha, F, 0, vi[c], 2e-6, 0.5);
+        if (c + 1 < nc) {
+          const double er = vi[c + 1] / vi[c], er_ref = ref / vi[c];
+          worst = fmax(worst, fabs(er - er_ref));
+          CHECK(fabs(er - er_ref) < (it ? 1e-4 : 2e-3),
+                "r = %g, rtol %g, contact %zu at %g m/s: rebound %g, "
+                "reference %g",
+                r, es_tols[it], c, vi[c], er, er_ref);
+          if (it == 1 && c == 0)
+            printf("r = %g pushed by %g N: first rebound %.6f of the impact "
+                   "(reference %.6f), %zu contacts\n",
+                   r, F, er, er_ref, nc);
+        } else
+          CHECK(ref < 0,
+                "r = %g: kept after contact %zu, the reference "
+                "rebounds at %g",
+                r, c, ref);
+      }
+      const double pen = dm_runsim_at(&s, kp, BPEN),
+                   v = dm_runsim_at(&s, kp, BV);
+      const double dpk =
+          (F + sqrt(F * F + BUMP_K * BUMP_M * 1.5 * 1.5)) / BUMP_K;
+      const double pen_cf = F / BUMP_K + (r > 0 ? 0 : dpk);
+      CHECK(fabs(pen - pen_cf) < 1e-3 * pen_cf && fabs(v) < 1e-4,
+            "r = %g, rtol %g: at t = 4 s penetration %g (closed form %g), "
+            "v %g",
+            r, es_tols[it], pen, pen_cf, v);
+      if (r == 0) {
+        printf("plastic, pushed, rtol %g: %zu contact, %ld events, at rest in "
+               "the dent at %.6f mm (closed form %.6f mm)\n",
+               es_tols[it], nc, s.st.events, pen * 1e3, pen_cf * 1e3);
+        CHECK(nc == 1 && s.st.events == 4, "plastic: %zu contacts, %ld events",
+              nc, s.st.events);
+      }
+      CHECK(nc < 20, "r = %g: %zu contacts (chatter?)", r, nc);
+      CHECK(Fmin >= -1e-6 * Fmax, "r = %g: the stop pulled, %g N", r, Fmin);
+      CHECK(dm_runsim_at(&s, s.n - 1, BIN) == 0 &&
+                dm_runsim_at(&s, s.n - 1, BV) > 1,
+            "r = %g: not pulled off the stop", r);
+      dm_runsim_free(&s);
+    }
+  printf("pushed onto the stop and pulled off: %zu of %zu runs (r = 0.9 .. 0, "
+         "rtol 1e-4 .. 1e-8); rebound ratios within %.2e of the reference\n",
+         ok, runs, worst);
+}
+
+/* Issue 14's case: the body pulled off the stop by a spring (600 N at
+ * contact, k = 2000 N/m, s0 = 0.3 m) and brought back by it, 2 s of
+ * repeated impacts. Each run completes; the speed at which the body
+ * leaves the stop's range (x = 0, interpolated between samples) after the
+ * first impact against the law integrated with the spring (RK4); over
+ * that first contact the stop's work equals the mechanical energy (body
+ * and spring) lost. */
+static void test_es_spring(void) {
+  const double ks = 2000, s0 = 0.3;
+  size_t runs = 0, ok = 0;
+  double worst[3] = {0}, worst_E = 0;
+  for (size_t ir = 0; ir < ES_NR; ir++)
+    for (size_t it = 0; it < 3; it++) {
+      const double r = es_rs[ir];
+      char rs[48], ts[48];
+      snprintf(rs, sizeof rs, "stop.restitution=%g", r);
+      snprintf(ts, sizeof ts, "solver.rtol=%g", es_tols[it]);
+      const char *sets[] = {rs, ts, "pull.k=2000 N/m", "solver.t_end=2 s"};
+      dm_runsim s;
+      runs++;
+      if (bump_run(&s, sets, 4))
+        continue;
+      ok++;
+      double vi[64];
+      const size_t nc = bump_impacts(&s, vi, 64);
+      CHECK(nc >= 2,
+            "r = %g: %zu contacts in 2 s (the spring brings the "
+            "body back)",
+            r, nc);
+      /* out of the stop's range after the first contact */
+      size_t kx = 0;
+      for (size_t k = 1; k < s.n && !kx; k++)
+        if (dm_runsim_at(&s, k - 1, BNC) >= 1 &&
+            dm_runsim_at(&s, k - 1, BX) < 0 && dm_runsim_at(&s, k, BX) >= 0)
+          kx = k;
+      CHECK(kx > 0, "r = %g: the body never left the stop", r);
+      if (!kx) {
+        dm_runsim_free(&s);
+        continue;
+      }
+      const double x0 = dm_runsim_at(&s, kx - 1, BX),
+                   x1 = dm_runsim_at(&s, kx, BX);
+      const double v0 = dm_runsim_at(&s, kx - 1, BV),
+                   v1 = dm_runsim_at(&s, kx, BV);
+      const double v_out = v0 + (v1 - v0) * (0 - x0) / (x1 - x0);
+      /* into the stop the spring pulls out: Fx = -ks (s0 + d) */
+      const double alpha = r > 0 ? hc_p(r) / fmax(vi[0], 0.01) : 0;
+      double ref;
+      if (r > 0)
+        ref = ref_rebound(BUMP_M, BUMP_K, alpha, -ks * s0, -ks, vi[0], 2e-6, 1);
+      else {
+        /* plastic: elastic loading to the peak dpk (m vi^2/2 = k dpk^2/2 +
+         * ks (s0 dpk + dpk^2/2)), then the spring alone pulls the body out
+         * of the dent: m v^2/2 = ks (s0 dpk + dpk^2/2) */
+        const double a = 0.5 * (BUMP_K + ks), b = ks * s0,
+                     c = -0.5 * BUMP_M * vi[0] * vi[0];
+        const double dpk = (-b + sqrt(b * b - 4 * a * c)) / (2 * a);
+        ref = sqrt(2 * ks * (s0 * dpk + 0.5 * dpk * dpk) / BUMP_M);
+      }
+      const double er = v_out / vi[0], er_ref = ref / vi[0];
+      worst[it] = fmax(worst[it], fabs(er - er_ref));
+      CHECK(fabs(er - er_ref) < (it ? 2e-5 : 1e-3),
+            "r = %g, rtol %g: leaves at %g of the impact speed, reference %g",
+            r, es_tols[it], er, er_ref);
+      if (it == 2)
+        printf("r = %g with the 600 N pull-off spring: leaves at %.6f of the "
+               "impact speed (reference %.6f; free body %g), %zu contacts in "
+               "2 s\n",
+               r, er, er_ref, r, nc);
+      /* energy of body and spring, and the stop's work, up to sample kx */
+      double W = 0, E0 = 0, E = 0;
+      for (size_t k = 0; k <= kx; k++) {
+        const double x = dm_runsim_at(&s, k, BX), v = dm_runsim_at(&s, k, BV);
+        E = 0.5 * BUMP_M * v * v + 0.5 * ks * (x - s0) * (x - s0);
+        if (k == 0)
+          E0 = E;
+        else
+          W += 0.5 * (s.t[k] - s.t[k - 1]) *
+               (dm_runsim_at(&s, k, BP) + dm_runsim_at(&s, k - 1, BP));
+      }
+      if (it == 2)
+        worst_E = fmax(worst_E, fabs(E0 - E - W) / E0);
+      dm_runsim_free(&s);
+    }
+  printf("pulled off by the 600 N spring: %zu of %zu runs (2 s each); speed "
+         "out of the stop within %.2e (rtol 1e-4), %.2e (1e-6), %.2e (1e-8) "
+         "of the reference; over the first contact the stop's work against "
+         "the energy lost: %.2e of the initial energy (rtol 1e-8)\n",
+         ok, runs, worst[0], worst[1], worst[2], worst_E);
+  CHECK(worst_E < 1e-5, "energy balance off by %g", worst_E);
+}
+
+/* Below v_min the damping stops growing: an impact at 5 mm/s with
+ * v_min = 1 cm/s and r = 0.5 rebounds as Hunt-Crossley does at
+ * alpha v0 = p(0.5) / 2. */
+static void test_es_vmin(void) {
+  const char *sets[] = {"body.v0=-5 mm/s", "body.x0=1e-6 m",
+                        "stop.restitution=0.5", "solver.rtol=1e-8"};
+  dm_runsim s;
+  if (bump_run(&s, sets, 4))
+    return;
+  const double er = dm_runsim_at(&s, s.n - 1, BV) / 0.005;
+  const double cf = hc_restitution(hc_p(0.5) * 0.5);
+  printf("impact at 5 mm/s < v_min: restitution %.6f (closed form %.6f)\n", er,
+         cf);
+  CHECK(fabs(er - cf) < 1e-4, "restitution %g, closed form %g", er, cf);
+  dm_runsim_free(&s);
+}
+
+/* Two-sided with restitution: between the stops the body flies freely, so
+ * its speed after k impacts is r^k (1 m/s at the start). */
+static void test_es_travel(void) {
+  const char *paths[] = {"body.v", "stops.contacts", "stops.v_impact"};
+  const char *sets[] = {"stops.restitution=0.5", "solver.rtol=1e-6",
+                        "solver.t_end=0.2 s"};
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "end_stop_travel.yaml", sets, 3, paths, 3);
+  CHECK(rc == 0, "%s", s.err.msg);
+  if (rc)
+    return;
+  double last = 0, worst = 0;
+  int n = 0;
+  for (size_t k = 0; k < s.n; k++) {
+    const double c = dm_runsim_at(&s, k, 1);
+    if (c > last) {
+      const double vi = dm_runsim_at(&s, k, 2);
+      worst = fmax(worst, fabs(vi - pow(0.5, n)));
+      n++;
+    }
+    last = c;
+  }
+  printf("two-sided, r = 0.5: %d impacts, speeds 0.5^k within %.2e\n", n,
+         worst);
+  CHECK(n >= 4, "only %d impacts", n);
+  CHECK(worst < 1e-5, "impact speeds off by %g", worst);
+  dm_runsim_free(&s);
+}
+
+/* The Jacobian of the restitution mode in each state (driven there by the
+ * type's own event callback), against central differences, both sides. */
+static void test_es_jacobian(void) {
+  dm_registry *reg;
+  dm_error err = {0};
+  CHECK(dm_registry_new(&reg, &err) == 0 && dm_builtin_register(reg, &err) == 0,
+        "%s", err.msg);
+  const double rs[] = {0.5, 0.0};
+  const double es[] = {1, 1.5, 3};
+  double worst = 0;
+  int outside = 0, checked = 0;
+  for (size_t ir = 0; ir < 2; ir++)
+    for (size_t ie = 0; ie < 3; ie++)
+      for (int side = 0; side < 2; side++) {
+        char yaml[256];
+        snprintf(yaml, sizeof yaml,
+                 "components:\n  dut: {type: end_stop, e: %g, restitution: "
+                 "%g, s_min: 1 mm, s_max: 6 mm}\nconnections:\n  n0: "
+                 "[dut.a]\n  n1: [dut.b]\n",
+                 es[ie], rs[ir]);
+        const char *path = "/tmp/dm_test_end_stop_es_jac.yaml";
+        FILE *f = fopen(path, "w");
+        if (!f)
+          break;
+        fputs(yaml, f);
+        fclose(f);
+        dm_model *m = NULL;
+        dm_netlist *net = NULL;
+        int rc = dm_model_load(path, reg, NULL, 0, &m, &err);
+        if (!rc)
+          rc = dm_netlist_build_ex(m, DM_NETLIST_NO_MATCHING, &net, &err);
+        remove(path);
+        CHECK(rc == 0, "%s", err.msg);
+        if (rc) {
+          dm_model_free(m);
+          continue;
+        }
+        dm_instance *in = &net->inst[0].pub;
+        const dm_component_type *t = in->type;
+        /* penetration d, rate dd of this side -> local y, y' */
+        double y[2], yp[2];
+#define ES_AT(d, dd)                                                           \
+  do {                                                                         \
+    y[0] = 2e-3;                                                               \
+    yp[0] = 0.3;                                                               \
+    y[1] = y[0] + (side ? 6e-3 + (d) : 1e-3 - (d));                            \
+    yp[1] = yp[0] + (side ? (dd) : -(dd));                                     \
+  } while (0)
+        int which[6] = {0};
+        ES_AT(0.0, 0.0);
+        CHECK(t->init(in, 0.0, y, yp, &err) == 0, "init");
+        /* states: free, contact (entered at 0.7 m/s), and for r = 0 the
+         * hold after a yield at 0.2 mm */
+        const int nstates = rs[ir] > 0 ? 2 : 3;
+        for (int st = 0; st < nstates; st++) {
+          if (st == 1) {
+            ES_AT(0.0, 0.7);
+            which[3 * side] = 1;
+            CHECK(t->event(in, &(dm_eval){.t = 0.0, .y = y, .yp = yp}, which,
+                           &err) == 1,
+                  "no contact");
+            which[3 * side] = 0;
+          } else if (st == 2) {
+            ES_AT(2e-4, 0.0);
+            which[3 * side + 2] = -1;
+            CHECK(t->event(in, &(dm_eval){.t = 1e-3, .y = y, .yp = yp}, which,
+                           &err) == 1,
+                  "no yield");
+            which[3 * side + 2] = 0;
+          }
+          /* penetrations from the surface (the dent in the hold), off
+           * the switch d = 0 itself, where P' ~ |d|^(e-1) is not
+           * differentiable for e < 2 and a difference cannot be trusted */
+          const double base = st == 2 ? 2e-4 : 0.0;
+          const double ds[] = {1e-5, -1e-5, 2e-4, 1e-3, -3e-4};
+          const double rates[] = {0, 0.5, -0.5, -2.5, 1.7};
+          const double cjs[] = {0, 1, 1e3};
+          for (size_t i = 0; i < 5; i++)
+            for (size_t j = 0; j < 5; j++)
+              for (size_t c = 0; c < 3; c++) {
+                ES_AT(base + ds[i], rates[j]);
+                dm_jac_report rep;
+                rc = dm_dae_check_instance(net, 0, 0.0, y, yp, cjs[c], &rep);
+                CHECK(rc == 0, "callback returned %d", rc);
+                worst = fmax(worst, rep.max_err);
+                outside += rep.outside;
+                checked++;
+                if (rep.max_err > 1e-6)
+                  printf("  r = %g, e = %g, side %d, state %d, d = %g, d' = "
+                         "%g, cj = %g: error %.3g\n",
+                         rs[ir], es[ie], side, st, ds[i], rates[j], cjs[c],
+                         rep.max_err);
+              }
+        }
+#undef ES_AT
+        dm_netlist_free(net);
+        dm_model_free(m);
+      }
+  printf("restitution mode Jacobian in every state (r = 0.5 and 0, e = 1, "
+         "1.5, 3, both stops, %d points): worst error %.2e, %d outside the "
+         "pattern\n",
+         checked, worst, outside);
+  CHECK(worst < 1e-6, "Jacobian error %g", worst);
+  CHECK(outside == 0, "%d outside the pattern", outside);
+  dm_registry_free(reg);
+}
+
 int main(void) {
   test_linear_drop();
   test_power_drop();
@@ -294,5 +822,12 @@ int main(void) {
   test_no_pull();
   test_travel();
   test_jacobian_onset();
+  test_es_free();
+  test_es_energy();
+  test_es_pushed();
+  test_es_spring();
+  test_es_vmin();
+  test_es_travel();
+  test_es_jacobian();
   return dm_test_end();
 }
