@@ -13,10 +13,16 @@ dm_friction_law dm_friction_from_params(const double *p) {
                            .v_eps = p[DM_FRICTION_P_V_EPS],
                            .sigma0 = p[DM_FRICTION_P_SIGMA0],
                            .sigma1 = p[DM_FRICTION_P_SIGMA1],
-                           .v_abs = p[DM_FRICTION_P_V_ABS]};
+                           .v_abs = p[DM_FRICTION_P_V_ABS],
+                           .shape = (int)p[DM_FRICTION_P_STRIBECK]};
 }
 
 int dm_friction_check(const dm_friction_law *law, dm_error *err) {
+  if (law->shape != DM_STRIBECK_GAUSS && law->shape != DM_STRIBECK_EXP)
+    return dm_error_set(err, DM_EINPUT,
+                        "parameter stribeck must be 0 (Gaussian) or 1 "
+                        "(exponential) (got %d)",
+                        law->shape);
   if (law->model != DM_FRICTION_REGULARIZED && law->model != DM_FRICTION_LUGRE)
     return dm_error_set(err, DM_EINPUT,
                         "parameter model must be 0 (regularized) or 1 "
@@ -55,6 +61,21 @@ int dm_friction_check(const dm_friction_law *law, dm_error *err) {
 
 double dm_friction_stribeck(const dm_friction_law *law, double v,
                             double *dg_dv) {
+  if (law->shape == DM_STRIBECK_EXP) {
+    const double a = fabs(v) / law->vs;
+    if (a > DM_FRICTION_STRIBECK_CUT) {
+      if (dg_dv)
+        *dg_dv = 0.0;
+      return law->Fc;
+    }
+    const double e = exp(-a);
+    if (dg_dv) /* sign(v), 0 at the kink v = 0 */
+      *dg_dv = (law->Fs - law->Fc) * e / law->vs *
+               (v > 0.0   ? -1.0
+                : v < 0.0 ? 1.0
+                          : 0.0);
+    return law->Fc + (law->Fs - law->Fc) * e;
+  }
   const double u = v / law->vs;
   /* Beyond u^2 = 36 the Stribeck term is below 2.3e-16 (Fs - Fc): g is
    * Fc to double precision, and exactly so (no derivative of pure

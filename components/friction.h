@@ -3,7 +3,10 @@
  * regularized Coulomb law and the LuGre bristle model.
  *
  * With v the sliding velocity and
- *   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)        Stribeck curve [N],
+ *   g(v) = Fc + (Fs - Fc) exp(-(v/vs)^2)        Stribeck curve [N]
+ *          (stribeck 0, Gaussian, the default), or
+ *   g(v) = Fc + (Fs - Fc) exp(-|v|/vs)          (stribeck 1, exponential:
+ *          the Modelica Standard Library's, fexp = 1/vs),
  * the friction force f (resisting: same sign as v when sliding) is
  *   model 0 (regularized):  f = g(v) tanh(v/v_eps) + sigma2 v
  *   model 1 (LuGre):        f = sigma0 z + sigma1 z' + sigma2 v,
@@ -21,6 +24,11 @@ enum dm_friction_model {
   DM_FRICTION_LUGRE = 1        /* bristle state z */
 };
 
+enum dm_friction_stribeck_shape {
+  DM_STRIBECK_GAUSS = 0, /* exp(-(v/vs)^2) */
+  DM_STRIBECK_EXP = 1    /* exp(-|v|/vs) */
+};
+
 typedef struct dm_friction_law {
   int model;     /* enum dm_friction_model */
   double Fc;     /* Coulomb (sliding) force [N], >= 0 (> 0 for LuGre) */
@@ -31,6 +39,7 @@ typedef struct dm_friction_law {
   double sigma0; /* model 1: bristle stiffness [N/m], > 0 */
   double sigma1; /* model 1: bristle damping [N*s/m], >= 0 */
   double v_abs;  /* model 1: smoothing of |v| [m/s], > 0 */
+  int shape;     /* enum dm_friction_stribeck_shape */
 } dm_friction_law;
 
 /* The friction parameters in this order, in each type's parameter table
@@ -46,6 +55,7 @@ enum {
   DM_FRICTION_P_SIGMA0,
   DM_FRICTION_P_SIGMA1,
   DM_FRICTION_P_V_ABS,
+  DM_FRICTION_P_STRIBECK,
   DM_FRICTION_NPARAMS
 };
 
@@ -85,7 +95,15 @@ enum {
               "fast reversals (docs/components/friction.md)"),                 \
       DM_REAL_POS("v_abs", "m/s", 1e-6,                                        \
                   "model 1: |v| is smoothed as sqrt(v^2 + v_abs^2) [m/s]; "    \
-                  "bounds the creep velocity while stuck")
+                  "bounds the creep velocity while stuck"),                    \
+  {                                                                            \
+    "stribeck", "1", 0.0, 0.0, 1.0,                                            \
+        "shape of the Stribeck curve [1]: 0 Gaussian, g = Fc + (Fs - Fc) "     \
+        "exp(-(v/vs)^2); 1 exponential, g = Fc + (Fs - Fc) exp(-|v|/vs), the " \
+        "Modelica Standard Library's (its fexp is 1/vs, F_Stribeck Fs - Fc, "  \
+        "F_prop sigma2)",                                                      \
+        DM_PARAM_REAL, DM_PARAM_INTEGER                                        \
+  }
 
 /* The law from the DM_FRICTION_NPARAMS values starting at p. */
 dm_friction_law dm_friction_from_params(const double *p);
@@ -94,7 +112,9 @@ dm_friction_law dm_friction_from_params(const double *p);
 int dm_friction_check(const dm_friction_law *law, dm_error *err);
 
 /* Stribeck curve g(v) [N] and, if dg_dv is not NULL, dg/dv. Exactly Fc
- * for (v/vs)^2 > DM_FRICTION_STRIBECK_CUT (exp(-36) = 2.3e-16). */
+ * where the exponent (v/vs)^2 or |v|/vs exceeds DM_FRICTION_STRIBECK_CUT
+ * (exp(-36) = 2.3e-16). The exponential shape has a kink at v = 0, where
+ * dg/dv is taken as 0 (the mean of its one-sided slopes). */
 #define DM_FRICTION_STRIBECK_CUT 36.0
 double dm_friction_stribeck(const dm_friction_law *law, double v,
                             double *dg_dv);

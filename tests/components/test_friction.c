@@ -9,6 +9,7 @@
 #include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
+#include "friction.h"
 
 #define MODELS "models/"
 
@@ -497,60 +498,68 @@ static void test_jacobian_v0(void) {
   const double zs[] = {0, 0.5, -0.5, 0.99, -0.99};
   double worst[2][2] = {{0}};
   int outside = 0, fails = 0;
-  for (int type = 0; type < 2; type++)
-    for (int model = 0; model < 2; model++) {
-      char yaml[256];
-      if (type == 0)
-        snprintf(yaml, sizeof yaml,
-                 "components:\n  dut: {type: seal_friction, model: %d}\n"
-                 "connections:\n  n0: [dut.a]\n  n1: [dut.b]\n",
-                 model);
-      else
-        snprintf(yaml, sizeof yaml,
-                 "components:\n  dut: {type: friction_mass, m: 0.5 kg, "
-                 "model: %d, incl: 30 deg}\nconnections:\n  n0: [dut.a]\n",
-                 model);
-      dm_model *m = NULL;
-      dm_netlist *net = NULL;
-      if (jac_net(reg, yaml, &m, &net)) {
-        dm_model_free(m);
-        continue;
-      }
-      for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++)
-        for (size_t j = 0; j < sizeof zs / sizeof zs[0]; j++) {
-          const double cjs[] = {0.0, 1.0, 1e3};
-          for (int c = 0; c < 3; c++) {
-            /* the FD step of a velocity is cj 1e-9 m/s: resolve v_abs */
-            if (c == 2 && vs[i] != 0)
-              continue;
-            double y[3] = {1e-3, 0, 0}, yp[3] = {0};
-            if (type == 0) {
-              yp[0] = vs[i] + 0.2; /* both ends moving */
-              yp[1] = 0.2;
-              y[2] = zs[j] * FS / SIGMA0;
-            } else {
-              y[1] = vs[i];
-              yp[0] = vs[i];
-              y[2] = zs[j] * FS / SIGMA0;
-            }
-            if (model == 0)
-              y[2] = 0;
-            dm_jac_report r;
-            int rc = dm_dae_check_instance(net, 0, 0.0, y, yp, cjs[c], &r);
-            CHECK(rc == 0, "callback returned %d", rc);
-            worst[type][model] = fmax(worst[type][model], r.max_err);
-            outside += r.outside;
-            if (r.max_err >= 1e-6 && fails++ < 5)
-              printf("  %s model %d, v = %g, z = %g Fs/sigma0, cj = %g: "
-                     "error %.3g at (%d, %d): analytic %g, FD %g\n",
-                     type ? "friction_mass" : "seal_friction", model, vs[i],
-                     zs[j], cjs[c], r.max_err, r.row, r.col, r.analytic, r.fd);
-          }
+  for (int shape = 0; shape < 2; shape++) /* Gaussian, exponential */
+    for (int type = 0; type < 2; type++)
+      for (int model = 0; model < 2; model++) {
+        char yaml[256];
+        if (type == 0)
+          snprintf(yaml, sizeof yaml,
+                   "components:\n  dut: {type: seal_friction, model: %d, "
+                   "stribeck: %d}\nconnections:\n  n0: [dut.a]\n  n1: "
+                   "[dut.b]\n",
+                   model, shape);
+        else
+          snprintf(yaml, sizeof yaml,
+                   "components:\n  dut: {type: friction_mass, m: 0.5 kg, "
+                   "model: %d, stribeck: %d, incl: 30 deg}\nconnections:\n  "
+                   "n0: [dut.a]\n",
+                   model, shape);
+        dm_model *m = NULL;
+        dm_netlist *net = NULL;
+        if (jac_net(reg, yaml, &m, &net)) {
+          dm_model_free(m);
+          continue;
         }
-      dm_netlist_free(net);
-      dm_model_free(m);
-    }
-  printf("Jacobians around v = 0 (|v| <= vs, |z| <= 0.99 Fs/sigma0): "
+        for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++)
+          for (size_t j = 0; j < sizeof zs / sizeof zs[0]; j++) {
+            const double cjs[] = {0.0, 1.0, 1e3};
+            for (int c = 0; c < 3; c++) {
+              /* the FD step of a velocity is cj 1e-9 m/s: resolve v_abs.
+               * At v = 0 the exponential curve has its kink (f is C1, not
+               * C2): there a difference of step 1e-6 m/s is biased by
+               * (Fs - Fc) h / (Fs vs) = 2e-5, so only cj = 0 and 1 */
+              if (c == 2 && (vs[i] != 0 || shape == 1))
+                continue;
+              double y[3] = {1e-3, 0, 0}, yp[3] = {0};
+              if (type == 0) {
+                yp[0] = vs[i] + 0.2; /* both ends moving */
+                yp[1] = 0.2;
+                y[2] = zs[j] * FS / SIGMA0;
+              } else {
+                y[1] = vs[i];
+                yp[0] = vs[i];
+                y[2] = zs[j] * FS / SIGMA0;
+              }
+              if (model == 0)
+                y[2] = 0;
+              dm_jac_report r;
+              int rc = dm_dae_check_instance(net, 0, 0.0, y, yp, cjs[c], &r);
+              CHECK(rc == 0, "callback returned %d", rc);
+              worst[type][model] = fmax(worst[type][model], r.max_err);
+              outside += r.outside;
+              if (r.max_err >= 1e-6 && fails++ < 5)
+                printf("  %s model %d stribeck %d, v = %g, z = %g Fs/sigma0, "
+                       "cj = %g: error %.3g at (%d, %d): analytic %g, FD %g\n",
+                       type ? "friction_mass" : "seal_friction", model, shape,
+                       vs[i], zs[j], cjs[c], r.max_err, r.row, r.col,
+                       r.analytic, r.fd);
+            }
+          }
+        dm_netlist_free(net);
+        dm_model_free(m);
+      }
+  printf("Jacobians around v = 0 (|v| <= vs, |z| <= 0.99 Fs/sigma0, both "
+         "Stribeck shapes): "
          "seal_friction %.2e / %.2e, friction_mass %.2e / %.2e (model 0 / "
          "1), %d entries outside the pattern\n",
          worst[0][0], worst[0][1], worst[1][0], worst[1][1], outside);
@@ -560,6 +569,149 @@ static void test_jacobian_v0(void) {
             type, model, worst[type][model]);
   CHECK(outside == 0, "%d nonzeros outside the pattern", outside);
   dm_registry_free(reg);
+}
+
+/* ---- the exponential Stribeck curve (stribeck: 1) ---------------------- */
+
+/* The Modelica Standard Library's friction characteristic (its Friction
+ * example: F_Coulomb 5 N, F_Stribeck 10 N, fexp 2 s/m, F_prop 1 N*s/m),
+ * written as that library writes it:
+ *   F(v) = sign(v) (F_Coulomb + F_prop |v| + F_Stribeck exp(-fexp |v|)),
+ * against the seal driven at constant velocity with Fc = 5 N, Fs = 15 N,
+ * vs = 1/fexp = 0.5 m/s, sigma2 = 1 N*s/m and stribeck: 1, both models
+ * (LuGre up to its |v| smoothing, a factor 1 - 1e-12 here). */
+static double msl_friction(double v) {
+  const double F_Coulomb = 5, F_Stribeck = 10, fexp = 2, F_prop = 1;
+  return copysign(
+      F_Coulomb + F_prop * fabs(v) + F_Stribeck * exp(-fexp * fabs(v)), v);
+}
+
+static void test_stribeck_exp_curve(void) {
+  const double vel[] = {0.02, 0.1, 0.5, 1.0, 2.0, 5.0, -0.3};
+  for (int model = 0; model < 2; model++) {
+    double worst = 0, gap = 0;
+    for (size_t i = 0; i < sizeof vel / sizeof vel[0]; i++) {
+      const double v = vel[i];
+      const double T = 0.05 / fabs(v);
+      char drive[160], tend[48], dt[48], mset[32];
+      snprintf(drive, sizeof drive,
+               "drive.x={type: ramp, from: %.17g m, to: %.17g m, start: "
+               "%.17g s, duration: %.17g s}",
+               -1e-3 * v, v * (T + 1e-3), -1e-3, T + 2e-3);
+      snprintf(tend, sizeof tend, "solver.t_end=%.17g s", T);
+      snprintf(dt, sizeof dt, "solver.dt_out=%.17g s", T / 100);
+      snprintf(mset, sizeof mset, "seal.model=%d", model);
+      const char *sets[] = {drive,
+                            tend,
+                            dt,
+                            mset,
+                            "seal.Fc=5 N",
+                            "seal.Fs=15 N",
+                            "seal.vs=0.5 m/s",
+                            "seal.sigma2=1 N*s/m",
+                            "seal.stribeck=1"};
+      dm_runsim s;
+      if (run(&s, MODELS "friction_drive.yaml", sets, 9, drive_paths, 3))
+        return;
+      const double F = -last(&s, 2), cf = msl_friction(v);
+      /* the Gaussian curve with the same Fc, Fs, vs, for contrast */
+      const double gauss =
+          copysign(5 + 10 * exp(-(v / 0.5) * (v / 0.5)), v) + 1 * v;
+      const double e = fabs(F - cf) / fabs(cf);
+      worst = fmax(worst, e);
+      gap = fmax(gap, fabs(gauss - cf) / fabs(cf));
+      CHECK(e < 1e-6, "model %d, v = %g m/s: F %.9g N, MSL curve %.9g N", model,
+            v, F, cf);
+      dm_runsim_free(&s);
+    }
+    printf("stribeck 1 (exponential), model %d, the MSL Friction example's "
+           "curve at %zu velocities: worst |F - F_MSL| / F_MSL = %.2e (the "
+           "Gaussian differs by up to %.0f %%)\n",
+           model, sizeof vel / sizeof vel[0], worst, 100 * gap);
+  }
+}
+
+/* Break-away of the regularized model under a slowly rising force: the
+ * body creeps on the rising branch of f(v) = g(v) tanh(v/v_eps) and
+ * breaks away where the force reaches its maximum, at the velocity v*
+ * that maximizes f. For the exponential curve g falls at once, with
+ * slope -(Fs - Fc)/vs, so the break-away force is lower than the
+ * Gaussian's (whose g is flat at v = 0). The maximum of the closed form
+ * (golden section) against the push at the moment the creep passes v*. */
+static double f0_shape(double v, int shape) {
+  const double u = shape ? v / VS : (v / VS) * (v / VS);
+  return (FC + (FS - FC) * exp(-u)) * tanh(v / V_EPS);
+}
+
+static void test_stribeck_breakaway(void) {
+  for (int shape = 0; shape < 2; shape++) {
+    double a = 0, b = 10 * V_EPS;
+    for (int i = 0; i < 200; i++) { /* golden section for the maximum */
+      const double c = b - 0.618033988749895 * (b - a),
+                   d = a + 0.618033988749895 * (b - a);
+      if (f0_shape(c, shape) > f0_shape(d, shape))
+        b = d;
+      else
+        a = c;
+    }
+    const double vstar = 0.5 * (a + b), fmax_cf = f0_shape(vstar, shape);
+    char sh[32];
+    snprintf(sh, sizeof sh, "piston.stribeck=%d", shape);
+    const char *sets[] = {
+        sh, "push.F={type: ramp, from: 80 N, to: 110 N, duration: 3 s}",
+        "solver.t_end=3 s", "solver.dt_out=0.2 ms"};
+    const char *paths[] = {"piston.v", "push.F"};
+    dm_runsim s;
+    if (run(&s, MODELS "friction_push.yaml", sets, 4, paths, 2))
+      return;
+    double Fb = NAN;
+    for (size_t k = 1; k < s.n && isnan(Fb); k++) {
+      const double v0 = dm_runsim_at(&s, k - 1, 0), v1 = dm_runsim_at(&s, k, 0);
+      if (v0 < vstar && v1 >= vstar) {
+        const double w = (vstar - v0) / (v1 - v0);
+        Fb = (1 - w) * dm_runsim_at(&s, k - 1, 1) + w * dm_runsim_at(&s, k, 1);
+      }
+    }
+    printf("stribeck %d: break-away of model 0 under a 10 N/s ramp at %.5f N "
+           "(closed-form maximum of g tanh(v/v_eps): %.5f N at v* = %.4g "
+           "mm/s)\n",
+           shape, Fb, fmax_cf, vstar * 1e3);
+    CHECK(fabs(Fb - fmax_cf) < 1e-3 * fmax_cf,
+          "break-away %g N, closed form %g", Fb, fmax_cf);
+    dm_runsim_free(&s);
+  }
+}
+
+/* The law itself at and around the kink of exp(-|v|/vs): continuous,
+ * dg/dv its one-sided slopes -+(Fs - Fc)/vs next to 0 and 0 at 0, and
+ * exactly Fc beyond |v|/vs = 36. */
+static void test_stribeck_exp_law(void) {
+  const double p[DM_FRICTION_NPARAMS] = {
+      [DM_FRICTION_P_MODEL] = 0,     [DM_FRICTION_P_FC] = FC,
+      [DM_FRICTION_P_FS] = FS,       [DM_FRICTION_P_VS] = VS,
+      [DM_FRICTION_P_V_EPS] = V_EPS, [DM_FRICTION_P_SIGMA0] = SIGMA0,
+      [DM_FRICTION_P_V_ABS] = V_ABS, [DM_FRICTION_P_STRIBECK] = 1};
+  const dm_friction_law law = dm_friction_from_params(p);
+  dm_error err = {0};
+  CHECK(dm_friction_check(&law, &err) == 0, "%s", err.msg);
+  double dg;
+  CHECK(dm_friction_stribeck(&law, 0, &dg) == FS && dg == 0, "g(0) %g, %g",
+        dm_friction_stribeck(&law, 0, NULL), dg);
+  const double h = 1e-9;
+  const double gp = dm_friction_stribeck(&law, h, &dg);
+  CHECK(fabs(gp - (FC + (FS - FC) * exp(-h / VS))) < 1e-12 &&
+            fabs(dg + (FS - FC) / VS * exp(-h / VS)) < 1e-9,
+        "g(0+) %g, slope %g", gp, dg);
+  dm_friction_stribeck(&law, -h, &dg);
+  CHECK(fabs(dg - (FS - FC) / VS * exp(-h / VS)) < 1e-9, "slope at 0- %g", dg);
+  CHECK(dm_friction_stribeck(&law, 37 * VS, &dg) == FC && dg == 0,
+        "beyond the cut");
+  double pb[DM_FRICTION_NPARAMS];
+  memcpy(pb, p, sizeof pb);
+  pb[DM_FRICTION_P_STRIBECK] = 2;
+  const dm_friction_law bad = dm_friction_from_params(pb);
+  CHECK(dm_friction_check(&bad, &err) != 0 && strstr(err.msg, "stribeck"),
+        "stribeck 2 accepted: %s", err.msg);
 }
 
 int main(void) {
@@ -574,5 +726,8 @@ int main(void) {
   test_reversal();
   test_reversal_pushed();
   test_jacobian_v0();
+  test_stribeck_exp_law();
+  test_stribeck_exp_curve();
+  test_stribeck_breakaway();
   return dm_test_end();
 }
