@@ -82,8 +82,9 @@ static const dm_param_def end_stop_params[] = {
     DM_REAL_POS("w", "m", 1e-5,
                 "smoothing width of the contact onset [m]: the penetration "
                 "d enters as w ln(1 + exp(d/w)), a surface layer about w "
-                "thick (force k_c w ln 2 at touch for e = 1). Not used "
-                "when restitution is given"),
+                "thick (force k_c w ln 2 at touch for e = 1). With "
+                "restitution: the law starts as a cubic over the first w "
+                "of penetration (e <= 3), slope 0 at touch"),
     DM_REAL("restitution", "1", -1.0, -1.0, 1.0,
             "coefficient of restitution [1] in [0, 1]: rebound speed / "
             "impact speed of a free body, exact for impacts faster than "
@@ -227,18 +228,42 @@ static double es_hc_p(double r) {
   return 0.5 * (lo + hi) / r;
 }
 
-/* P(d) = k_c d_ref sgn(d) |d/d_ref|^e (odd beyond d = 0, where a state
- * may be evaluated before its root is located) and P' = dP/dd. */
-static double es_pow(const double *p, double d, double *dP) {
+/* The power law k_c d_ref (d/d_ref)^e for d >= 0 and its slope. */
+static double es_pow_raw(const double *p, double d, double *dP) {
   const double k = p[END_STOP_K], e = p[END_STOP_E];
   if (e == 1.0) {
     *dP = k;
     return k * d;
   }
-  const double dref = p[END_STOP_DREF], a = fabs(d) / dref;
+  const double dref = p[END_STOP_DREF], a = d / dref;
   const double q = pow(a, e - 1.0);
   *dP = k * e * q;
-  return copysign(k * dref * a * q, d);
+  return k * dref * a * q;
+}
+
+/* The contact law of the restitution mode, P(d) and P' = dP/dd: the power
+ * law, odd beyond d = 0 (where a state may be evaluated before its root
+ * is located), and for e <= 3 below d = w the cubic a d^2 + b d^3 that
+ * meets it with its slope at w: C1 at contact, P'(0) = 0. (A kink there,
+ * P' = k_c at once for e = 1, would make the solver's error test on the
+ * algebraic reaction forces fail right after the contact event, whose
+ * re-initialization leaves their rates at the free values.) The cubic is
+ * monotone for e <= 3 and is the law itself at e = 3; the restitution
+ * relation holds for any P(d). */
+static double es_pow(const double *p, double d, double *dP) {
+  const double x = fabs(d), w = p[END_STOP_W];
+  double P;
+  if (x >= w || p[END_STOP_E] > 3.0)
+    P = es_pow_raw(p, x, dP);
+  else {
+    double dPw;
+    const double Pw = es_pow_raw(p, w, &dPw);
+    const double a = (3.0 * Pw - dPw * w) / (w * w);
+    const double b = (dPw * w - 2.0 * Pw) / (w * w * w);
+    P = x * x * (a + b * x);
+    *dP = x * (2.0 * a + 3.0 * b * x);
+  }
+  return copysign(P, d);
 }
 
 /* The hold's damping at time t: c_h faded in from the yield over tau

@@ -378,8 +378,8 @@ static double ref_rebound(double m, double k, double alpha, double F0,
  * exactly r times its impact speed (the restitution relation is exact for
  * the Hunt-Crossley law whatever the force law and the mass); the plastic
  * stop (r = 0) yields at the elastic peak penetration v0 sqrt(m/k)
- * (linear) or ((e+1) m v0^2 / (2 k d_ref^(1-e)))^(1/(e+1)) and holds the
- * body there at rest; one contact each, the stop never pulls. */
+ * (linear) or ((e+1) m v0^2 / (2 k d_ref^(1-e)))^(1/(e+1)) and the body
+ * stays there at rest; one contact each, the stop never pulls. */
 static void test_es_free(void) {
   const char *laws[][2] = {{"stop.e=1", "stop.d_ref=1 mm"},
                            {"stop.e=2", "stop.d_ref=10 mm"}};
@@ -427,14 +427,13 @@ static void test_es_free(void) {
                  n, es_tols[it], v,
                  dm_runsim_at(&s, e, BIN) ? "held" : "let go", pen * 1e3,
                  dpk * 1e3, s.st.events);
-          /* held at rest; or, where the solver's own velocity error after
-           * the yield moves the body out (rtol 1e-4: 2e-5 of the impact
-           * speed), let go at that speed */
-          CHECK(fabs(v) < 1e-4 * vi, "plastic stop: rebound %g m/s", v);
+          /* at rest in the dent: held, or let go at the velocity error of
+           * the solver at the yield (the interpolated rate at the located
+           * peak: 2e-6 .. 2e-5 of the impact speed); nothing after that */
+          CHECK(fabs(v) < (it ? 1e-5 : 1e-4) * vi,
+                "plastic stop: rebound %g m/s", v);
           CHECK(fabs(pen - dpk) < (it ? 2e-5 : 1e-3) * dpk,
                 "yield at %g, closed form %g", pen, dpk);
-          CHECK(it == 0 || dm_runsim_at(&s, e, BIN) == 1,
-                "plastic stop let go");
           CHECK(s.st.events == 2 + (dm_runsim_at(&s, e, BIN) == 0),
                 "%ld events (contact and yield expected)", s.st.events);
         }
@@ -481,7 +480,7 @@ static void test_es_energy(void) {
  * ballistic, so each impact speed is the rebound of the contact before:
  * their ratios against the law integrated independently (RK4, the force
  * acting during the contact lowers the rebound below r), the body at
- * rest at the end of the push on the stop at F/k (plastic: in the dent
+ * rest at the end of the push (3.9 s) on the stop at F/k (plastic: in the dent
  * at the elastic peak under the push, (F + sqrt(F^2 + k m v0^2))/k, plus
  * F/k), no chatter (a plastic stop: one contact, four events: contact,
  * yield, release, out of the stop's range), and off the stop at the end. */
@@ -515,7 +514,7 @@ static void test_es_pushed(void) {
       for (size_t k = 0; k < s.n; k++) {
         Fmin = fmin(Fmin, dm_runsim_at(&s, k, BF));
         Fmax = fmax(Fmax, dm_runsim_at(&s, k, BF));
-        if (s.t[k] <= 4.0)
+        if (s.t[k] <= 3.9) /* clear of the ramp's kink at 4 s */
           kp = k;
       }
       CHECK(nc >= 1 && fabs(vi[0] - 1.5) < 1e-4, "first impact %g m/s",
@@ -548,7 +547,7 @@ static void test_es_pushed(void) {
           (F + sqrt(F * F + BUMP_K * BUMP_M * 1.5 * 1.5)) / BUMP_K;
       const double pen_cf = F / BUMP_K + (r > 0 ? 0 : dpk);
       CHECK(fabs(pen - pen_cf) < 1e-3 * pen_cf && fabs(v) < 1e-4,
-            "r = %g, rtol %g: at t = 4 s penetration %g (closed form %g), "
+            "r = %g, rtol %g: at t = 3.9 s penetration %g (closed form %g), "
             "v %g",
             r, es_tols[it], pen, pen_cf, v);
       if (r == 0) {
@@ -683,7 +682,7 @@ static void test_es_vmin(void) {
  * its speed after k impacts is r^k (1 m/s at the start). */
 static void test_es_travel(void) {
   const char *paths[] = {"body.v", "stops.contacts", "stops.v_impact"};
-  const char *sets[] = {"stops.restitution=0.5", "solver.rtol=1e-6",
+  const char *sets[] = {"stops.restitution=0.5", "solver.rtol=1e-8",
                         "solver.t_end=0.2 s"};
   dm_runsim s;
   int rc = dm_runsim_run(&s, MODELS "end_stop_travel.yaml", sets, 3, paths, 3);
@@ -778,11 +777,11 @@ static void test_es_jacobian(void) {
                   "no yield");
             which[3 * side + 2] = 0;
           }
-          /* penetrations from the surface (the dent in the hold), off
-           * the switch d = 0 itself, where P' ~ |d|^(e-1) is not
-           * differentiable for e < 2 and a difference cannot be trusted */
+          /* penetrations from the surface (the dent in the hold), inside
+           * and beyond the cubic start (w = 10 um), off d = 0 and d = w,
+           * where P is C1 only and a difference cannot be trusted */
           const double base = st == 2 ? 2e-4 : 0.0;
-          const double ds[] = {1e-5, -1e-5, 2e-4, 1e-3, -3e-4};
+          const double ds[] = {3e-6, -3e-6, 2e-4, 1e-3, -3e-4};
           const double rates[] = {0, 0.5, -0.5, -2.5, 1.7};
           const double cjs[] = {0, 1, 1e3};
           for (size_t i = 0; i < 5; i++)
