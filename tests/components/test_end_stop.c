@@ -707,6 +707,177 @@ static void test_es_travel(void) {
   dm_runsim_free(&s);
 }
 
+/* The stop of the Modelica Standard Library's Friction example
+ * (tests/models/end_stop_msl.yaml: MassWithStopAndFriction's stop1, its
+ * Stribeck friction and sine force) with the stops moved in to +-10 m so
+ * that the body hits one (the library's +-25 m are never reached in its
+ * 5 s): plastic (the library's stop) and near-plastic, at three
+ * tolerances. The reference integrates the same body with a rigid stop
+ * (RK4, steps of 10 us): at the stop v -> -r v, and a body that stops
+ * there (r = 0) stays while the force pushes it on. Checked: the impact
+ * speed (the friction curve before any contact), the rebound r v_i
+ * up to what the force and the friction can do during the contact, the
+ * position within the compliance (the plastic dent v_i sqrt(m/k)) over
+ * the whole run, and for the plastic stop: held at rest until the force
+ * reverses (t = 2 s), let go before it reaches -Fc. */
+static double msl_fric(double v) {
+  const double Fc = 5, Fs = 15, vs = 0.5, sigma2 = 1, v_eps = 1e-3;
+  return (Fc + (Fs - Fc) * exp(-fabs(v) / vs)) * tanh(v / v_eps) + sigma2 * v;
+}
+
+static double msl_force(double t) { return 25 * sin(2 * M_PI * 0.25 * t); }
+
+typedef struct msl_ref {
+  double *t, *x; /* n samples, every h */
+  size_t n;
+  double t_imp, v_imp; /* first impact */
+} msl_ref;
+
+static void msl_reference(double r, msl_ref *ref) {
+  const double h = 1e-5, xs = 10;
+  ref->n = (size_t)(5.0 / h) + 2;
+  ref->t = malloc(ref->n * sizeof *ref->t);
+  ref->x = malloc(ref->n * sizeof *ref->x);
+  ref->t_imp = ref->v_imp = NAN;
+  double t = 0, x = 0, v = 0;
+  int held = 0;
+  size_t k = 0;
+  ref->t[k] = t;
+  ref->x[k++] = x;
+  while (k < ref->n) {
+    if (held && held * msl_force(t) < 0)
+      held = 0;
+    if (held) {
+      t += h;
+      ref->t[k] = t;
+      ref->x[k++] = x;
+      continue;
+    }
+    double kx[4], kv[4], vv = v;
+    for (int j = 0; j < 4; j++) {
+      const double tt = t + (j == 0 ? 0 : j == 3 ? h : 0.5 * h);
+      kx[j] = vv;
+      kv[j] = msl_force(tt) - msl_fric(vv); /* m = 1 kg */
+      if (j < 3)
+        vv = v + (j < 2 ? 0.5 * h : h) * kv[j];
+    }
+    double xn = x + h / 6 * (kx[0] + 2 * kx[1] + 2 * kx[2] + kx[3]);
+    double vn = v + h / 6 * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
+    if (fabs(xn) > xs) { /* the stop, within the step: linear */
+      const double w = (xs - fabs(x)) / (fabs(xn) - fabs(x));
+      const double vi = v + w * (vn - v);
+      if (isnan(ref->t_imp)) {
+        ref->t_imp = t + w * h;
+        ref->v_imp = fabs(vi);
+      }
+      xn = copysign(xs, xn);
+      vn = -r * vi;
+      if (fabs(vn) < 1e-3) {
+        vn = 0;
+        held = xn > 0 ? 1 : -1;
+      }
+    }
+    x = xn;
+    v = vn;
+    t += h;
+    ref->t[k] = t;
+    ref->x[k++] = x;
+  }
+}
+
+static void test_es_msl(void) {
+  const double rs[] = {0.0, 0.05, 0.1, 0.3};
+  const char *paths[] = {"body.a.x",      "body.v",        "stop.in_contact",
+                         "stop.contacts", "stop.v_impact", "force.F"};
+  size_t runs = 0, ok = 0;
+  double worst_x = 0, worst_reb = 0, worst_vi = 0;
+  for (size_t ir = 0; ir < 4; ir++) {
+    msl_ref ref;
+    msl_reference(rs[ir], &ref);
+    const double dent = ref.v_imp * sqrt(1.0 / 1e6);
+    for (size_t it = 0; it < 3; it++) {
+      char rset[48], tset[48];
+      snprintf(rset, sizeof rset, "stop.restitution=%g", rs[ir]);
+      snprintf(tset, sizeof tset, "solver.rtol=%g", es_tols[it]);
+      const char *sets[] = {rset, tset, "stop.s_min=-10 m", "stop.s_max=10 m",
+                            "solver.dt_out=0.1 ms"};
+      dm_runsim s;
+      runs++;
+      int rc = dm_runsim_run(&s, MODELS "end_stop_msl.yaml", sets, 5, paths, 6);
+      CHECK(rc == 0, "r = %g, rtol %g: %s", rs[ir], es_tols[it], s.err.msg);
+      if (rc)
+        continue;
+      ok++;
+      double dx = 0, vi = NAN, v_out = NAN, t_rel = NAN, v_held = 0;
+      int phase = 0; /* 0 before, 1 in the first contact, 2 after */
+      for (size_t k = 0; k < s.n; k++) {
+        const size_t j = (size_t)(s.t[k] / 1e-5 + 0.5);
+        if (j < ref.n)
+          dx = fmax(dx, fabs(dm_runsim_at(&s, k, 0) - ref.x[j]));
+        const double in = dm_runsim_at(&s, k, 2);
+        if (phase == 0 && in > 0) {
+          phase = 1;
+          vi = dm_runsim_at(&s, k, 4);
+        } else if (phase == 1 && rs[ir] == 0 && s.t[k] < 2.0 &&
+                   s.t[k] > ref.t_imp + 0.01)
+          v_held = fmax(v_held, fabs(dm_runsim_at(&s, k, 1)));
+        if (phase == 1 && in == 0) {
+          phase = 2;
+          v_out = dm_runsim_at(&s, k, 1);
+          t_rel = s.t[k];
+        }
+      }
+      CHECK(fabs(vi - ref.v_imp) < (it ? 1e-4 : 1e-3) * ref.v_imp,
+            "impact at %g m/s, reference %g", vi, ref.v_imp);
+      worst_vi = fmax(worst_vi, fabs(vi - ref.v_imp) / ref.v_imp);
+      CHECK(dx < 2 * dent,
+            "r = %g, rtol %g: x off the reference by %g m "
+            "(dent %g m)",
+            rs[ir], es_tols[it], dx, dent);
+      worst_x = fmax(worst_x, dx / dent);
+      if (rs[ir] > 0) {
+        /* the force (<= 25 N) and the friction (<= Fs + sigma2 v) change
+         * the body's momentum during the contact T_c, and over the sample
+         * after it, by at most their sum times that time (m = 1 kg) */
+        const double Tc = t_rel - ref.t_imp;
+        const double bound = (25 + 15 + 1 * vi) * (Tc + 1e-4);
+        const double e = fabs(-v_out - rs[ir] * vi);
+        worst_reb = fmax(worst_reb, e / bound);
+        CHECK(e < bound,
+              "r = %g, rtol %g: rebound %g m/s, r v_i %g m/s, bound %g m/s",
+              rs[ir], es_tols[it], v_out, rs[ir] * vi, bound);
+        if (it == 1)
+          printf("MSL-like stop, r = %g: impact %.5f m/s, rebound %.5f m/s "
+                 "(r v_i %.5f m/s; force and friction over the %.2f ms "
+                 "contact can change it by %.3f m/s)\n",
+                 rs[ir], vi, -v_out, rs[ir] * vi, 1e3 * Tc, bound);
+      } else {
+        /* let go once the force pulls (t > 2 s), before it reaches -Fc */
+        const double t_fc = 2 + asin(5.0 / 25.0) / (M_PI / 2);
+        CHECK(t_rel > 2.0 && t_rel < t_fc && v_held < 1e-3 &&
+                  dm_runsim_at(&s, s.n - 1, 3) == 1,
+              "plastic: let go at %g s (force reverses at 2 s, -Fc at %g s), "
+              "|v| held %g, %g contacts",
+              t_rel, t_fc, v_held, dm_runsim_at(&s, s.n - 1, 3));
+        if (it == 1)
+          printf("MSL-like plastic stop (+-10 m): impact at %.6f m/s "
+                 "(reference %.6f), held (|v| <= %.1e m/s) until %.4f s (the "
+                 "force reverses at 2 s), x within %.2g m of the rigid "
+                 "reference (dent %.3g m)\n",
+                 vi, ref.v_imp, v_held, t_rel, dx, dent);
+      }
+      dm_runsim_free(&s);
+    }
+    free(ref.t);
+    free(ref.x);
+  }
+  printf(
+      "MSL-like stop, r = 0, 0.05, 0.1, 0.3 at rtol 1e-4 .. 1e-8: %zu of %zu "
+      "runs; impact speed within %.1e of the reference, rebound off r v_i "
+      "by at most %.2f of the bound, position within %.2f dents\n",
+      ok, runs, worst_vi, worst_reb, worst_x);
+}
+
 /* The Jacobian of the restitution mode in each state (driven there by the
  * type's own event callback), against central differences, both sides. */
 static void test_es_jacobian(void) {
@@ -827,6 +998,7 @@ int main(void) {
   test_es_spring();
   test_es_vmin();
   test_es_travel();
+  test_es_msl();
   test_es_jacobian();
   return dm_test_end();
 }
