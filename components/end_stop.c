@@ -106,7 +106,9 @@ static const dm_output_def end_stop_outputs[] = {
      "contact force pushing a and b apart (> 0 at the bump stop, < 0 at "
      "the rebound stop)"},
     {"penetration", "m", "penetration of the stop in contact, >= 0"},
-    {"in_contact", "1", "1 while a stop is penetrated, 0 otherwise"},
+    {"in_contact", "1",
+     "1 while a stop is penetrated (with restitution: in contact, the hold "
+     "included), 0 otherwise"},
     {"s", "m", "x_b - x_a"},
     {"P", "W",
      "power the stop absorbs, -N s' (its work over a contact is the "
@@ -526,7 +528,9 @@ static int end_stop_init(dm_instance *inst, double t0, double *y, double *yp,
   for (int i = 0; i < es_nsides(p); i++) {
     double d, dd;
     es_pen(p, i, y[1] - y[0], yp[1] - yp[0], &d, &dd);
-    if (d > 0.0)
+    /* at the surface and moving in: in contact too (the root d would
+     * start at 0 and never be seen to cross it) */
+    if (d > 0.0 || (d == 0.0 && dd > 0.0))
       es_begin(p, D, &D->side[i], t0, dd, 0.0);
   }
   return DM_OK;

@@ -445,6 +445,34 @@ static void test_es_free(void) {
   }
 }
 
+/* restitution 1: elastic with events, no damping: the body leaves at its
+ * impact speed after penetrating v0 sqrt(m/k) (the cubic start over
+ * w = 10 um stores k w^2/12 less, 2e-11 of the energy here); also when it
+ * starts at the surface already moving in (x0 = 0). */
+static void test_es_elastic(void) {
+  const char *x0s[] = {"body.x0=1 mm", "body.x0=0"};
+  for (int i = 0; i < 2; i++) {
+    const char *sets[] = {"stop.restitution=1", "solver.rtol=1e-8", x0s[i]};
+    dm_runsim s;
+    if (bump_run(&s, sets, 3))
+      return;
+    double pen = 0;
+    for (size_t k = 0; k < s.n; k++)
+      pen = fmax(pen, dm_runsim_at(&s, k, BPEN));
+    const double v = dm_runsim_at(&s, s.n - 1, BV);
+    const double pen_cf = 1.5 * sqrt(BUMP_M / BUMP_K);
+    printf("restitution 1 (%s): rebound %.9f m/s (impact 1.5), penetration "
+           "%.7f mm (v0 sqrt(m/k) = %.7f mm)\n",
+           x0s[i], v, pen * 1e3, pen_cf * 1e3);
+    CHECK(fabs(v - 1.5) < 1e-5 * 1.5, "rebound %.9g", v);
+    CHECK(fabs(pen - pen_cf) < 1e-5 * pen_cf, "penetration %g, closed form %g",
+          pen, pen_cf);
+    CHECK(dm_runsim_at(&s, s.n - 1, BNC) == 1, "%g contacts",
+          dm_runsim_at(&s, s.n - 1, BNC));
+    dm_runsim_free(&s);
+  }
+}
+
 /* Energy: over the contact the work the stop absorbs (its power output
  * integrated over the samples) is the kinetic energy the body lost,
  * m v0^2 (1 - r^2) / 2 for the free impact (all of it when plastic). */
@@ -993,6 +1021,7 @@ int main(void) {
   test_travel();
   test_jacobian_onset();
   test_es_free();
+  test_es_elastic();
   test_es_energy();
   test_es_pushed();
   test_es_spring();
