@@ -4,7 +4,14 @@
  * the impact speed, also between two stops); the Hunt-Crossley coefficient
  * of restitution (exact relation in alpha v0, ~ 1 - 2/3 alpha v0),
  * falling with the damping; a stop that never pulls, even when withdrawn
- * faster than 1/alpha; and the Jacobian at and around contact onset. */
+ * faster than 1/alpha; and the Jacobian at and around contact onset.
+ * The restitution mode (events): free impacts at r = 0.9 .. 0 and rtol
+ * 1e-4 .. 1e-8 against the exact relation, the plastic yield at the
+ * elastic peak, the stop's work against the kinetic energy lost, a body
+ * pushed onto the stop and pulled off and issue 14's pull-off spring
+ * against the law integrated independently, v_min, two-sided, the
+ * Modelica Standard Library's friction stop against a rigid reference,
+ * and the Jacobian in every state. */
 #include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
@@ -514,7 +521,7 @@ static void test_es_energy(void) {
  * yield, release, out of the stop's range), and off the stop at the end. */
 static void test_es_pushed(void) {
   const double F = 400, vmin = 0.01;
-  double worst = 0;
+  double worst[3] = {0};
   size_t runs = 0, ok = 0;
   for (size_t ir = 0; ir < ES_NR; ir++)
     for (size_t it = 0; it < 3; it++) {
@@ -554,7 +561,7 @@ static void test_es_pushed(void) {
             ref_rebound(BUMP_M, BUMP_K, alpha, F, 0, vi[c], 2e-6, 0.5);
         if (c + 1 < nc) {
           const double er = vi[c + 1] / vi[c], er_ref = ref / vi[c];
-          worst = fmax(worst, fabs(er - er_ref));
+          worst[it] = fmax(worst[it], fabs(er - er_ref));
           CHECK(fabs(er - er_ref) < (it ? 1e-4 : 2e-3),
                 "r = %g, rtol %g, contact %zu at %g m/s: rebound %g, "
                 "reference %g",
@@ -593,8 +600,9 @@ static void test_es_pushed(void) {
       dm_runsim_free(&s);
     }
   printf("pushed onto the stop and pulled off: %zu of %zu runs (r = 0.9 .. 0, "
-         "rtol 1e-4 .. 1e-8); rebound ratios within %.2e of the reference\n",
-         ok, runs, worst);
+         "rtol 1e-4 .. 1e-8); rebound ratios within %.2e (rtol 1e-4), %.2e "
+         "(1e-6), %.2e (1e-8) of the reference\n",
+         ok, runs, worst[0], worst[1], worst[2]);
 }
 
 /* Issue 14's case: the body pulled off the stop by a spring (600 N at

@@ -5,7 +5,9 @@
  * the force step 2 g(v) ~ 2 Fc at a stroke reversal whatever the stroke,
  * the weight of a vertical piston (thesis Eq. 3.4), the composition mass +
  * seal_friction + fixed against friction_mass, and the Jacobians at and
- * around v = 0. */
+ * around v = 0; the exponential Stribeck curve (stribeck: 1) against the
+ * Modelica Standard Library's characteristic and its break-away against
+ * the closed-form maximum of g tanh(v/v_eps). */
 #include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
 #include "dm_dae.h"
