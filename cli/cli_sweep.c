@@ -19,7 +19,7 @@ static const char sweep_usage[] =
     "usage: damper sweep MODEL.yaml [--drive COMP.PARAM] [--force PATH]\n"
     "                    [--velocities LIST] [--stroke A] [--cycles N]\n"
     "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
-    "                    [--timeout T]\n"
+    "                    [--timeout T] [--set C.P=V ...]\n"
     "\n"
     "The dyno program: for every velocity (and every value of --over) the\n"
     "input --drive (default dyno.x) becomes a sine of amplitude --stroke\n"
@@ -38,7 +38,11 @@ static const char sweep_usage[] =
     "sweep's loop_K.csv, sweep.csv, plots and report are removed first, and\n"
     "DIR/INCOMPLETE exists while the new ones are written.\n"
     "--timeout T (e.g. '30 s') bounds each run's wall-clock time, as\n"
-    "solver.max_wall_time; a run that reaches it is reported as failed.\n";
+    "solver.max_wall_time; a run that reaches it is reported as failed.\n"
+    "--set changes the model for every run, as for damper run (the stroke\n"
+    "and the time span are the program's).\n";
+
+#define SWEEP_MAX_SETS 32
 
 typedef struct sweep_run {
   double v, over; /* peak velocity [m/s], --over value (NaN if none) */
@@ -68,7 +72,9 @@ typedef struct sweep_ctx {
   int cycles;
   sweep_run *runs;
   size_t n_runs, n_vel;
-  sweep_prep *prep; /* per --over value */
+  sweep_prep *prep;                      /* per --over value */
+  const char *user_sets[SWEEP_MAX_SETS]; /* --set */
+  size_t n_user_sets;
   int h_drive, h_out[3];
   int partial; /* interrupted before every run was done */
   pthread_mutex_t lock;
@@ -102,14 +108,16 @@ static int sweep_sample(void *user, double t, const double *v, dm_error *err) {
   return 0;
 }
 
-/* Reads the model for --over value a (serially, before the runs). */
-static void sweep_prepare(sweep_ctx *cx, size_t a, const char *over_text,
+/* Reads the model for an --over value (NULL: none) into pp, serially,
+ * before the runs. */
+static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
                           size_t copies) {
-  sweep_prep *pp = &cx->prep[a];
   char over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
-  const char *sets[2];
+  const char *sets[SWEEP_MAX_SETS + 2];
   size_t n_sets = 0;
-  if (cx->over_key) {
+  for (size_t i = 0; i < cx->n_user_sets; i++)
+    sets[n_sets++] = cx->user_sets[i];
+  if (cx->over_key && over_text) {
     snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
     sets[n_sets++] = over;
   }
@@ -324,6 +332,12 @@ int cli_sweep(int argc, char **argv) {
       vel = argv[++i];
     } else if (v && strcmp(a, "--over") == 0) {
       over = argv[++i];
+    } else if (v && strcmp(a, "--set") == 0) {
+      if (cx.n_user_sets == SWEEP_MAX_SETS) {
+        fprintf(stderr, "damper sweep: more than %d --set\n", SWEEP_MAX_SETS);
+        return DM_EUSAGE;
+      }
+      cx.user_sets[cx.n_user_sets++] = argv[++i];
     } else if (v && strcmp(a, "-o") == 0) {
       cx.dir = argv[++i];
     } else if (v && strcmp(a, "-j") == 0) {
@@ -368,8 +382,21 @@ int cli_sweep(int argc, char **argv) {
     dm_registry *reg;
     dm_model *m;
     dm_netlist *net;
-    if (!cli_load(cx.model, NULL, 0, &reg, &m, &net, &derr))
-      cli_unload(reg, m, net); /* a model that fails is reported per run */
+    if (!cli_load(cx.model, cx.user_sets, cx.n_user_sets, &reg, &m, &net,
+                  &derr))
+      cli_unload(reg, m, net);
+  }
+  {
+    /* the model, --set, --drive and --force are the same for every run: a
+     * mistake there is refused before any run (an --over value's own
+     * failure is reported per run) */
+    sweep_prep chk = {0};
+    sweep_prepare(&cx, &chk, NULL, 1);
+    dm_sim_pool_free(chk.pool);
+    if (chk.rc) {
+      dm_error_set(&derr, chk.rc, "%s", chk.msg);
+      return cli_fail(&derr);
+    }
   }
   if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr))
     return cli_fail(&derr);
@@ -428,7 +455,7 @@ int cli_sweep(int argc, char **argv) {
     return DM_ENOMEM;
   }
   for (size_t a = 0; a < n_over && !cli_stop; a++)
-    sweep_prepare(&cx, a, overs[a] ? overs[a] : "",
+    sweep_prepare(&cx, &cx.prep[a], overs[a] ? overs[a] : "",
                   (size_t)jobs < n_vel ? (size_t)jobs : n_vel);
   free(over_vals);
   free(vels);

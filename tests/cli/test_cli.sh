@@ -111,6 +111,16 @@ expect "monotube sweep exits 0" [ $? -eq 0 ]
 # rebound force grows with velocity, and opening the bleed lowers it
 awk -F, 'NR > 1 { f[$2 "," $3] = $4 } END { exit !(f["0,0.05"] < f["0,0.15"] && f["0,0.15"] < f["0,0.3"] && f["40,0.3"] < f["0,0.3"]) }' "$tmp/sw2/sweep.csv"
 expect "monotube F-v: rising with velocity, lowered by the bleed" [ $? -eq 0 ]
+# sweep --set: the same model change as an --over of one value gives the
+# same forces; a bad --set or --drive is refused before any run
+"$damper" sweep "$src/models/monotube.yaml" --velocities "300 mm/s" --set bleed.clicks=40 -o "$tmp/sw3" >/dev/null
+expect "sweep --set exits 0" [ $? -eq 0 ]
+expect "sweep --set bleed.clicks=40 = --over bleed.clicks=40" [ -n "$(awk -F, 'NR == 2 { print $4 }' "$tmp/sw3/sweep.csv")" ] && [ "$(awk -F, 'NR > 1 && $2 == 40 && $3 == 0.3 { print $4, $5 }' "$tmp/sw2/sweep.csv")" = "$(awk -F, 'NR == 2 { print $4, $5 }' "$tmp/sw3/sweep.csv")" ]
+"$damper" sweep "$src/models/monotube.yaml" --velocities 0.1 --set bleed.clik=4 -o "$tmp/sw4" >"$tmp/sw4.out" 2>&1
+expect "sweep: a bad --set exits 1 before any run" [ $? -eq 1 ] && [ ! -e "$tmp/sw4" ]
+expect "sweep: a bad --set names it" grep -q "^damper: --set bleed.clik: component 'bleed' (bleed) has no parameter 'clik'$" "$tmp/sw4.out"
+"$damper" sweep "$src/models/monotube.yaml" --velocities 0.1 --drive dyno.y -o "$tmp/sw4" >"$tmp/sw4.out" 2>&1
+expect "sweep: a bad --drive exits 2, naming what the component has" [ $? -eq 2 ] && grep -q "input 'dyno.y': component 'dyno' (position_source) has no parameter 'y'; it has x" "$tmp/sw4.out"
 # the plots: one F-v series per bleed setting, one loop per velocity, and a
 # self-contained report holding both
 expect "fv.svg has a series per --over value" [ "$(grep -c '<polyline class="series"' "$tmp/sw2/fv.svg")" -eq 2 ]
