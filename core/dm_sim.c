@@ -299,12 +299,23 @@ static const dm_param_def *sim_def(const dm_sim *s, sim_slot at) {
   return &s->m->comps[at.comp].type->params[at.k];
 }
 
+/* The handle of a path already looked up in a table whose elements start
+ * with their `char *path` (sim_param, sim_input, sim_output), or -1. */
+static int sim_known(const void *table, size_t n, size_t size,
+                     const char *path) {
+  for (size_t i = 0; i < n; i++) {
+    const char *const *p =
+        (const char *const *)(const void *)((const char *)table + i * size);
+    if (strcmp(*p, path) == 0)
+      return (int)i;
+  }
+  return -1;
+}
+
 int dm_sim_param(dm_sim *s, const char *path, int *handle, dm_error *err) {
-  for (size_t i = 0; i < s->n_params; i++)
-    if (strcmp(s->params[i].path, path) == 0) {
-      *handle = (int)i;
-      return DM_OK;
-    }
+  if ((*handle = sim_known(s->params, s->n_params, sizeof *s->params, path)) >=
+      0)
+    return DM_OK;
   sim_slot at;
   int rc = sim_find(s, path, "parameter", &at, err);
   if (rc)
@@ -332,11 +343,9 @@ int dm_sim_param(dm_sim *s, const char *path, int *handle, dm_error *err) {
 }
 
 int dm_sim_input(dm_sim *s, const char *path, int *handle, dm_error *err) {
-  for (size_t i = 0; i < s->n_inputs; i++)
-    if (strcmp(s->inputs[i].path, path) == 0) {
-      *handle = (int)i;
-      return DM_OK;
-    }
+  if ((*handle = sim_known(s->inputs, s->n_inputs, sizeof *s->inputs, path)) >=
+      0)
+    return DM_OK;
   sim_slot one;
   sim_slot *at = NULL;
   size_t n_at = 0;
@@ -405,11 +414,9 @@ int dm_sim_input(dm_sim *s, const char *path, int *handle, dm_error *err) {
 }
 
 int dm_sim_output(dm_sim *s, const char *path, int *handle, dm_error *err) {
-  for (size_t i = 0; i < s->n_outputs; i++)
-    if (strcmp(s->outputs[i].path, path) == 0) {
-      *handle = (int)i;
-      return DM_OK;
-    }
+  if ((*handle =
+           sim_known(s->outputs, s->n_outputs, sizeof *s->outputs, path)) >= 0)
+    return DM_OK;
   int rc = sim_ready(s, err);
   dm_probe pr;
   if (!rc)
