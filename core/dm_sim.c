@@ -104,24 +104,41 @@ static void *sim_push(void *arr_p, size_t *n, size_t sz) {
   return a + (*n)++ * sz;
 }
 
-static int sim_build(dm_sim *s, dm_error *err) {
+/* Rebuilds the instances from the model's current values; the previous
+ * netlist is freed, or handed to *old (for a session still on it). On a
+ * failure (a component's setup refusing the values) nothing changes. */
+static int sim_build_keep(dm_sim *s, dm_netlist **old, dm_error *err) {
   dm_netlist *net;
   int rc = dm_netlist_build(s->m, &net, err);
   if (rc)
     return rc;
-  for (size_t i = 0; i < s->n_outputs; i++) {
-    /* the same model and structure: the same paths resolve again */
-    rc =
-        dm_probe_resolve(net, s->outputs[i].path, NULL, &s->outputs[i].pr, err);
-    if (rc) {
-      dm_netlist_free(net);
-      return rc;
-    }
+  dm_probe *pr = malloc((s->n_outputs ? s->n_outputs : 1) * sizeof *pr);
+  if (!pr) {
+    dm_netlist_free(net);
+    return sim_oom(err);
   }
-  dm_netlist_free(s->net);
+  for (size_t i = 0; !rc && i < s->n_outputs; i++)
+    /* the same model and structure: the same paths resolve again */
+    rc = dm_probe_resolve(net, s->outputs[i].path, NULL, &pr[i], err);
+  if (rc) {
+    free(pr);
+    dm_netlist_free(net);
+    return rc;
+  }
+  for (size_t i = 0; i < s->n_outputs; i++)
+    s->outputs[i].pr = pr[i];
+  free(pr);
+  if (old)
+    *old = s->net;
+  else
+    dm_netlist_free(s->net);
   s->net = net;
   s->stale = 0;
   return DM_OK;
+}
+
+static int sim_build(dm_sim *s, dm_error *err) {
+  return sim_build_keep(s, NULL, err);
 }
 
 static int sim_ready(dm_sim *s, dm_error *err) {
@@ -763,29 +780,29 @@ int dm_sim_step(dm_sim *s, double t, dm_error *err) {
   int rc = DM_OK;
   if (s->stale) {
     /* a parameter changed: the same structure from new values, the state
-     * carried over */
-    double t_now = dm_solver_time(s->ses);
+     * carried over; if the components refuse the values, the session goes
+     * on as it was (set a value they accept, or reset) */
+    dm_netlist *old = NULL;
     size_t n = s->net->n;
-    double *y = malloc(2 * (n ? n : 1) * sizeof *y);
-    if (!y)
-      return sim_oom(err);
-    memcpy(y, dm_solver_y(s->ses), n * sizeof *y);
-    memcpy(y + n, dm_solver_yp(s->ses), n * sizeof *y);
-    dm_solver_stats kept;
-    dm_solver_session_stats(s->ses, &kept);
-    dm_solver_end(s->ses);
-    s->ses = NULL;
-    rc = sim_build(s, err);
-    if (!rc && s->net->n != n)
-      rc = dm_error_set(err, DM_EINTERNAL,
-                        "%s: the equations changed size with a parameter",
-                        s->m->file);
+    if ((rc = sim_build_keep(s, &old, err)))
+      return rc;
+    if (s->net->n != n) {
+      dm_netlist_free(old);
+      dm_solver_end(s->ses);
+      s->ses = NULL;
+      return dm_error_set(err, DM_EINTERNAL,
+                          "%s: the equations changed size with a parameter",
+                          s->m->file);
+    }
     dm_solver_opts o = s->opts;
-    o.t0 = t_now;
+    o.t0 = dm_solver_time(s->ses);
     o.t_end = HUGE_VAL;
-    if (!rc)
-      rc = dm_solver_begin(s->net, &o, y, y + n, &s->ses, err);
-    free(y);
+    dm_solver_session *ses;
+    rc = dm_solver_begin(s->net, &o, dm_solver_y(s->ses), dm_solver_yp(s->ses),
+                         &ses, err);
+    dm_solver_end(s->ses);
+    dm_netlist_free(old);
+    s->ses = rc ? NULL : ses;
     if (rc)
       return rc;
     s->restart = 0;

@@ -325,6 +325,14 @@ static void test_steps(void) {
   CHECK(dm_sim_param(s, "rod_seal.Fc", &hg, &err) == DM_OK, "%s", err.msg);
   double before[2], after[2];
   dm_sim_read(s, outs, 2, before, &err);
+  /* values the component refuses (Fc above Fs): the step is refused and
+   * the session goes on as it was */
+  CHECK(dm_sim_set(s, hg, 80, &err) == DM_OK, "%s", err.msg);
+  CHECK(dm_sim_step(s, 0.8005, &err) == DM_EINPUT &&
+            strstr(err.msg, "must be >= Fc"),
+        "%s", err.msg);
+  CHECK(fabs(dm_sim_time(s) - 0.8) < 1e-12, "at %g after a refused step",
+        dm_sim_time(s));
   CHECK(dm_sim_set(s, hg, 65, &err) == DM_OK, "%s", err.msg);
   dm_sim_set_input_value(s, hi, 0.8, 0.025 * sin(w * 0.8),
                          0.025 * w * cos(w * 0.8), &err);
