@@ -10,6 +10,7 @@
 #include "dm_netlist.h"
 #include "dm_probe.h"
 #include "dm_registry.h"
+#include "dm_sim.h"
 
 int cli_run(int argc, char **argv);
 int cli_check(int argc, char **argv);
@@ -35,6 +36,15 @@ void cli_unload(dm_registry *reg, dm_model *m, dm_netlist *net);
 int cli_probes(dm_netlist *net, char ***paths, dm_probe **probes, size_t *n,
                dm_error *err);
 void cli_free_probes(char **paths, dm_probe *probes, size_t n);
+/* The prepared simulation of a model with the built-in types (and --set
+ * overrides), and the names and units of its outputs (the model's
+ * `outputs`, or every unknown when it lists none; the strings are the
+ * simulation's), checked against the size a run may write. Free the two
+ * arrays with free() (also on error); close sim with dm_sim_close. */
+int cli_sim_open(const char *path, const char *const *sets, size_t n_sets,
+                 dm_sim **sim, dm_error *err);
+int cli_sim_columns(const dm_sim *sim, const char ***names, const char ***units,
+                    size_t *n, dm_error *err);
 /* Prints "damper: <message>" to stderr and returns the code. */
 int cli_fail(const dm_error *err);
 int cli_is_help(const char *arg);

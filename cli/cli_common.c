@@ -78,6 +78,34 @@ void cli_free_probes(char **paths, dm_probe *probes, size_t n) {
   free(probes);
 }
 
+int cli_sim_open(const char *path, const char *const *sets, size_t n_sets,
+                 dm_sim **sim, dm_error *err) {
+  return dm_sim_open(dm_builtin_register, path, sets, n_sets, sim, err);
+}
+
+int cli_sim_columns(const dm_sim *sim, const char ***names, const char ***units,
+                    size_t *n, dm_error *err) {
+  size_t cnt = dm_sim_n_model_outputs(sim);
+  dm_sim_info info;
+  double t0, t1, dt;
+  *n = 0;
+  *names = calloc(cnt ? cnt : 1, sizeof **names);
+  *units = calloc(cnt ? cnt : 1, sizeof **units);
+  if (!*names || !*units)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  dm_sim_get_info(sim, &info, sizeof info);
+  dm_sim_get_time(sim, &t0, &t1, &dt);
+  int rc = dm_model_check_span(info.file, t0, t1, dt, cnt, err);
+  if (rc)
+    return rc;
+  for (size_t i = 0; i < cnt; i++) {
+    (*names)[i] = dm_sim_output_name(sim, (int)i);
+    (*units)[i] = dm_sim_output_unit(sim, (int)i);
+  }
+  *n = cnt;
+  return DM_OK;
+}
+
 void cli_xml_escape(FILE *f, const char *s) {
   for (; *s; s++) {
     if (*s == '<')

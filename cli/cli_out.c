@@ -37,14 +37,14 @@ int cli_out_format_of(const char *path, cli_out_format *fmt, dm_error *err) {
                       out_formats);
 }
 
-int cli_out_header(char *const *paths, const dm_probe *probes, size_t n,
+int cli_out_header(const char *const *names, const char *const *units, size_t n,
                    char ***cols, dm_error *err) {
   *cols = calloc(n + 1, sizeof **cols);
   if (!*cols)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   for (size_t j = 0; j <= n; j++) {
-    const char *name = j ? paths[j - 1] : "time";
-    const char *unit = j ? probes[j - 1].unit : "s";
+    const char *name = j ? names[j - 1] : "time";
+    const char *unit = j ? (units ? units[j - 1] : NULL) : "s";
     size_t len = strlen(name) + (unit ? strlen(unit) : 0) + 4;
     if (!((*cols)[j] = malloc(len)))
       return dm_error_set(err, DM_ENOMEM, "out of memory");
@@ -68,17 +68,19 @@ struct cli_out {
 };
 
 int cli_out_open(cli_out **o, const char *path, FILE *stream,
-                 cli_out_format fmt, char *const *paths, const dm_probe *probes,
-                 size_t n, const cli_out_info *info, dm_error *err) {
+                 cli_out_format fmt, const char *const *names,
+                 const char *const *units, size_t n, const cli_out_info *info,
+                 dm_error *err) {
   *o = NULL;
   if (stream && fmt != CLI_OUT_CSV)
     return dm_error_set(err, DM_EINTERNAL, "cli_out_open: a .mat stream");
   cli_out *out = calloc(1, sizeof *out);
   char **cols = NULL;
-  const char **units = calloc(n + 1, sizeof *units);
-  int rc = out && units ? DM_OK : dm_error_set(err, DM_ENOMEM, "out of memory");
+  const char **cunits = calloc(n + 1, sizeof *cunits);
+  int rc =
+      out && cunits ? DM_OK : dm_error_set(err, DM_ENOMEM, "out of memory");
   if (!rc && fmt == CLI_OUT_CSV) {
-    rc = cli_out_header(paths, probes, n, &cols, err);
+    rc = cli_out_header(names, units, n, &cols, err);
     if (!rc && stream)
       rc = dm_csv_writer_open_stream(&out->csv, stream, path, n + 1,
                                      (const char *const *)cols, err);
@@ -86,21 +88,21 @@ int cli_out_open(cli_out **o, const char *path, FILE *stream,
       rc = dm_csv_writer_open(&out->csv, path, n + 1, (const char *const *)cols,
                               err);
   } else if (!rc) {
-    const char **names = calloc(n + 1, sizeof *names);
-    if (!names)
+    const char **cnames = calloc(n + 1, sizeof *cnames);
+    if (!cnames)
       rc = dm_error_set(err, DM_ENOMEM, "out of memory");
     for (size_t j = 0; !rc && j <= n; j++) {
-      names[j] = j ? paths[j - 1] : "time";
-      units[j] = j ? probes[j - 1].unit : "s";
+      cnames[j] = j ? names[j - 1] : "time";
+      cunits[j] = j ? (units ? units[j - 1] : NULL) : "s";
     }
     cli_mat_info mi = {info ? info->model : NULL, info ? info->name : NULL,
                        info ? info->t_start : 0, info ? info->t_end : 0};
     if (!rc)
-      rc = cli_mat_open(&out->mat, path, n + 1, names, units, &mi, err);
-    free(names);
+      rc = cli_mat_open(&out->mat, path, n + 1, cnames, cunits, &mi, err);
+    free(cnames);
   }
   cli_out_free_header(cols, n);
-  free(units);
+  free(cunits);
   if (rc) {
     free(out);
     return rc;

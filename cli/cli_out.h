@@ -7,7 +7,6 @@
 #include <stdio.h>
 
 #include "dm_error.h"
-#include "dm_probe.h"
 
 typedef enum cli_out_format { CLI_OUT_CSV, CLI_OUT_MAT } cli_out_format;
 
@@ -17,10 +16,11 @@ typedef enum cli_out_format { CLI_OUT_CSV, CLI_OUT_MAT } cli_out_format;
  *   text) and .mat (MATLAB), or '-' for CSV on standard output */
 int cli_out_format_of(const char *path, cli_out_format *fmt, dm_error *err);
 
-/* The CSV column names of a run: "time [s]", then "PATH [UNIT]" for each
- * probe ("PATH" alone when its unit is empty). Free with
- * cli_out_free_header (also on error). */
-int cli_out_header(char *const *paths, const dm_probe *probes, size_t n,
+/* The CSV column names of a run: "time [s]", then "NAME [UNIT]" for each
+ * output ("NAME" alone when its unit is empty or NULL; units may be NULL).
+ * The names and units are dm_sim_output_name/unit of the outputs. Free
+ * with cli_out_free_header (also on error). */
+int cli_out_header(const char *const *names, const char *const *units, size_t n,
                    char ***cols, dm_error *err);
 void cli_out_free_header(char **cols, size_t n);
 
@@ -32,12 +32,13 @@ typedef struct cli_out_info {
   double t_start, t_end;    /* the span asked for, s */
 } cli_out_info;
 
-/* Opens the output for the columns time + paths[0..n-1]: path (checked by
- * dm_file_check_output first), or the stream when it is not NULL (CSV
- * only; name is then its name in messages). */
+/* Opens the output for the columns time + names[0..n-1] (in units[0..n-1],
+ * SI): path (checked by dm_file_check_output first), or the stream when it
+ * is not NULL (CSV only; path is then its name in messages). */
 int cli_out_open(cli_out **o, const char *path, FILE *stream,
-                 cli_out_format fmt, char *const *paths, const dm_probe *probes,
-                 size_t n, const cli_out_info *info, dm_error *err);
+                 cli_out_format fmt, const char *const *names,
+                 const char *const *units, size_t n, const cli_out_info *info,
+                 dm_error *err);
 /* A row: the time, then the n values. */
 int cli_out_row(cli_out *o, const double *row, dm_error *err);
 /* The mark of a partial result ("partial: ..."): the CSV's last comment

@@ -5,7 +5,7 @@
 #include "cli.h"
 #include "cli_out.h"
 #include "dm_file.h"
-#include "dm_solver.h"
+#include "dm_sim.h"
 
 static const char run_usage[] =
     "usage: damper run MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE "
@@ -33,22 +33,17 @@ static const char run_usage[] =
     "with a comment line '# partial: ...' saying why.\n";
 
 typedef struct run_out {
-  dm_netlist *net;
-  dm_probe *probes;
   size_t n;
   double *row; /* time + n values */
   double *first, *last;
   cli_out *w;
 } run_out;
 
-static int run_sample(void *user, double t, const double *y, const double *yp,
+static int run_sample(void *user, double t, const double *values,
                       dm_error *err) {
   run_out *o = user;
   o->row[0] = t;
-  int rc = dm_probe_eval(o->net, o->probes, o->n, t, y, yp, o->row + 1);
-  if (rc)
-    return dm_error_set(err, DM_ESOLVER,
-                        "an output callback failed at t = %.9g s", t);
+  memcpy(o->row + 1, values, o->n * sizeof *values);
   if (o->first[0] != o->first[0])
     memcpy(o->first, o->row, (o->n + 1) * sizeof *o->row);
   memcpy(o->last, o->row, (o->n + 1) * sizeof *o->row);
@@ -109,18 +104,18 @@ int cli_run(int argc, char **argv) {
     return DM_EUSAGE;
   }
   dm_error err = {0};
-  dm_registry *reg;
-  dm_model *m;
-  dm_netlist *net;
-  char **paths = NULL;
+  dm_sim *sim = NULL;
+  dm_sim_info mi = {0};
+  const char **paths = NULL, **units = NULL;
   char *def_out = NULL;
   run_out ro = {0};
   size_t n_paths = 0;
-  int rc = cli_load(model, sets, n_sets, &reg, &m, &net, &err);
-  if (!rc)
-    rc = cli_probes(net, &paths, &ro.probes, &n_paths, &err);
+  int rc = cli_sim_open(model, sets, n_sets, &sim, &err);
   if (!rc) {
-    ro.net = net;
+    dm_sim_get_info(sim, &mi, sizeof mi);
+    rc = cli_sim_columns(sim, &paths, &units, &n_paths, &err);
+  }
+  if (!rc) {
     ro.n = n_paths;
     ro.row = calloc(3 * (n_paths + 1), sizeof *ro.row);
     if (!ro.row)
@@ -142,16 +137,16 @@ int cli_run(int argc, char **argv) {
     ro.first = ro.row + n_paths + 1;
     ro.last = ro.first + n_paths + 1;
     ro.first[0] = NAN;
-    cli_out_info oi = {model, m->name, m->opts.t0, m->opts.t_end};
+    cli_out_info oi = {model, mi.model, mi.t_start, mi.t_end};
     rc = cli_out_open(&ro.w, to_stdout ? "standard output" : out_path,
-                      to_stdout ? stdout : NULL, fmt, paths, ro.probes, n_paths,
+                      to_stdout ? stdout : NULL, fmt, paths, units, n_paths,
                       &oi, &err);
   }
-  dm_solver_stats st = {0};
+  dm_sim_stats st = {0};
   if (!rc) {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    rc = dm_solver_run(net, &m->opts, run_sample, &ro, &st, &err);
+    rc = dm_sim_run(sim, NULL, 0, run_sample, &ro, &st, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     dm_error cerr = {0};
     /* The samples computed so far are kept even when the solver failed;
@@ -170,12 +165,12 @@ int cli_run(int argc, char **argv) {
                    "partial: interrupted by %s; %zu samples up to t = %.9g s "
                    "of t_end = %.9g s",
                    cli_signal_name((int)cli_stop), st.n_samples, st.t_reached,
-                   m->opts.t_end);
+                   mi.t_end);
         else
           snprintf(note, sizeof note,
                    "partial: the run failed; %zu samples up to t = %.9g s of "
                    "t_end = %.9g s; %.*s",
-                   st.n_samples, st.t_reached, m->opts.t_end,
+                   st.n_samples, st.t_reached, mi.t_end,
                    nl ? (int)(nl - err.msg) : (int)strlen(err.msg), err.msg);
         crc = cli_out_note(ro.w, note, &cerr);
       }
@@ -201,19 +196,18 @@ int cli_run(int argc, char **argv) {
       fprintf(info,
               "%s: %zu components, %zu nodes, %zu unknowns, %zu Jacobian "
               "nonzeros\n",
-              m->name, m->n_comps, m->n_nodes, net->n, net->nnz);
+              mi.model, mi.n_components, mi.n_nodes, mi.n_unknowns, mi.nnz);
       fprintf(info,
-              "solver: %s, t = %g .. %g s, %ld steps, %ld residual and %ld "
+              "solver: %s+%s, t = %g .. %g s, %ld steps, %ld residual and %ld "
               "Jacobian evaluations, %.3f s wall\n",
-              m->opts.linsol == DM_LINSOL_KLU ? "IDA+KLU" : "IDA+dense",
-              m->opts.t0, st.t_reached, st.steps, st.res_evals, st.jac_evals,
-              wall);
+              mi.solver, mi.linsol, mi.t_start, st.t_reached, st.steps,
+              st.res_evals, st.jac_evals, wall);
       if (st.n_samples > 0) {
         fprintf(info, "%-28s %14s %14s  %s\n", "output", "at start", "at end",
                 "unit");
         for (size_t i = 0; i < n_paths && i < 20; i++)
           fprintf(info, "%-28s %14.6g %14.6g  %s\n", paths[i], ro.first[i + 1],
-                  ro.last[i + 1], ro.probes[i].unit);
+                  ro.last[i + 1], units[i]);
         if (n_paths > 20)
           fprintf(info, "... and %zu more columns\n", n_paths - 20);
       }
@@ -226,10 +220,11 @@ int cli_run(int argc, char **argv) {
   }
   if (rc)
     cli_fail(&err);
-  cli_free_probes(paths, ro.probes, n_paths);
+  free(paths);
+  free(units);
   free(ro.row);
   free(def_out);
   free(sets);
-  cli_unload(reg, m, net);
+  dm_sim_close(sim);
   return rc;
 }

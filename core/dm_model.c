@@ -972,9 +972,14 @@ int dm_model_load_string(const char *name, const char *dir, const char *text,
 }
 
 int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err) {
-  const dm_solver_opts *o = &m->opts;
+  return dm_model_check_span(m->file, m->opts.t0, m->opts.t_end, m->opts.dt_out,
+                             n_cols, err);
+}
+
+int dm_model_check_span(const char *file, double t0, double t_end,
+                        double dt_out, size_t n_cols, dm_error *err) {
   /* t_start, every dt_out, and t_end itself */
-  double samples = floor((o->t_end - o->t0) / o->dt_out) + 2.0;
+  double samples = floor((t_end - t0) / dt_out) + 2.0;
   double values = samples * (double)(n_cols + 1);
   if (values <= DM_MODEL_MAX_OUTPUT_VALUES)
     return DM_OK;
@@ -983,7 +988,7 @@ int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err) {
                       "and %zu outputs) = %.3g values, more than the %.0e a "
                       "run may write (about %d MB of CSV); raise "
                       "solver.dt_out, shorten t_end or list fewer outputs",
-                      m->file, samples, n_cols + 1, n_cols, values,
+                      file, samples, n_cols + 1, n_cols, values,
                       (double)DM_MODEL_MAX_OUTPUT_VALUES,
                       (int)(DM_MODEL_MAX_OUTPUT_VALUES * 17.0 / 1e6));
 }

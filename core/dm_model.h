@@ -102,6 +102,10 @@ int dm_model_check_value(const dm_model_comp *c, size_t k, double v,
  * values: the samples from t_start to t_end at dt_out times n_cols output
  * columns plus time. */
 int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err);
+/* The same check for a time span and output step of a model file (a
+ * prepared simulation's, dm_sim_get_time). */
+int dm_model_check_span(const char *file, double t0, double t_end,
+                        double dt_out, size_t n_cols, dm_error *err);
 /* Index of a component by name, or -1. */
 long dm_model_find_comp(const dm_model *m, const char *name);
 long dm_model_find_node(const dm_model *m, const char *name);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_domain.h"
 #include "dm_model.h"
 #include "dm_netlist.h"
 #include "dm_probe.h"
@@ -140,6 +141,21 @@ static int sim_prepare(dm_sim *s, dm_error *err) {
       dm_error_prefix(err, "%s:%d:%d: ", s->m->outputs[i].where->file,
                       s->m->outputs[i].where->line,
                       s->m->outputs[i].where->col);
+  }
+  /* no `outputs:`: every node, then every internal unknown */
+  const dm_netlist *net = s->net;
+  for (size_t i = 0; !rc && !s->m->n_outputs && i < net->n; i++) {
+    char buf[512];
+    int h;
+    if (i < net->n_nodes) {
+      snprintf(buf, sizeof buf, "%s.%s", net->nodes[i].name,
+               dm_domain_across_name(net->nodes[i].domain));
+    } else {
+      const dm_inst *in = &net->inst[net->owner[i]];
+      snprintf(buf, sizeof buf, "%s.%s", in->pub.name,
+               in->pub.type->vars[net->local[i]].name);
+    }
+    rc = dm_sim_output(s, buf, &h, err);
   }
   s->n_model_outputs = s->n_outputs;
   return rc;
@@ -435,6 +451,23 @@ int dm_sim_output(dm_sim *s, const char *path, int *handle, dm_error *err) {
 }
 
 size_t dm_sim_n_model_outputs(const dm_sim *s) { return s->n_model_outputs; }
+
+void dm_sim_get_info(const dm_sim *s, dm_sim_info *out, size_t size) {
+  dm_sim_info in = {
+      .model = s->m->name,
+      .file = s->m->file,
+      .n_components = s->m->n_comps,
+      .n_nodes = s->m->n_nodes,
+      .n_unknowns = s->net->n,
+      .nnz = s->net->nnz,
+      .solver = "IDA",
+      .linsol = s->opts.linsol == DM_LINSOL_KLU ? "KLU" : "dense",
+      .t_start = s->opts.t0,
+      .t_end = s->opts.t_end,
+      .dt_out = s->opts.dt_out,
+  };
+  memcpy(out, &in, size < sizeof in ? size : sizeof in);
+}
 
 const char *dm_sim_param_name(const dm_sim *s, int h) {
   return h >= 0 && (size_t)h < s->n_params ? s->params[h].path : NULL;

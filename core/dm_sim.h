@@ -84,8 +84,25 @@ int dm_sim_param(dm_sim *s, const char *path, int *handle, dm_error *err);
 int dm_sim_input(dm_sim *s, const char *path, int *handle, dm_error *err);
 int dm_sim_output(dm_sim *s, const char *path, int *handle, dm_error *err);
 /* The model's own `outputs:` list, as output handles 0..n-1 in its order
- * (looked up when the simulation was opened). */
+ * (looked up when the simulation was opened); a model that lists none
+ * has every node's across variable ("ch1.p") and every internal unknown
+ * ("valve.Q") instead, as `damper run` writes them. */
 size_t dm_sim_n_model_outputs(const dm_sim *s);
+
+/* What a simulation is: for a summary (`damper run`). The struct is
+ * append-only: new fields are added at its end, and dm_sim_get_info fills
+ * the first size bytes only (pass sizeof(dm_sim_info)), so a program
+ * built against an older header still works with a newer library. */
+typedef struct dm_sim_info {
+  const char *model; /* the model's name */
+  const char *file;  /* the model file (or the name given to open_string) */
+  size_t n_components, n_nodes;
+  size_t n_unknowns, nnz;        /* equations, nonzeros of the Jacobian */
+  const char *solver;            /* "IDA" */
+  const char *linsol;            /* the linear solver: "KLU" or "dense" */
+  double t_start, t_end, dt_out; /* the span of dm_sim_run, s */
+} dm_sim_info;
+void dm_sim_get_info(const dm_sim *s, dm_sim_info *out, size_t size);
 
 /* Names and SI units of what a handle designates (valid for the
  * simulation's life). */

@@ -159,6 +159,18 @@ expect "failure names IDA's flag and the time" grep -q "integration failed at t 
 expect "failure says where the samples are" grep -Eq "samples? computed up to t = .* (is|are) in $tmp/fail.csv" "$tmp/f.err"
 expect "partial file kept" [ "$(wc -l <"$tmp/fail.csv")" -ge 2 ]
 
+# run writes the same bytes as before it was on the prepared simulation
+# (references written by the damper of commit 3c1c352): the monotube's
+# first 50 ms, the model without outputs, and the partial file of the
+# failing run (its note names the model as given, hence the cd)
+ref=$src/tests/cli/run_ref
+"$damper" run "$src/models/monotube.yaml" --set solver.t_end=50ms \
+  -o "$tmp/mono50.csv" -q
+expect "monotube CSV byte-identical" cmp -s "$tmp/mono50.csv" "$ref/monotube_50ms.csv"
+expect "all-unknowns CSV byte-identical" cmp -s "$tmp/all.csv" "$ref/all.csv"
+(cd "$tmp" && "$damper" run fail.yaml -o fail_rel.csv -q 2>/dev/null)
+expect "partial CSV byte-identical" cmp -s "$tmp/fail_rel.csv" "$ref/fail.csv"
+
 # check passes on every shipped model and on the test models (those in
 # test_types/ need types that only the unit tests register)
 for m in "$src"/models/*.yaml "$src"/models/variants/*.yaml "$src"/tests/models/*.yaml; do
