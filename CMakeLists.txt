@@ -75,6 +75,7 @@ add_library(damperlab STATIC
   core/dm_solver.c
   core/dm_nvector.c
   core/dm_numfmt.c
+  core/dm_pool.c
   core/dm_plugin.c
   core/dm_expr.c
   core/dm_eqtype.c

@@ -1,13 +1,13 @@
 #include "dm_diagnose.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
 
+#include "dm_pool.h"
 #include "dm_simexp.h"
 
 int dm_diagnose_is_effect_param(const char *list, const char *name) {
@@ -53,8 +53,6 @@ typedef struct diag_ctx {
   size_t n_data;
   double rtol;
   double h_ref; /* the held-out RMS the screening must beat (0: none) */
-  pthread_mutex_t lock;
-  size_t next;
 } diag_ctx;
 
 /* Screening: the effect's own parameters (and the offsets) fitted with
@@ -182,20 +180,13 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
     snprintf(c->reason, sizeof c->reason, "%s", err.msg);
 }
 
-static void *diag_worker(void *arg) {
+static void diag_pool_task(void *arg, size_t k) {
   diag_ctx *cx = arg;
-  for (;;) {
-    pthread_mutex_lock(&cx->lock);
-    size_t k = cx->next++;
-    pthread_mutex_unlock(&cx->lock);
-    if (k >= DM_EFFECT_COUNT)
-      return NULL;
-    if (k > 0 && cx->cand[k].applicable)
-      diag_fit_one(cx, &cx->cand[k]);
-  }
+  if (k > 0 && cx->cand[k].applicable)
+    diag_fit_one(cx, &cx->cand[k]);
 }
 
-/* Fits the applicable candidates of a round, in parallel. */
+/* Fits the applicable candidates of a round, in parallel (dm_pool). */
 static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
                            const char *const *data, size_t n_data, double rtol,
                            double h_ref) {
@@ -205,17 +196,8 @@ static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
                  .n_data = n_data,
                  .rtol = rtol,
                  .h_ref = h_ref};
-  pthread_mutex_init(&cx.lock, NULL);
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
-  pthread_t th[8];
-  int started = 0;
-  for (int i = 1; i < nt; i++)
-    if (pthread_create(&th[started], NULL, diag_worker, &cx) == 0)
-      started++;
-  diag_worker(&cx);
-  for (int i = 0; i < started; i++)
-    pthread_join(th[i], NULL);
-  pthread_mutex_destroy(&cx.lock);
+  dm_pool_run(DM_EFFECT_COUNT, nt, diag_pool_task, &cx, NULL, NULL);
 }
 
 /* The rule of dm_diagnose.h for the candidates of a round against the

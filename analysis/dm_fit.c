@@ -4,11 +4,11 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_pool.h"
 #include "dm_simexp.h"
 
 /* Residual of a sample the simulation did not reach: large against any
@@ -62,9 +62,8 @@ typedef struct fit_ctx {
   dm_simexp *x;
   size_t n_tgt, *tgt0;
   double **tvals; /* per slot * file: n_tgt values */
-  /* batch work queue */
-  pthread_mutex_t lock;
-  size_t first, next, n_tasks;
+  /* the batch on the pool: slots first.. on every file */
+  size_t first, n_tasks;
 } fit_ctx;
 
 static double fit_sigmoid(double u) { return 1.0 / (1.0 + exp(-u)); }
@@ -122,36 +121,19 @@ static void fit_task(fit_ctx *cx, size_t s, size_t f) {
   cx->valid[s][f] = out.n_valid;
 }
 
-static void *fit_worker(void *arg) {
+static void fit_pool_task(void *arg, size_t t) {
   fit_ctx *cx = arg;
-  for (;;) {
-    pthread_mutex_lock(&cx->lock);
-    size_t t = cx->next < cx->n_tasks ? cx->next++ : cx->n_tasks;
-    pthread_mutex_unlock(&cx->lock);
-    if (t >= cx->n_tasks)
-      return NULL;
-    fit_task(cx, cx->first + t / cx->pb->n_data, t % cx->pb->n_data);
-  }
+  fit_task(cx, cx->first + t / cx->pb->n_data, t % cx->pb->n_data);
 }
 
 /* Simulates slots first..first+n-1 on every file, on pb->threads
- * threads. */
+ * threads (dm_pool). */
 static void fit_batch(fit_ctx *cx, size_t first, size_t n) {
   cx->first = first;
-  cx->next = 0;
   cx->n_tasks = n * cx->pb->n_data;
   cx->sims += (long)cx->n_tasks;
   int nt = cx->pb->threads > 1 ? cx->pb->threads : 1;
-  if ((size_t)nt > cx->n_tasks)
-    nt = (int)cx->n_tasks;
-  pthread_t th[64];
-  int started = 0;
-  for (int i = 1; i < nt && i < 64; i++)
-    if (pthread_create(&th[started], NULL, fit_worker, cx) == 0)
-      started++;
-  fit_worker(cx);
-  for (int i = 0; i < started; i++)
-    pthread_join(th[i], NULL);
+  dm_pool_run(cx->n_tasks, nt > 64 ? 64 : nt, fit_pool_task, cx, NULL, NULL);
 }
 
 /* Residuals (scaled by each signal's measured standard deviation) of slot
@@ -310,8 +292,6 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
   cx->pb = pb;
   if (pb->rtol > 0 && !dm_fit_user_rtol(pb->sets, pb->n_sets))
     snprintf(cx->rtol_set, sizeof cx->rtol_set, "solver.rtol=%.3g", pb->rtol);
-  if (pthread_mutex_init(&cx->lock, NULL))
-    return dm_error_set(err, DM_EINTERNAL, "cannot create a mutex");
   cx->nc = e->n_compare;
   cx->n_free = e->n_free;
   for (size_t c = 0; c < cx->nc; c++)
@@ -436,7 +416,6 @@ static void fit_free_ctx(fit_ctx *cx) {
   free(cx->scale);
   free(cx->off_bound);
   free(cx->logscale);
-  pthread_mutex_destroy(&cx->lock);
 }
 
 /* RMS of the train and holdout misfit of slot 0 at offsets q, in SI when
