@@ -1,7 +1,7 @@
 #!/bin/sh
 # Determinism: the same inputs give byte-identical outputs, run after run
 # and at any number of threads (damper run, sweep with its loops, plots and
-# report, regress --update).
+# report, fit, regress --update).
 set -u
 damper=$1
 src=$2
@@ -28,6 +28,22 @@ expect "sweep -j1 and -j2: the same files, byte for byte" \
 expect "sweep -j1 and -j3: the same files, byte for byte" \
   diff -r "$tmp/sw1" "$tmp/sw3"
 
+# a fit (its batches of simulations on the pool) on 1 and 2 threads: the
+# same fit.json and fitted model
+mkdir -p "$tmp/fit"
+cp "$src/tests/analysis/laminar_fit.yaml" "$tmp/fit/m.yaml"
+awk 'BEGIN { srand(11); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
+  print "time,Q [l/min],dp [bar]"
+  for (i = 0; i <= 1000; i++) {
+    t = i / 1000; q = 2e-6 * sin(2 * pi * 3 * t) + 1e-6
+    u = rand(); v = rand(); n = sqrt(-2 * log(1 - u)) * cos(2 * pi * v)
+    printf "%.3f,%.10g,%.10g\n", t, q * 60000, (k * 0.031 * q + 2e4 * n + 5e3) / 1e5 } }' >"$tmp/fit/data.csv"
+for j in 1 2; do
+  (cd "$tmp/fit" && "$damper" fit m.yaml --data data.csv -j $j -q -o "o$j" >/dev/null 2>&1)
+  expect "fit -j $j exits 0" [ $? -eq 0 ]
+done
+expect "fit -j1 and -j2: the same files, byte for byte" \
+  diff -r "$tmp/fit/o1" "$tmp/fit/o2"
 # regress --update writes the same references twice
 mkdir -p "$tmp/r1" "$tmp/r2"
 "$damper" regress "$src/models" --refs "$tmp/r1" --update >/dev/null 2>&1
