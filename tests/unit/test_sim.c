@@ -4,6 +4,7 @@
  * equal to one run, clones equal to their original, and the errors. */
 #include <math.h>
 #include <pthread.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "dm_builtin.h"
@@ -450,6 +451,55 @@ static void test_string(void) {
         "%s", err.msg);
 }
 
+/* dm_sim_get_info: what `damper run` prints of the model; a model that
+ * lists no outputs has every node and internal unknown as its outputs, in
+ * the order run writes them; a smaller size fills only that much. */
+static void test_info(void) {
+  dm_sim *s = sim_open(MONO, NULL, 0);
+  if (!s)
+    return;
+  dm_sim_info in;
+  memset(&in, 0xff, sizeof in);
+  dm_sim_get_info(s, &in, sizeof in);
+  CHECK(strcmp(in.model, "monotube") == 0 && strcmp(in.file, MONO) == 0,
+        "%s %s", in.model, in.file);
+  CHECK(in.n_components == 12 && in.n_nodes == 5 && in.n_unknowns == 22 &&
+            in.nnz == 66,
+        "%zu components, %zu nodes, %zu unknowns, %zu nonzeros",
+        in.n_components, in.n_nodes, in.n_unknowns, in.nnz);
+  CHECK(strcmp(in.solver, "IDA") == 0 && strcmp(in.linsol, "KLU") == 0, "%s+%s",
+        in.solver, in.linsol);
+  CHECK(in.t_start == 0 && in.t_end == 1.5, "%g .. %g", in.t_start, in.t_end);
+  dm_sim_info part;
+  memset(&part, 0, sizeof part);
+  dm_sim_get_info(s, &part, offsetof(dm_sim_info, n_components));
+  CHECK(part.model && part.n_components == 0, "only the first fields");
+  dm_sim_close(s);
+  const char *yaml = "components:\n"
+                     "  ch: {type: chamber, V: 1 l, p0: 3 bar}\n"
+                     "  tube: {type: laminar_restriction, d: 1 mm, L: 1 m}\n"
+                     "  tank: {type: pressure_source}\n"
+                     "connections:\n"
+                     "  up: [ch.a, tube.a]\n"
+                     "  down: [tube.b, tank.a]\n"
+                     "solver: {t_end: 10 ms, linear_solver: dense}\n";
+  dm_error err = {0};
+  int rc = dm_sim_open_string(dm_builtin_register, yaml, strlen(yaml),
+                              "all.yaml", ".", &s, &err);
+  CHECK(rc == DM_OK, "%s", err.msg);
+  if (rc)
+    return;
+  dm_sim_get_info(s, &in, sizeof in);
+  CHECK(strcmp(in.linsol, "dense") == 0, "%s", in.linsol);
+  CHECK(dm_sim_n_model_outputs(s) == 3 &&
+            strcmp(dm_sim_output_name(s, 0), "up.p") == 0 &&
+            strcmp(dm_sim_output_name(s, 1), "down.p") == 0 &&
+            strcmp(dm_sim_output_name(s, 2), "tank.Q") == 0 &&
+            strcmp(dm_sim_output_unit(s, 2), "m^3/s") == 0,
+        "%zu outputs", dm_sim_n_model_outputs(s));
+  dm_sim_close(s);
+}
+
 typedef struct pool_job {
   dm_sim_pool *p;
   double clicks;
@@ -524,5 +574,6 @@ int main(void) {
   test_steps();
   test_clone();
   test_string();
+  test_info();
   return dm_test_end();
 }
