@@ -129,6 +129,48 @@ static int sim_ready(dm_sim *s, dm_error *err) {
   return s->stale ? sim_build(s, err) : DM_OK;
 }
 
+/* A model without `outputs:`: every node, then every internal unknown, as
+ * output handles 0..n-1 (the paths are distinct: added without the
+ * look-up of dm_sim_output, in linear time for large netlists). */
+static int sim_all_outputs(dm_sim *s, dm_error *err) {
+  const dm_netlist *net = s->net;
+  if (net->n == 0)
+    return DM_OK;
+  sim_output *outs = calloc(net->n, sizeof *outs);
+  double *vals = calloc(net->n, sizeof *vals);
+  if (!outs || !vals) {
+    free(outs);
+    free(vals);
+    return sim_oom(err);
+  }
+  free(s->outputs);
+  free(s->vals);
+  s->outputs = outs;
+  s->vals = vals;
+  s->n_outputs = 0;
+  for (size_t i = 0; i < net->n; i++) {
+    char buf[512];
+    if (i < net->n_nodes) {
+      snprintf(buf, sizeof buf, "%s.%s", net->nodes[i].name,
+               dm_domain_across_name(net->nodes[i].domain));
+    } else {
+      const dm_inst *in = &net->inst[net->owner[i]];
+      snprintf(buf, sizeof buf, "%s.%s", in->pub.name,
+               in->pub.type->vars[net->local[i]].name);
+    }
+    int rc = dm_probe_resolve(s->net, buf, NULL, &outs[i].pr, err);
+    if (rc) {
+      if (!strstr(err->msg, s->m->file))
+        dm_error_prefix(err, "%s: ", s->m->file);
+      return rc;
+    }
+    if (!(outs[i].path = sim_strdup(buf)))
+      return sim_oom(err);
+    s->n_outputs = i + 1;
+  }
+  return DM_OK;
+}
+
 /* Everything after the model is loaded: the registry, model and source are
  * in s. */
 static int sim_prepare(dm_sim *s, dm_error *err) {
@@ -142,21 +184,8 @@ static int sim_prepare(dm_sim *s, dm_error *err) {
                       s->m->outputs[i].where->line,
                       s->m->outputs[i].where->col);
   }
-  /* no `outputs:`: every node, then every internal unknown */
-  const dm_netlist *net = s->net;
-  for (size_t i = 0; !rc && !s->m->n_outputs && i < net->n; i++) {
-    char buf[512];
-    int h;
-    if (i < net->n_nodes) {
-      snprintf(buf, sizeof buf, "%s.%s", net->nodes[i].name,
-               dm_domain_across_name(net->nodes[i].domain));
-    } else {
-      const dm_inst *in = &net->inst[net->owner[i]];
-      snprintf(buf, sizeof buf, "%s.%s", in->pub.name,
-               in->pub.type->vars[net->local[i]].name);
-    }
-    rc = dm_sim_output(s, buf, &h, err);
-  }
+  if (!rc && !s->m->n_outputs)
+    rc = sim_all_outputs(s, err);
   s->n_model_outputs = s->n_outputs;
   return rc;
 }
