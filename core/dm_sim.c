@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_domain.h"
 #include "dm_model.h"
 #include "dm_netlist.h"
 #include "dm_probe.h"
@@ -145,6 +146,48 @@ static int sim_ready(dm_sim *s, dm_error *err) {
   return s->stale ? sim_build(s, err) : DM_OK;
 }
 
+/* A model without `outputs:`: every node, then every internal unknown, as
+ * output handles 0..n-1 (the paths are distinct: added without the
+ * look-up of dm_sim_output, in linear time for large netlists). */
+static int sim_all_outputs(dm_sim *s, dm_error *err) {
+  const dm_netlist *net = s->net;
+  if (net->n == 0)
+    return DM_OK;
+  sim_output *outs = calloc(net->n, sizeof *outs);
+  double *vals = calloc(net->n, sizeof *vals);
+  if (!outs || !vals) {
+    free(outs);
+    free(vals);
+    return sim_oom(err);
+  }
+  free(s->outputs);
+  free(s->vals);
+  s->outputs = outs;
+  s->vals = vals;
+  s->n_outputs = 0;
+  for (size_t i = 0; i < net->n; i++) {
+    char buf[512];
+    if (i < net->n_nodes) {
+      snprintf(buf, sizeof buf, "%s.%s", net->nodes[i].name,
+               dm_domain_across_name(net->nodes[i].domain));
+    } else {
+      const dm_inst *in = &net->inst[net->owner[i]];
+      snprintf(buf, sizeof buf, "%s.%s", in->pub.name,
+               in->pub.type->vars[net->local[i]].name);
+    }
+    int rc = dm_probe_resolve(s->net, buf, NULL, &outs[i].pr, err);
+    if (rc) {
+      if (!strstr(err->msg, s->m->file))
+        dm_error_prefix(err, "%s: ", s->m->file);
+      return rc;
+    }
+    if (!(outs[i].path = sim_strdup(buf)))
+      return sim_oom(err);
+    s->n_outputs = i + 1;
+  }
+  return DM_OK;
+}
+
 /* Everything after the model is loaded: the registry, model and source are
  * in s. */
 static int sim_prepare(dm_sim *s, dm_error *err) {
@@ -158,6 +201,8 @@ static int sim_prepare(dm_sim *s, dm_error *err) {
                       s->m->outputs[i].where->line,
                       s->m->outputs[i].where->col);
   }
+  if (!rc && !s->m->n_outputs)
+    rc = sim_all_outputs(s, err);
   s->n_model_outputs = s->n_outputs;
   return rc;
 }
@@ -459,6 +504,23 @@ int dm_sim_output(dm_sim *s, const char *path, int *handle, dm_error *err) {
 }
 
 size_t dm_sim_n_model_outputs(const dm_sim *s) { return s->n_model_outputs; }
+
+void dm_sim_get_info(const dm_sim *s, dm_sim_info *out, size_t size) {
+  dm_sim_info in = {
+      .model = s->m->name,
+      .file = s->m->file,
+      .n_components = s->m->n_comps,
+      .n_nodes = s->m->n_nodes,
+      .n_unknowns = s->net->n,
+      .nnz = s->net->nnz,
+      .solver = "IDA",
+      .linsol = s->opts.linsol == DM_LINSOL_KLU ? "KLU" : "dense",
+      .t_start = s->opts.t0,
+      .t_end = s->opts.t_end,
+      .dt_out = s->opts.dt_out,
+  };
+  memcpy(out, &in, size < sizeof in ? size : sizeof in);
+}
 
 const char *dm_sim_param_name(const dm_sim *s, int h) {
   return h >= 0 && (size_t)h < s->n_params ? s->params[h].path : NULL;
