@@ -302,7 +302,19 @@ const char *dm_file_path(const dm_file *h) { return h->name; }
 int dm_file_relative(const char *target, const char *from, char *out,
                      size_t len, dm_error *err) {
   if (target[0] == '/') {
-    if ((size_t)snprintf(out, len, "%s", target) >= len)
+    /* absolute stays absolute, unless both files are in one directory:
+     * then the name alone, so that they can move together (a result set
+     * written in a staging directory and renamed into place) */
+    char *tdir = file_dir_of(target), *fdir = file_dir_of(from);
+    char *rt = tdir ? realpath(tdir, NULL) : NULL;
+    char *rf = rt && fdir ? realpath(fdir, NULL) : NULL;
+    int same = rt && rf && strcmp(rt, rf) == 0;
+    free(tdir);
+    free(fdir);
+    free(rt);
+    free(rf);
+    const char *base = strrchr(target, '/') + 1;
+    if ((size_t)snprintf(out, len, "%s", same ? base : target) >= len)
       return dm_error_set(err, DM_EINPUT, "%s: path too long", target);
     return DM_OK;
   }

@@ -29,6 +29,15 @@ expect "cause '$cause' is the hidden '$t_effect' (seed $seed)" [ "$cause" = "$t_
 for f in extended.yaml baseline.yaml report.html candidates; do
   expect "$f written" [ -e "$out/d/$f" ]
 done
+# every candidate of the result set loads from where it was moved to (a
+# second-round candidate extends a first-round one by its name, not by
+# the staging directory it was written in)
+for f in "$out"/d/candidates/*.yaml; do
+  expect "$(basename "$f") loads" "$damper" check "$f" >/dev/null 2>&1
+done
+if grep -q 'damper-stage' "$out"/d/candidates/*.yaml; then
+  expect "no candidate names the staging directory" false
+fi
 if [ "$t_effect" != none ]; then
   expect_gain "$j"
   line=$(grep "^  \"effect\": {\"$t_param\"" "$j")

@@ -144,6 +144,13 @@ int main(void) {
   mkdir(at("a/b/cand"), 0700);
   CHECK(chdir(dir) == 0, "chdir");
   rel_case("/abs/model.yaml", "a/b/out.yaml", "/abs/model.yaml");
+  /* an absolute path in the written file's own directory: the name alone
+   * (a diagnosis's second-round candidate extends a first-round one) */
+  char abs_in[1024];
+  snprintf(abs_in, sizeof abs_in, "%s/a/b/cause.yaml", dir);
+  rel_case(abs_in, "a/b/out.yaml", "cause.yaml");
+  snprintf(abs_in, sizeof abs_in, "%s/a/cause.yaml", dir);
+  rel_case(abs_in, "a/b/out.yaml", abs_in);
   rel_case("model.yaml", "a/b/out.yaml", "../../model.yaml");
   rel_case("a/b/cand/x.yaml", "a/b/out.yaml", "cand/x.yaml");
   rel_case("c/m.yaml", "a/b/out.yaml", "../../c/m.yaml");
