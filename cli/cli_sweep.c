@@ -1,7 +1,9 @@
 /* damper sweep: a dyno test program. Each run drives the model's stroke
  * input with a sine of the given amplitude at the frequency that gives
- * the peak velocity asked for, discards the first cycle, and records the
- * peak rebound (max) and compression (min) force; runs go in parallel. */
+ * the peak velocity asked for, keeps the last cycle, and reports it by the
+ * dyno conventions (analysis/dm_dyno.h): peak forces, force at peak
+ * velocity, raw and gas-force corrected, the lowest chamber pressure;
+ * runs go in parallel. */
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +14,7 @@
 #include "cli_svg.h"
 #include "dm_builtin.h"
 #include "dm_csv.h"
+#include "dm_dyno.h"
 #include "dm_sim.h"
 #include "dm_units.h"
 
@@ -19,17 +22,27 @@ static const char sweep_usage[] =
     "usage: damper sweep MODEL.yaml [--drive COMP.PARAM] [--force PATH]\n"
     "                    [--velocities LIST] [--stroke A] [--cycles N]\n"
     "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
-    "                    [--timeout T] [--set C.P=V ...]\n"
+    "                    [--timeout T] [--set C.P=V ...] [--window W]\n"
+    "                    [--sign rebound|compression] [--p-min P]\n"
     "\n"
     "The dyno program: for every velocity (and every value of --over) the\n"
     "input --drive (default dyno.x) becomes a sine of amplitude --stroke\n"
     "(default 25 mm) at f = v / (2 pi A), run for --cycles cycles (default\n"
-    "3, the first discarded). Writes DIR/sweep.csv (one row per run: the\n"
-    "--over value, peak velocity, peak rebound force = max of --force\n"
-    "(default dyno.F), peak compression force = min, status) and\n"
-    "DIR/loop_K.csv (the last cycle: time, x, v, F) per run, the plots\n"
-    "DIR/fv.svg and DIR/loops.svg and DIR/report.html. Default\n"
-    "velocities: the thesis stencil 20,50,75,100,150,200,250,300 mm/s.\n"
+    "3), the last cycle evaluated. Writes DIR/sweep.csv (one row per run:\n"
+    "the --over value, peak velocity, peak rebound force = max of --force\n"
+    "(default dyno.F), peak compression force = min, status, then the gas\n"
+    "force (the force at v = 0), the forces corrected by it, the force at\n"
+    "peak velocity raw and corrected, the lowest chamber pressure and a\n"
+    "cavitation flag) and DIR/loop_K.csv (the last cycle: time, x, v, F)\n"
+    "per run, the plots DIR/fv.svg, DIR/fv_loops.svg, DIR/loops.svg and\n"
+    "DIR/report.html. --velocities takes a list with units or a preset\n"
+    "(preset:NAME or NAME: thesis = 20,50,75,100,150,200,250,300 mm/s, the\n"
+    "default; octave = 0.131,0.262,0.524,1.047 m/s; 3step = 0.1,0.3,0.6\n"
+    "m/s). --window W (e.g. '10 %' of --stroke, or '2 mm') takes the peak\n"
+    "forces over |x| <= W around mid-stroke only. --sign compression\n"
+    "reports compression forces (and x, v) positive; default rebound.\n"
+    "--p-min P: the cavitation threshold of the chambers' lowest pressure\n"
+    "(default: each chamber's p_vap + 5 dp_cav; see docs/sweep.md).\n"
     "Runs in parallel on -j threads (default: all cores); a failing run is\n"
     "reported and the others go on. Ctrl-C (or SIGTERM) stops the runs at\n"
     "their next step and writes the runs that finished, marked partial\n"
@@ -43,14 +56,24 @@ static const char sweep_usage[] =
     "and the time span are the program's).\n";
 
 #define SWEEP_MAX_SETS 32
+/* hydraulic chambers whose pressure is watched (the first ones) */
+#define SWEEP_MAX_CH 64
+/* the vapour pressure of a chamber without p_vap (the oil's default) */
+#define SWEEP_P_VAP_DEFAULT 2000.0
+/* cavitation: below p_vap + this many dp_cav (the vapour volume is then
+ * softplus(-5) = 0.7 % of the liquid's) */
+#define SWEEP_CAV_WIDTHS 5.0
 
 typedef struct sweep_run {
   double v, over; /* peak velocity [m/s], --over value (NaN if none) */
   char over_text[64];
   int done, rc;
-  double f_reb, f_comp;
+  dm_dyno_cycle cyc; /* the last cycle by the dyno conventions */
+  double p_min;      /* lowest chamber pressure [Pa] (NaN: no chamber) */
+  size_t p_where;    /* the chamber where it is */
+  int cavitation;    /* some chamber below its threshold */
   long steps;
-  double *loop; /* the last cycle: rows of time, x, v, F */
+  double *loop; /* the last cycle: rows of time, x, v, F, pressures */
   size_t loop_n, loop_cap;
   char msg[sizeof(((dm_error *)0)->msg)];
 } sweep_run;
@@ -70,40 +93,42 @@ typedef struct sweep_ctx {
   const char *timeout; /* "solver.max_wall_time=T", or NULL */
   double stroke;
   int cycles;
+  double sign;         /* +1: rebound positive, -1: compression positive */
+  double half_window;  /* |x| around mid-stroke, HUGE_VAL: whole cycle */
+  size_t n_ch, stride; /* chambers watched; doubles per loop row */
+  char ch_name[SWEEP_MAX_CH][DM_MODEL_MAX_NAME + 1];
+  double ch_thr[SWEEP_MAX_CH]; /* cavitation threshold per chamber [Pa] */
   sweep_run *runs;
   size_t n_runs, n_vel;
   sweep_prep *prep;                      /* per --over value */
   const char *user_sets[SWEEP_MAX_SETS]; /* --set */
   size_t n_user_sets;
-  int h_drive, h_out[3];
+  int h_drive, h_out[3 + SWEEP_MAX_CH];
   int partial; /* interrupted before every run was done */
   pthread_mutex_t lock;
 } sweep_ctx;
 
 typedef struct sweep_loop {
-  double t_keep, t_last_cycle;
-  double fmax, fmin;
-  sweep_run *r; /* the loop is kept in memory, written with the set */
+  double t_last_cycle;
+  size_t stride; /* time, then the outputs */
+  sweep_run *r;  /* the loop is kept in memory, written with the set */
 } sweep_loop;
 
 static int sweep_sample(void *user, double t, const double *v, dm_error *err) {
   sweep_loop *s = user;
-  double row[4] = {t, v[0], v[1], v[2]};
-  if (t >= s->t_keep) {
-    s->fmax = fmax(s->fmax, row[3]);
-    s->fmin = fmin(s->fmin, row[3]);
-  }
   if (t >= s->t_last_cycle) {
     sweep_run *r = s->r;
     if (r->loop_n == r->loop_cap) {
       size_t cap = r->loop_cap ? 2 * r->loop_cap : 512;
-      double *p = realloc(r->loop, cap * 4 * sizeof *p);
+      double *p = realloc(r->loop, cap * s->stride * sizeof *p);
       if (!p)
         return dm_error_set(err, DM_ENOMEM, "out of memory");
       r->loop = p;
       r->loop_cap = cap;
     }
-    memcpy(r->loop + 4 * r->loop_n++, row, sizeof row);
+    double *row = r->loop + s->stride * r->loop_n++;
+    row[0] = t;
+    memcpy(row + 1, v, (s->stride - 1) * sizeof *v);
   }
   return 0;
 }
@@ -135,6 +160,11 @@ static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
     rc = dm_sim_input(s, cx->drive, &cx->h_drive, &err);
   for (int i = 0; !rc && i < 3; i++)
     rc = dm_sim_output(s, outs[i], &cx->h_out[i], &err);
+  for (size_t i = 0; !rc && i < cx->n_ch; i++) {
+    char pp_[DM_MODEL_MAX_NAME + 4];
+    snprintf(pp_, sizeof pp_, "%s.p", cx->ch_name[i]);
+    rc = dm_sim_output(s, pp_, &cx->h_out[3 + i], &err);
+  }
   if (!rc)
     rc = dm_sim_pool_new(s, copies, &pp->pool, &err);
   else
@@ -150,7 +180,7 @@ static void sweep_one(void *ctx, size_t k) {
   const sweep_prep *pp = &cx->prep[k / cx->n_vel];
   double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
   dm_error err = {0};
-  sweep_loop s = {.fmax = -HUGE_VAL, .fmin = HUGE_VAL, .r = r};
+  sweep_loop s = {.stride = cx->stride, .r = r};
   dm_sim_stats st = {0};
   int rc = pp->rc;
   if (rc)
@@ -159,14 +189,24 @@ static void sweep_one(void *ctx, size_t k) {
     dm_sim *sim = dm_sim_pool_take(pp->pool);
     double t0;
     dm_sim_get_time(sim, &t0, NULL, NULL);
-    s.t_keep = T * (1.0 - 1e-9);
     s.t_last_cycle = (cx->cycles - 1) * T * (1.0 - 1e-9);
     rc = dm_sim_set_input_sine(sim, cx->h_drive, cx->stroke, f, 0, 0, &err);
     if (!rc)
       rc = dm_sim_set_time(sim, t0, cx->cycles * T, T / 400, &err);
     if (!rc)
-      rc = dm_sim_run(sim, cx->h_out, 3, sweep_sample, &s, &st, &err);
+      rc =
+          dm_sim_run(sim, cx->h_out, 3 + cx->n_ch, sweep_sample, &s, &st, &err);
     dm_sim_pool_give(pp->pool, sim);
+  }
+  if (!rc) { /* the run's own data: no lock needed */
+    size_t cols[SWEEP_MAX_CH];
+    for (size_t i = 0; i < cx->n_ch; i++)
+      cols[i] = 4 + i;
+    dm_dyno_cycle_eval(r->loop, r->loop_n, cx->stride, 1, 2, 3, cx->half_window,
+                       &r->cyc);
+    r->p_min =
+        dm_dyno_min_pressure(r->loop, r->loop_n, cx->stride, cols, cx->n_ch,
+                             cx->ch_thr, &r->p_where, &r->cavitation);
   }
   pthread_mutex_lock(&cx->lock);
   if (rc) { /* only a run that finished keeps its loop */
@@ -175,8 +215,6 @@ static void sweep_one(void *ctx, size_t k) {
     r->loop_n = 0;
   }
   r->rc = rc;
-  r->f_reb = s.fmax;
-  r->f_comp = s.fmin;
   r->steps = st.steps;
   if (rc)
     snprintf(r->msg, sizeof r->msg, "%s", err.msg);
@@ -185,16 +223,48 @@ static void sweep_one(void *ctx, size_t k) {
   pthread_mutex_unlock(&cx->lock);
 }
 
-/* The force-velocity curve (compression at -v, rebound at +v, one series
- * per --over value) and the last-cycle force-displacement loops of the
- * first --over value, as SVG; and an HTML page holding both and the table.
- * Only runs that finished take part. */
+/* Values as reported: in the sign of --sign, raw or less the gas force. */
+static double sw_f(const sweep_ctx *cx, double f) { return cx->sign * f; }
+static double sw_corr(const sweep_ctx *cx, const sweep_run *r, double f) {
+  return cx->sign * (f - r->cyc.f_static);
+}
+
+/* A loop of the last cycle of run r: column c against column d (1: x,
+ * 2: v, 3: F), in the reported sign, the force less the gas force when
+ * corr; the arrays are the caller's to free. */
+static int sweep_loop_series(const sweep_ctx *cx, const sweep_run *r, int cx_,
+                             int corr, double **px, double **py) {
+  size_t rows = r->loop_n;
+  double *lx = malloc(rows * sizeof *lx), *lf = malloc(rows * sizeof *lf);
+  if (!lx || !lf) {
+    free(lx);
+    free(lf);
+    return DM_ENOMEM;
+  }
+  for (size_t i = 0; i < rows; i++) {
+    const double *row = r->loop + i * cx->stride;
+    lx[i] = cx->sign * row[cx_];
+    lf[i] = corr ? sw_corr(cx, r, row[3]) : sw_f(cx, row[3]);
+  }
+  *px = lx;
+  *py = lf;
+  return 0;
+}
+
+/* The force-velocity curve (the gas-corrected force at peak velocity; the
+ * rebound and the compression branch drawn apart, never through v = 0,
+ * one colour per --over value), the force-velocity loops of the last cycle
+ * beside it (gas-corrected), and the force-displacement loops (raw, as
+ * measured), the loops for the first --over value, as SVG; and an HTML
+ * page holding the three and the table. Only runs that finished take
+ * part. */
 static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   char path[4096];
   size_t n = 2 * n_vel;
+  size_t n_sr = 2 * n_over + n_vel + 1;
   double *x = calloc(n_over * n + 1, sizeof *x);
   double *y = calloc(n_over * n + 1, sizeof *y);
-  svg_series *sr = calloc(n_over + n_vel + 1, sizeof *sr);
+  svg_series *sr = calloc(n_sr, sizeof *sr);
   char(*labels)[96] = calloc(n_over + n_vel + 1, sizeof *labels);
   if (!x || !y || !sr || !labels) {
     free(x);
@@ -205,65 +275,74 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   }
   size_t ns = 0;
   for (size_t a = 0; a < n_over; a++) {
-    size_t m = 0;
     double *xs = x + a * n, *ys = y + a * n;
-    for (size_t b = n_vel; b-- > 0;) {
+    size_t mr = 0, mc = 0; /* rebound in xs[0..], compression after */
+    for (size_t b = 0; b < n_vel; b++) {
       const sweep_run *r = &cx->runs[a * n_vel + b];
-      if (r->done && !r->rc) {
-        xs[m] = -r->v;
-        ys[m++] = r->f_comp;
+      double fr = sw_corr(cx, r, r->cyc.f_at_vmax);
+      if (r->done && !r->rc && isfinite(fr)) {
+        xs[mr] = cx->sign * r->v;
+        ys[mr++] = fr;
       }
     }
     for (size_t b = 0; b < n_vel; b++) {
       const sweep_run *r = &cx->runs[a * n_vel + b];
-      if (r->done && !r->rc) {
-        xs[m] = r->v;
-        ys[m++] = r->f_reb;
+      double fc = sw_corr(cx, r, r->cyc.f_at_vmin);
+      if (r->done && !r->rc && isfinite(fc)) {
+        xs[n_vel + mc] = -cx->sign * r->v;
+        ys[n_vel + mc++] = fc;
       }
     }
-    if (!m)
+    if (!mr && !mc)
       continue;
-    snprintf(labels[ns], sizeof labels[ns], "%s%s%s",
-             cx->over_key ? cx->over_key : "peak force",
+    snprintf(labels[a], sizeof labels[a], "%s%s%s",
+             cx->over_key ? cx->over_key : "force at peak velocity",
              cx->over_key ? " = " : "",
              cx->over_key ? cx->runs[a * n_vel].over_text : "");
-    sr[ns] = (svg_series){xs, ys, m, labels[ns], 1, 0, 0};
-    ns++;
+    int col = (int)(a % 1000) + 1;
+    if (mr)
+      sr[ns++] = (svg_series){xs, ys, mr, labels[a], 1, 0, col};
+    if (mc)
+      sr[ns++] = (svg_series){xs + n_vel, ys + n_vel, mc, mr ? NULL : labels[a],
+                              1,          0,          col};
   }
   snprintf(path, sizeof path, "%s/fv.svg", cx->dir);
-  int rc =
-      svg_plot_file(path, "Force-velocity (peak force per stroke velocity)",
-                    "velocity [m/s] (compression < 0 < rebound)", "force [N]",
-                    sr, ns, 720, 440);
-  /* loops of the first --over value (at most 64) */
-  size_t nl = 0;
-  for (size_t b = 0; !rc && b < n_vel && nl < 64; b++) {
-    const sweep_run *r = &cx->runs[b];
-    if (!r->done || r->rc || !r->loop_n)
-      continue;
-    /* x and F columns, copied into contiguous arrays */
-    size_t rows = r->loop_n;
-    double *lx = malloc(rows * sizeof *lx), *lf = malloc(rows * sizeof *lf);
-    if (!lx || !lf) {
-      free(lx);
-      free(lf);
-      continue;
+  const char *vlabel = cx->sign > 0
+                           ? "velocity [m/s] (compression < 0 < rebound)"
+                           : "velocity [m/s] (rebound < 0 < compression)";
+  int rc = svg_plot_file(
+      path, "Force-velocity (force at peak velocity, less the gas force)",
+      vlabel, "force [N]", sr, ns, 720, 440);
+  /* loops of the first --over value (at most 64): F-v, then F-x */
+  for (int plot = 0; plot < 2 && !rc; plot++) {
+    size_t nl = 0;
+    for (size_t b = 0; b < n_vel && nl < 64; b++) {
+      const sweep_run *r = &cx->runs[b];
+      if (!r->done || r->rc || !r->loop_n)
+        continue;
+      double *lx, *lf;
+      if (sweep_loop_series(cx, r, plot ? 1 : 2, !plot, &lx, &lf))
+        continue;
+      snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
+      sr[nl] = (svg_series){lx, lf, r->loop_n, labels[n_over + nl], 0, 0, 0};
+      nl++;
     }
-    for (size_t i = 0; i < rows; i++) {
-      lx[i] = r->loop[i * 4 + 1];
-      lf[i] = r->loop[i * 4 + 3];
+    if (plot)
+      snprintf(path, sizeof path, "%s/loops.svg", cx->dir);
+    else
+      snprintf(path, sizeof path, "%s/fv_loops.svg", cx->dir);
+    rc = plot ? svg_plot_file(path, "Force-displacement loops (last cycle)",
+                              cx->sign > 0 ? "displacement [m] (extension > 0)"
+                                           : "displacement [m] (extension < 0)",
+                              "force [N]", sr, nl, 720, 440)
+              : svg_plot_file(path,
+                              "Force-velocity loops (last cycle, less the gas "
+                              "force)",
+                              vlabel, "force [N]", sr, nl, 720, 440);
+    for (size_t i = 0; i < nl; i++) {
+      free((double *)sr[i].x);
+      free((double *)sr[i].y);
     }
-    snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
-    sr[nl] = (svg_series){lx, lf, rows, labels[n_over + nl], 0, 0, 0};
-    nl++;
-  }
-  snprintf(path, sizeof path, "%s/loops.svg", cx->dir);
-  if (!rc)
-    rc = svg_plot_file(path, "Force-displacement loops (last cycle)",
-                       "displacement [m]", "force [N]", sr, nl, 720, 440);
-  for (size_t i = 0; i < nl; i++) {
-    free((double *)sr[i].x);
-    free((double *)sr[i].y);
   }
   free(x);
   free(y);
@@ -271,10 +350,10 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   free(labels);
   if (rc)
     return rc;
-  /* One self-contained page: both SVGs inline, then the table. */
-  const char *svgs[] = {"fv.svg", "loops.svg"};
+  /* One self-contained page: the SVGs inline, then the table. */
+  const char *svgs[] = {"fv.svg", "fv_loops.svg", "loops.svg"};
   dm_file *h;
-  FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 2, &h);
+  FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 3, &h);
   if (!f)
     return DM_EIO;
   if (cx->partial)
@@ -283,9 +362,19 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
             "finished are shown.</p>\n",
             cli_signal_name((int)cli_stop));
   fprintf(f,
+          "<p>%s positive. Peak forces over %s; corrected = less the gas "
+          "force (the force at v = 0).</p>\n",
+          cx->sign > 0 ? "Rebound" : "Compression",
+          isfinite(cx->half_window) ? "the window around mid-stroke"
+                                    : "the last cycle");
+  fprintf(f,
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th>"
           "<th>%s</th><th>v [m/s]</th><th>F rebound [N]</th>"
-          "<th>F compression [N]</th><th>steps</th></tr>\n",
+          "<th>F compression [N]</th><th>F gas [N]</th>"
+          "<th>F rebound corr. [N]</th><th>F compression corr. [N]</th>"
+          "<th>F at v peak rebound corr. [N]</th>"
+          "<th>F at v peak compression corr. [N]</th>"
+          "<th>p min [bar]</th><th>cavitation</th><th>steps</th></tr>\n",
           cx->over_key ? cx->over_key : "");
   for (size_t k = 0; k < cx->n_runs; k++) {
     const sweep_run *r = &cx->runs[k];
@@ -293,14 +382,32 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       continue;
     if (r->rc)
       fprintf(f,
-              "<tr><td>%zu</td><td>%s</td><td>%g</td><td colspan=\"3\">"
+              "<tr><td>%zu</td><td>%s</td><td>%g</td><td colspan=\"11\">"
               "failed</td></tr>\n",
               k + 1, r->over_text, r->v);
-    else
+    else {
+      char pm[32] = "-";
+      if (cx->n_ch)
+        snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
       fprintf(f,
               "<tr><td>%zu</td><td>%s</td><td>%g</td><td>%.1f</td>"
-              "<td>%.1f</td><td>%ld</td></tr>\n",
-              k + 1, r->over_text, r->v, r->f_reb, r->f_comp, r->steps);
+              "<td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td>"
+              "<td>%.1f</td><td>%.1f</td><td>%s</td><td>",
+              k + 1, r->over_text, r->v, sw_f(cx, r->cyc.f_max),
+              sw_f(cx, r->cyc.f_min), sw_f(cx, r->cyc.f_static),
+              sw_corr(cx, r, r->cyc.f_max), sw_corr(cx, r, r->cyc.f_min),
+              sw_corr(cx, r, r->cyc.f_at_vmax),
+              sw_corr(cx, r, r->cyc.f_at_vmin), pm);
+      if (r->cavitation)
+        fputs("<b>yes</b> (", f);
+      else
+        fputs(cx->n_ch ? "no (" : "-", f);
+      if (cx->n_ch) {
+        cli_xml_escape(f, cx->ch_name[r->p_where]);
+        fputs(")", f);
+      }
+      fprintf(f, "</td><td>%ld</td></tr>\n", r->steps);
+    }
   }
   fputs("</table>\n", f);
   return svg_report_close(h, f);
@@ -314,7 +421,11 @@ int cli_sweep(int argc, char **argv) {
                   .force = "dyno.F",
                   .dir = ".",
                   .stroke = 0.025,
-                  .cycles = 3};
+                  .cycles = 3,
+                  .sign = 1.0,
+                  .half_window = HUGE_VAL};
+  const char *window = NULL;
+  double p_min_thr = NAN;
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   char timeout[256];
@@ -330,6 +441,29 @@ int cli_sweep(int argc, char **argv) {
       *(a[2] == 'd' ? &cx.drive : &cx.force) = argv[++i];
     } else if (v && strcmp(a, "--velocities") == 0) {
       vel = argv[++i];
+    } else if (v && strcmp(a, "--window") == 0) {
+      window = argv[++i];
+    } else if (v && strcmp(a, "--sign") == 0) {
+      const char *sg = argv[++i];
+      if (strcmp(sg, "rebound") == 0)
+        cx.sign = 1.0;
+      else if (strcmp(sg, "compression") == 0)
+        cx.sign = -1.0;
+      else {
+        fprintf(stderr,
+                "damper sweep: --sign: '%s' is neither 'rebound' nor "
+                "'compression' (the direction reported positive)\n",
+                sg);
+        return DM_EUSAGE;
+      }
+    } else if (v && strcmp(a, "--p-min") == 0) {
+      dm_error err = {0};
+      if (dm_units_convert(argv[++i], "Pa", &p_min_thr, &err) ||
+          !isfinite(p_min_thr)) {
+        fprintf(stderr, "damper sweep: --p-min: %s\n",
+                err.msg[0] ? err.msg : "must be a finite pressure");
+        return DM_EUSAGE;
+      }
     } else if (v && strcmp(a, "--over") == 0) {
       over = argv[++i];
     } else if (v && strcmp(a, "--set") == 0) {
@@ -371,10 +505,53 @@ int cli_sweep(int argc, char **argv) {
     fputs(sweep_usage, stderr);
     return DM_EUSAGE;
   }
+  if (window) {
+    /* a share of the amplitude ("10 %") or a length ("2 mm"), either side
+     * of mid-stroke */
+    const char *pc = strchr(window, '%');
+    char num[64];
+    double w = NAN;
+    dm_error err = {0};
+    int bad;
+    if (pc) {
+      const char *e = pc + 1;
+      while (*e == ' ')
+        e++;
+      bad = *e || (size_t)(pc - window) >= sizeof num;
+      if (!bad) {
+        snprintf(num, sizeof num, "%.*s", (int)(pc - window), window);
+        bad = dm_units_convert(num, "1", &w, &err) || !(w > 0 && w <= 100);
+        w *= cx.stroke / 100.0;
+      }
+    } else
+      bad = dm_units_convert(window, "m", &w, &err) || !(w > 0) || !isfinite(w);
+    if (bad) {
+      fprintf(stderr,
+              "damper sweep: --window: '%s' is not a share of the stroke "
+              "amplitude in (0, 100] %% or a positive length (e.g. '10 %%' "
+              "or '2 mm')\n",
+              window);
+      return DM_EUSAGE;
+    }
+    cx.half_window = w;
+  }
+  if (strncmp(vel, "preset:", 7) == 0 || dm_dyno_preset(vel)) {
+    const char *name = strncmp(vel, "preset:", 7) == 0 ? vel + 7 : vel;
+    const char *list = dm_dyno_preset(name);
+    if (!list) {
+      fprintf(stderr,
+              "damper sweep: --velocities: unknown preset '%s'; the presets "
+              "are %s\n",
+              name, dm_dyno_preset_names());
+      return DM_EUSAGE;
+    }
+    vel = list;
+  }
   /* DIR and its files checked before any run: the model's own files
    * (read once here) must not be among the outputs */
-  static const char *const set[] = {"loop_*.csv", "sweep.csv",   "fv.svg",
-                                    "loops.svg",  "report.html", NULL};
+  static const char *const set[] = {
+      "loop_*.csv", "sweep.csv",   "fv.svg", "fv_loops.svg",
+      "loops.svg",  "report.html", NULL};
   const char *extra[] = {cx.model};
   cli_resdir rd = {.extra = extra, .n_extra = 1};
   dm_error derr = {0};
@@ -383,9 +560,34 @@ int cli_sweep(int argc, char **argv) {
     dm_model *m;
     dm_netlist *net;
     if (!cli_load(cx.model, cx.user_sets, cx.n_user_sets, &reg, &m, &net,
-                  &derr))
+                  &derr)) {
+      /* the hydraulic chambers: a hydraulic port and an output p */
+      for (size_t c = 0; c < m->n_comps && cx.n_ch < SWEEP_MAX_CH; c++) {
+        const dm_component_type *t = m->comps[c].type;
+        int hyd = 0, has_p = 0;
+        for (size_t j = 0; j < t->n_ports; j++)
+          hyd |= t->ports[j].domain == DM_HYDRAULIC;
+        for (size_t j = 0; j < t->n_outputs; j++)
+          has_p |= strcmp(t->outputs[j].name, "p") == 0;
+        if (!hyd || !has_p || strlen(m->comps[c].name) > DM_MODEL_MAX_NAME)
+          continue;
+        /* the oil's vapour pressure, and with a cavitation width, the
+         * pressure at which the vapour fills 0.7 % of the liquid's volume
+         * (the model's vapour volume is softplus((p_vap - p) / dp_cav)
+         * per liquid volume: 0.69 already at p_vap) */
+        long k = dm_type_find_param(t, "p_vap");
+        long kw = dm_type_find_param(t, "dp_cav");
+        double thr = k >= 0 ? m->comps[c].p[k] : SWEEP_P_VAP_DEFAULT;
+        if (k >= 0 && kw >= 0)
+          thr += SWEEP_CAV_WIDTHS * m->comps[c].p[kw];
+        snprintf(cx.ch_name[cx.n_ch], sizeof cx.ch_name[0], "%s",
+                 m->comps[c].name);
+        cx.ch_thr[cx.n_ch++] = isfinite(p_min_thr) ? p_min_thr : thr;
+      }
       cli_unload(reg, m, net);
+    }
   }
+  cx.stride = 4 + cx.n_ch;
   {
     /* the model, --set, --drive and --force are the same for every run: a
      * mistake there is refused before any run (an --over value's own
@@ -477,8 +679,11 @@ int cli_sweep(int argc, char **argv) {
     snprintf(lpath, sizeof lpath, "%s/loop_%zu.csv", cx.dir, k + 1);
     dm_csv_writer *lw = NULL;
     rc = dm_csv_writer_open(&lw, lpath, 4, lcols, &err);
-    for (size_t i = 0; !rc && i < r->loop_n; i++)
-      rc = dm_csv_writer_row(lw, r->loop + 4 * i, &err);
+    for (size_t i = 0; !rc && i < r->loop_n; i++) {
+      const double *q = r->loop + cx.stride * i;
+      double row[4] = {q[0], cx.sign * q[1], cx.sign * q[2], cx.sign * q[3]};
+      rc = dm_csv_writer_row(lw, row, &err);
+    }
     if (!rc)
       rc = dm_csv_writer_close(lw, &err);
     else if (lw)
@@ -488,12 +693,30 @@ int cli_sweep(int argc, char **argv) {
    * whatever the number of threads). */
   char path[4096];
   snprintf(path, sizeof path, "%s/sweep.csv", cx.dir);
-  const char *cols[] = {
-      "run",   "over", "v [m/s]", "F_rebound [N]", "F_compression [N]",
-      "steps", "ok"};
+  const char *cols[] = {"run",
+                        "over",
+                        "v [m/s]",
+                        "F_rebound [N]",
+                        "F_compression [N]",
+                        "steps",
+                        "ok",
+                        "F_gas [N]",
+                        "F_rebound_corr [N]",
+                        "F_compression_corr [N]",
+                        "F_vpeak_rebound [N]",
+                        "F_vpeak_compression [N]",
+                        "F_vpeak_rebound_corr [N]",
+                        "F_vpeak_compression_corr [N]",
+                        "v_peak_rebound [m/s]",
+                        "v_peak_compression [m/s]",
+                        "p_min [Pa]",
+                        "cavitation"};
+  enum { NCOLS = sizeof cols / sizeof cols[0] };
+  /* the pressure columns only for a model with a hydraulic chamber */
+  size_t ncols = cx.n_ch ? NCOLS : NCOLS - 2;
   dm_csv_writer *w = NULL;
   if (!rc)
-    rc = dm_csv_writer_open(&w, path, 7, cols, &err);
+    rc = dm_csv_writer_open(&w, path, ncols, cols, &err);
   size_t failed = 0, done = 0;
   for (size_t k = 0; !rc && k < cx.n_runs; k++) {
     sweep_run *r = &cx.runs[k];
@@ -507,13 +730,28 @@ int cli_sweep(int argc, char **argv) {
               cx.over_key ? r->over_text : "", r->msg);
     }
     double ov = cx.over_key ? atof(r->over_text) : 0.0;
-    double row[7] = {(double)(k + 1),
-                     ov,
-                     r->v,
-                     r->rc ? 0.0 : r->f_reb,
-                     r->rc ? 0.0 : r->f_comp,
-                     (double)r->steps,
-                     r->rc ? 0.0 : 1.0};
+    const dm_dyno_cycle *c = &r->cyc;
+    double row[NCOLS] = {(double)(k + 1),
+                         ov,
+                         r->v,
+                         cx.sign * c->f_max,
+                         cx.sign * c->f_min,
+                         (double)r->steps,
+                         1.0,
+                         cx.sign * c->f_static,
+                         cx.sign * (c->f_max - c->f_static),
+                         cx.sign * (c->f_min - c->f_static),
+                         cx.sign * c->f_at_vmax,
+                         cx.sign * c->f_at_vmin,
+                         cx.sign * (c->f_at_vmax - c->f_static),
+                         cx.sign * (c->f_at_vmin - c->f_static),
+                         cx.sign * c->v_max,
+                         cx.sign * c->v_min,
+                         r->p_min,
+                         r->cavitation};
+    if (r->rc) /* a failed run: its status and zeros */
+      for (size_t j = 3; j < ncols; j++)
+        row[j] = j == 5 ? (double)r->steps : 0.0;
     rc = dm_csv_writer_row(w, row, &err);
   }
   if (w && !rc && cx.partial) {
@@ -534,15 +772,36 @@ int cli_sweep(int argc, char **argv) {
   if (rc) {
     fprintf(stderr, "damper: %s\n", err.msg);
   } else {
-    printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, loops.svg "
-           "and report.html\n",
+    printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, fv_loops.svg, "
+           "loops.svg and report.html\n",
            done, cx.n_runs, failed, path);
-    printf("%-10s %-12s %12s %14s\n", cx.over_key ? cx.over_key : "", "v [m/s]",
-           "F_reb [N]", "F_comp [N]");
-    for (size_t k = 0; k < cx.n_runs; k++)
-      if (cx.runs[k].done && !cx.runs[k].rc)
-        printf("%-10s %-12g %12.1f %14.1f\n", cx.runs[k].over_text,
-               cx.runs[k].v, cx.runs[k].f_reb, cx.runs[k].f_comp);
+    printf("%s positive; peak forces over %s; corr = less the gas force "
+           "(the force at v = 0); at v_pk = at peak velocity\n",
+           cx.sign > 0 ? "rebound" : "compression",
+           isfinite(cx.half_window) ? "the window around mid-stroke"
+                                    : "the last cycle");
+    printf("%-10s %-10s %10s %10s %9s %10s %10s %11s %11s %10s  %s\n",
+           cx.over_key ? cx.over_key : "", "v [m/s]", "F_reb [N]", "F_comp [N]",
+           "F_gas [N]", "F_reb_corr", "F_comp_corr", "reb_v_pk", "comp_v_pk",
+           "p_min[bar]", "cavitation");
+    for (size_t k = 0; k < cx.n_runs; k++) {
+      const sweep_run *r = &cx.runs[k];
+      if (!r->done || r->rc)
+        continue;
+      const dm_dyno_cycle *c = &r->cyc;
+      char pm[32] = "-";
+      if (cx.n_ch)
+        snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
+      printf("%-10s %-10g %10.1f %10.1f %9.1f %10.1f %11.1f %11.1f %11.1f "
+             "%10s  %s%s%s\n",
+             r->over_text, r->v, cx.sign * c->f_max, cx.sign * c->f_min,
+             cx.sign * c->f_static, cx.sign * (c->f_max - c->f_static),
+             cx.sign * (c->f_min - c->f_static),
+             cx.sign * (c->f_at_vmax - c->f_static),
+             cx.sign * (c->f_at_vmin - c->f_static), pm,
+             cx.n_ch ? (r->cavitation ? "YES (" : "no (") : "-",
+             cx.n_ch ? cx.ch_name[r->p_where] : "", cx.n_ch ? ")" : "");
+    }
   }
   for (size_t k = 0; k < cx.n_runs; k++)
     free(cx.runs[k].loop);

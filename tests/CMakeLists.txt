@@ -147,6 +147,9 @@ add_test(NAME bench_stencil
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_stencil.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bench_stencil PROPERTIES LABELS bench)
+add_test(NAME sweep_dyno_conventions
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dyno.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
@@ -291,6 +294,8 @@ add_test(NAME fit_cli
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
+dm_test(test_dyno analysis/test_dyno.c)
+target_link_libraries(test_dyno PRIVATE damperlab_analysis)
 dm_test(test_data analysis/test_data.c)
 target_link_libraries(test_data PRIVATE damperlab_analysis)
 # The independent data generator for the diagnosis (tests/diagnose/indep,

@@ -121,11 +121,14 @@ expect "sweep: a bad --set exits 1 before any run" [ $? -eq 1 ] && [ ! -e "$tmp/
 expect "sweep: a bad --set names it" grep -q "^damper: --set bleed.clik: component 'bleed' (bleed) has no parameter 'clik'$" "$tmp/sw4.out"
 "$damper" sweep "$src/models/monotube.yaml" --velocities 0.1 --drive dyno.y -o "$tmp/sw4" >"$tmp/sw4.out" 2>&1
 expect "sweep: a bad --drive exits 2, naming what the component has" [ $? -eq 2 ] && grep -q "input 'dyno.y': component 'dyno' (position_source) has no parameter 'y'; it has x" "$tmp/sw4.out"
-# the plots: one F-v series per bleed setting, one loop per velocity, and a
-# self-contained report holding both
-expect "fv.svg has a series per --over value" [ "$(grep -c '<polyline class="series"' "$tmp/sw2/fv.svg")" -eq 2 ]
+# the plots: per bleed setting an F-v rebound and compression branch (apart:
+# 3 points each, no segment through v = 0), one F-v and one F-x loop per
+# velocity, and a self-contained report holding the three
+expect "fv.svg has two branches per --over value" [ "$(grep -c '<polyline class="series"' "$tmp/sw2/fv.svg")" -eq 4 ]
+expect "fv.svg: each branch has its 3 velocities" [ "$(grep -o '<polyline class="series"[^>]*points="[^"]*"' "$tmp/sw2/fv.svg" | sed 's/.*points="//; s/"$//' | awk '{ print NF }' | sort -u)" = "3" ]
+expect "fv_loops.svg has an F-v loop per velocity" [ "$(grep -c '<polyline class="series"' "$tmp/sw2/fv_loops.svg")" -eq 3 ]
 expect "loops.svg has a loop per velocity" [ "$(grep -c '<polyline class="series"' "$tmp/sw2/loops.svg")" -eq 3 ]
-expect "report.html holds both plots" [ "$(grep -c '<svg xmlns' "$tmp/sw2/report.html")" -eq 2 ]
+expect "report.html holds the three plots" [ "$(grep -c '<svg xmlns' "$tmp/sw2/report.html")" -eq 3 ]
 expect "report.html has the table" grep -q "<th>F rebound \[N\]</th>" "$tmp/sw2/report.html"
 
 # a model without outputs writes every unknown

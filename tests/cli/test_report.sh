@@ -20,8 +20,8 @@ if [ -n "$chromium" ]; then
     --enable-logging=stderr --dump-dom "file://$tmp/report.html" \
     >"$tmp/dom.html" 2>"$tmp/chromium.log"
   expect "chromium loads the report" [ $? -eq 0 ]
-  expect "both plots in the DOM" [ "$(grep -c '<svg' "$tmp/dom.html")" -eq 2 ]
-  expect "5 series (2 F-v + 3 loops)" [ "$(grep -o '<polyline class="series"' "$tmp/dom.html" | wc -l)" -eq 5 ]
+  expect "the three plots in the DOM" [ "$(grep -c '<svg' "$tmp/dom.html")" -eq 3 ]
+  expect "10 series (2 x 2 F-v branches + 3 F-v loops + 3 F-x loops)" [ "$(grep -o '<polyline class="series"' "$tmp/dom.html" | wc -l)" -eq 10 ]
   expect "the table is there" grep -q "F rebound \[N\]" "$tmp/dom.html"
   expect "no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/chromium.log")" -eq 0 ]
 fi
