@@ -31,9 +31,10 @@ static const char sweep_usage[] =
     "3), the last cycle evaluated. Writes DIR/sweep.csv (one row per run:\n"
     "the --over value, peak velocity, peak rebound force = max of --force\n"
     "(default dyno.F), peak compression force = min, status, then the gas\n"
-    "force (the force at v = 0), the forces corrected by it, the force at\n"
-    "peak velocity raw and corrected, the lowest chamber pressure and a\n"
-    "cavitation flag) and DIR/loop_K.csv (the last cycle: time, x, v, F)\n"
+    "force (held at rest at mid-stroke), the forces corrected by it, the\n"
+    "force at peak velocity raw and corrected, the cycle's own force at\n"
+    "v = 0, the lowest chamber pressure and a cavitation flag) and\n"
+    "DIR/loop_K.csv (the last cycle: time, x, v, F)\n"
     "per run, the plots DIR/fv.svg, DIR/fv_loops.svg, DIR/loops.svg and\n"
     "DIR/report.html. --velocities takes a list with units or a preset\n"
     "(preset:NAME or NAME: thesis = 20,50,75,100,150,200,250,300 mm/s, the\n"
@@ -63,12 +64,15 @@ static const char sweep_usage[] =
 /* cavitation: below p_vap + this many dp_cav (the vapour volume is then
  * softplus(-5) = 0.7 % of the liquid's) */
 #define SWEEP_CAV_WIDTHS 5.0
+/* how long the static run holds the stroke at mid-stroke [s] */
+#define SWEEP_STATIC_T 1.0
 
 typedef struct sweep_run {
   double v, over; /* peak velocity [m/s], --over value (NaN if none) */
   char over_text[64];
   int done, rc;
   dm_dyno_cycle cyc; /* the last cycle by the dyno conventions */
+  double f_gas;      /* the static force the forces are corrected by */
   double p_min;      /* lowest chamber pressure [Pa] (NaN: no chamber) */
   size_t p_where;    /* the chamber where it is */
   int cavitation;    /* some chamber below its threshold */
@@ -85,6 +89,9 @@ typedef struct sweep_run {
 typedef struct sweep_prep {
   dm_sim_pool *pool;
   int rc;
+  /* the gas force: --force with the stroke held at mid-stroke, at rest,
+   * after SWEEP_STATIC_T (NaN if that run failed) */
+  double f_static;
   char msg[sizeof(((dm_error *)0)->msg)];
 } sweep_prep;
 
@@ -133,10 +140,20 @@ static int sweep_sample(void *user, double t, const double *v, dm_error *err) {
   return 0;
 }
 
+/* The static run's sample: the last one stays. */
+static int sweep_static_sample(void *user, double t, const double *v,
+                               dm_error *err) {
+  (void)t;
+  (void)err;
+  *(double *)user = v[0];
+  return 0;
+}
+
 /* Reads the model for an --over value (NULL: none) into pp, serially,
- * before the runs. */
+ * before the runs; with static_run, runs it once held at mid-stroke for
+ * the static (gas) force. */
 static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
-                          size_t copies) {
+                          size_t copies, int static_run) {
   char over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
   const char *sets[SWEEP_MAX_SETS + 2];
   size_t n_sets = 0;
@@ -150,6 +167,7 @@ static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
     sets[n_sets++] = cx->timeout;
   dm_error err = {0};
   dm_sim *s = NULL;
+  pp->f_static = NAN;
   int rc = dm_sim_open(dm_builtin_register, cx->model, sets, n_sets, &s, &err);
   char px[CLI_MAX_PATH + 8], pv[CLI_MAX_PATH + 8];
   const char *dot = strrchr(cx->drive, '.');
@@ -164,6 +182,23 @@ static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
     char pp_[DM_MODEL_MAX_NAME + 4];
     snprintf(pp_, sizeof pp_, "%s.p", cx->ch_name[i]);
     rc = dm_sim_output(s, pp_, &cx->h_out[3 + i], &err);
+  }
+  if (!rc && static_run) {
+    /* the static force: the drive held at its mid-stroke value (the
+     * sine's centre, 0), from the model's initial state */
+    double t0, t1, dt;
+    dm_error e2 = {0};
+    dm_sim_stats st = {0};
+    dm_sim_get_time(s, &t0, &t1, &dt);
+    int r2 = dm_sim_set_input_value(s, cx->h_drive, t0, 0.0, 0.0, &e2);
+    if (!r2)
+      r2 =
+          dm_sim_set_time(s, t0, t0 + SWEEP_STATIC_T, SWEEP_STATIC_T / 10, &e2);
+    if (!r2)
+      r2 = dm_sim_run(s, &cx->h_out[2], 1, sweep_static_sample, &pp->f_static,
+                      &st, &e2);
+    if (r2)
+      pp->f_static = NAN;
   }
   if (!rc)
     rc = dm_sim_pool_new(s, copies, &pp->pool, &err);
@@ -204,6 +239,8 @@ static void sweep_one(void *ctx, size_t k) {
       cols[i] = 4 + i;
     dm_dyno_cycle_eval(r->loop, r->loop_n, cx->stride, 1, 2, 3, cx->half_window,
                        &r->cyc);
+    /* the static run's, or without it the cycle's own force at v = 0 */
+    r->f_gas = isfinite(pp->f_static) ? pp->f_static : r->cyc.f_static;
     r->p_min =
         dm_dyno_min_pressure(r->loop, r->loop_n, cx->stride, cols, cx->n_ch,
                              cx->ch_thr, &r->p_where, &r->cavitation);
@@ -223,10 +260,14 @@ static void sweep_one(void *ctx, size_t k) {
   pthread_mutex_unlock(&cx->lock);
 }
 
+/* A force for a table of one decimal: no "-0.0" for a force that is zero
+ * within the solver's tolerance. */
+static double sw_t(double f) { return fabs(f) < 0.05 ? 0.0 : f; }
+
 /* Values as reported: in the sign of --sign, raw or less the gas force. */
 static double sw_f(const sweep_ctx *cx, double f) { return cx->sign * f; }
 static double sw_corr(const sweep_ctx *cx, const sweep_run *r, double f) {
-  return cx->sign * (f - r->cyc.f_static);
+  return cx->sign * (f - r->f_gas);
 }
 
 /* A loop of the last cycle of run r: column c against column d (1: x,
@@ -363,7 +404,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
             cli_signal_name((int)cli_stop));
   fprintf(f,
           "<p>%s positive. Peak forces over %s; corrected = less the gas "
-          "force (the force at v = 0).</p>\n",
+          "force (the force at rest at mid-stroke).</p>\n",
           cx->sign > 0 ? "Rebound" : "Compression",
           isfinite(cx->half_window) ? "the window around mid-stroke"
                                     : "the last cycle");
@@ -393,11 +434,12 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
               "<tr><td>%zu</td><td>%s</td><td>%g</td><td>%.1f</td>"
               "<td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td>"
               "<td>%.1f</td><td>%.1f</td><td>%s</td><td>",
-              k + 1, r->over_text, r->v, sw_f(cx, r->cyc.f_max),
-              sw_f(cx, r->cyc.f_min), sw_f(cx, r->cyc.f_static),
-              sw_corr(cx, r, r->cyc.f_max), sw_corr(cx, r, r->cyc.f_min),
-              sw_corr(cx, r, r->cyc.f_at_vmax),
-              sw_corr(cx, r, r->cyc.f_at_vmin), pm);
+              k + 1, r->over_text, r->v, sw_t(sw_f(cx, r->cyc.f_max)),
+              sw_t(sw_f(cx, r->cyc.f_min)), sw_t(sw_f(cx, r->f_gas)),
+              sw_t(sw_corr(cx, r, r->cyc.f_max)),
+              sw_t(sw_corr(cx, r, r->cyc.f_min)),
+              sw_t(sw_corr(cx, r, r->cyc.f_at_vmax)),
+              sw_t(sw_corr(cx, r, r->cyc.f_at_vmin)), pm);
       if (r->cavitation)
         fputs("<b>yes</b> (", f);
       else
@@ -593,7 +635,7 @@ int cli_sweep(int argc, char **argv) {
      * mistake there is refused before any run (an --over value's own
      * failure is reported per run) */
     sweep_prep chk = {0};
-    sweep_prepare(&cx, &chk, NULL, 1);
+    sweep_prepare(&cx, &chk, NULL, 1, 0);
     dm_sim_pool_free(chk.pool);
     if (chk.rc) {
       dm_error_set(&derr, chk.rc, "%s", chk.msg);
@@ -658,7 +700,7 @@ int cli_sweep(int argc, char **argv) {
   }
   for (size_t a = 0; a < n_over && !cli_stop; a++)
     sweep_prepare(&cx, &cx.prep[a], overs[a] ? overs[a] : "",
-                  (size_t)jobs < n_vel ? (size_t)jobs : n_vel);
+                  (size_t)jobs < n_vel ? (size_t)jobs : n_vel, 1);
   free(over_vals);
   free(vels);
   pthread_mutex_init(&cx.lock, NULL);
@@ -709,6 +751,7 @@ int cli_sweep(int argc, char **argv) {
                         "F_vpeak_compression_corr [N]",
                         "v_peak_rebound [m/s]",
                         "v_peak_compression [m/s]",
+                        "F_v0 [N]",
                         "p_min [Pa]",
                         "cavitation"};
   enum { NCOLS = sizeof cols / sizeof cols[0] };
@@ -738,15 +781,16 @@ int cli_sweep(int argc, char **argv) {
                          cx.sign * c->f_min,
                          (double)r->steps,
                          1.0,
-                         cx.sign * c->f_static,
-                         cx.sign * (c->f_max - c->f_static),
-                         cx.sign * (c->f_min - c->f_static),
+                         cx.sign * r->f_gas,
+                         cx.sign * (c->f_max - r->f_gas),
+                         cx.sign * (c->f_min - r->f_gas),
                          cx.sign * c->f_at_vmax,
                          cx.sign * c->f_at_vmin,
-                         cx.sign * (c->f_at_vmax - c->f_static),
-                         cx.sign * (c->f_at_vmin - c->f_static),
+                         cx.sign * (c->f_at_vmax - r->f_gas),
+                         cx.sign * (c->f_at_vmin - r->f_gas),
                          cx.sign * c->v_max,
                          cx.sign * c->v_min,
+                         cx.sign * c->f_static,
                          r->p_min,
                          r->cavitation};
     if (r->rc) /* a failed run: its status and zeros */
@@ -776,7 +820,7 @@ int cli_sweep(int argc, char **argv) {
            "loops.svg and report.html\n",
            done, cx.n_runs, failed, path);
     printf("%s positive; peak forces over %s; corr = less the gas force "
-           "(the force at v = 0); at v_pk = at peak velocity\n",
+           "(at rest at mid-stroke); at v_pk = at peak velocity\n",
            cx.sign > 0 ? "rebound" : "compression",
            isfinite(cx.half_window) ? "the window around mid-stroke"
                                     : "the last cycle");
@@ -794,11 +838,12 @@ int cli_sweep(int argc, char **argv) {
         snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
       printf("%-10s %-10g %10.1f %10.1f %9.1f %10.1f %11.1f %11.1f %11.1f "
              "%10s  %s%s%s\n",
-             r->over_text, r->v, cx.sign * c->f_max, cx.sign * c->f_min,
-             cx.sign * c->f_static, cx.sign * (c->f_max - c->f_static),
-             cx.sign * (c->f_min - c->f_static),
-             cx.sign * (c->f_at_vmax - c->f_static),
-             cx.sign * (c->f_at_vmin - c->f_static), pm,
+             r->over_text, r->v, sw_t(cx.sign * c->f_max),
+             sw_t(cx.sign * c->f_min), sw_t(cx.sign * r->f_gas),
+             sw_t(cx.sign * (c->f_max - r->f_gas)),
+             sw_t(cx.sign * (c->f_min - r->f_gas)),
+             sw_t(cx.sign * (c->f_at_vmax - r->f_gas)),
+             sw_t(cx.sign * (c->f_at_vmin - r->f_gas)), pm,
              cx.n_ch ? (r->cavitation ? "YES (" : "no (") : "-",
              cx.n_ch ? cx.ch_name[r->p_where] : "", cx.n_ch ? ")" : "");
     }

@@ -22,7 +22,7 @@ near() {
 # model with a hydraulic chamber)
 "$damper" sweep "$m/dyno_preload.yaml" --velocities preset:3step -o "$tmp/pre" -j 2 >"$tmp/pre.out" 2>&1
 expect "preload sweep exits 0" [ $? -eq 0 ]
-expect "sweep.csv header" [ "$(head -n 1 "$tmp/pre/sweep.csv")" = "run,over,v [m/s],F_rebound [N],F_compression [N],steps,ok,F_gas [N],F_rebound_corr [N],F_compression_corr [N],F_vpeak_rebound [N],F_vpeak_compression [N],F_vpeak_rebound_corr [N],F_vpeak_compression_corr [N],v_peak_rebound [m/s],v_peak_compression [m/s]" ]
+expect "sweep.csv header" [ "$(head -n 1 "$tmp/pre/sweep.csv")" = "run,over,v [m/s],F_rebound [N],F_compression [N],steps,ok,F_gas [N],F_rebound_corr [N],F_compression_corr [N],F_vpeak_rebound [N],F_vpeak_compression [N],F_vpeak_rebound_corr [N],F_vpeak_compression_corr [N],v_peak_rebound [m/s],v_peak_compression [m/s],F_v0 [N]" ]
 # preset:3step is 0.1, 0.3, 0.6 m/s
 expect "preset:3step = 0.1,0.3,0.6 m/s" [ "$(cut -d, -f3 "$tmp/pre/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0.1 0.3 0.6 " ]
 expect "the summary repeats the preset's velocities" grep -q "^velocities: 0.1, 0.3, 0.6 m/s$" "$tmp/pre.out"
@@ -35,6 +35,7 @@ for r in 1 2 3; do
   expect "preload row $r: corrected rebound = d v" near 9 '2000 * $3' 1e-3 "$tmp/pre/sweep.csv" $r
   expect "preload row $r: corrected compression = -d v" near 10 '-2000 * $3' 1e-3 "$tmp/pre/sweep.csv" $r
   expect "preload row $r: corrected force at peak velocity = d v" near 13 '2000 * $3' 1e-3 "$tmp/pre/sweep.csv" $r
+  expect "preload row $r: the cycle's force at v = 0 = -300 N" near 17 -300 1e-3 "$tmp/pre/sweep.csv" $r
 done
 
 # a gas spring of 14 bar on a 16 mm rod: the gas force is p0 A_rod =
@@ -42,7 +43,8 @@ done
 "$damper" sweep "$m/dyno_gas.yaml" --velocities "0.1,0.6" -o "$tmp/gas" -j 2 >/dev/null 2>&1
 expect "gas sweep exits 0" [ $? -eq 0 ]
 for r in 1 2; do
-  expect "gas row $r: F_gas = -p0 A_rod" near 8 '-14e5 * 3.14159265358979 * 0.008 ^ 2' 0.01 "$tmp/gas/sweep.csv" $r
+  expect "gas row $r: F_gas = -p0 A_rod" near 8 '-14e5 * 3.14159265358979 * 0.008 ^ 2' 1e-4 "$tmp/gas/sweep.csv" $r
+  expect "gas row $r: the cycle's force at v = 0 = -p0 A_rod" near 17 '-14e5 * 3.14159265358979 * 0.008 ^ 2' 0.01 "$tmp/gas/sweep.csv" $r
   expect "gas row $r: corrected rebound = d v" near 9 '2000 * $3' 0.01 "$tmp/gas/sweep.csv" $r
   expect "gas row $r: corrected compression = -d v" near 10 '-2000 * $3' 0.01 "$tmp/gas/sweep.csv" $r
   expect "gas row $r: raw at peak velocity = d v - p0 A_rod" near 11 '2000 * $3 - 14e5 * 3.14159265358979 * 0.008 ^ 2' 0.01 "$tmp/gas/sweep.csv" $r
@@ -69,6 +71,8 @@ expect "no window: peak = sqrt((d v)^2 + (k A)^2)" near 4 'sqrt(200 ^ 2 + 1000 ^
 expect "no window: compression peak" near 5 '-sqrt(200 ^ 2 + 1000 ^ 2)' 0.1 "$tmp/sp0/sweep.csv" 1
 expect "window 10 %: d v sqrt(1 - s^2) + k A s" near 4 '200 * sqrt(0.99) + 100' 0.05 "$tmp/sp1/sweep.csv" 1
 expect "window 10 %: compression" near 5 '-200 * sqrt(0.99) - 100' 0.05 "$tmp/sp1/sweep.csv" 1
+"$damper" sweep "$m/dyno_spring.yaml" --velocities 0.1 --window 10% -o "$tmp/sp3" -j 1 >/dev/null 2>&1
+expect "window 10% = window '10 %'" [ "$(cut -d, -f4,5 "$tmp/sp1/sweep.csv")" = "$(cut -d, -f4,5 "$tmp/sp3/sweep.csv")" ]
 expect "window 2.5 mm = window 10 % of 25 mm" [ "$(cut -d, -f4,5 "$tmp/sp1/sweep.csv")" = "$(cut -d, -f4,5 "$tmp/sp2/sweep.csv")" ]
 expect "window: force at peak velocity d v" near 11 200 1e-3 "$tmp/sp1/sweep.csv" 1
 expect "spring: static force 0 (the ends' +-k A cancel)" near 8 0 1e-3 "$tmp/sp0/sweep.csv" 1
@@ -95,20 +99,27 @@ expect "--sign rebound is the default" [ "$(cut -d, -f4- "$tmp/pos/sweep.csv" | 
 # and the monotube, not
 "$damper" sweep "$m/cavitation.yaml" --velocities "10,314 mm/s" --stroke 10mm -o "$tmp/cav" -j 2 >"$tmp/cav.out" 2>&1
 expect "cavitation sweep exits 0" [ $? -eq 0 ]
-expect "cavitation: p_min and the flag in sweep.csv" [ "$(head -n 1 "$tmp/cav/sweep.csv" | cut -d, -f17-)" = "p_min [Pa],cavitation" ]
-expect "cavitation: 10 mm/s does not cavitate, 314 mm/s does" [ "$(cut -d, -f18 "$tmp/cav/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0 1 " ]
-expect "cavitation: p_min near the 2 kPa vapour pressure at 314 mm/s" awk -F, 'NR == 3 { exit !($17 > 0 && $17 < 3000) }' "$tmp/cav/sweep.csv"
-expect "cavitation: p_min near the 3 bar feed at 10 mm/s" awk -F, 'NR == 2 { exit !($17 > 2.8e5 && $17 < 3e5) }' "$tmp/cav/sweep.csv"
+expect "cavitation: p_min and the flag in sweep.csv" [ "$(head -n 1 "$tmp/cav/sweep.csv" | cut -d, -f18-)" = "p_min [Pa],cavitation" ]
+expect "cavitation: 10 mm/s does not cavitate, 314 mm/s does" [ "$(cut -d, -f19 "$tmp/cav/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0 1 " ]
+expect "cavitation: p_min near the 2 kPa vapour pressure at 314 mm/s" awk -F, 'NR == 3 { exit !($18 > 0 && $18 < 3000) }' "$tmp/cav/sweep.csv"
+expect "cavitation: p_min near the 3 bar feed at 10 mm/s" awk -F, 'NR == 2 { exit !($18 > 2.8e5 && $18 < 3e5) }' "$tmp/cav/sweep.csv"
 expect "cavitation: the table flags it, naming the chamber" grep -q "YES (ch)$" "$tmp/cav.out"
 expect "cavitation: the report flags it" grep -q "<b>yes</b> (ch)" "$tmp/cav/report.html"
 "$damper" sweep "$m/cavitation.yaml" --velocities "10 mm/s" --stroke 10mm --p-min 2.99bar -o "$tmp/cav2" -j 1 >/dev/null 2>&1
-expect "--p-min: a threshold above p_min flags it" [ "$(cut -d, -f18 "$tmp/cav2/sweep.csv" | tail -n +2)" = "1" ]
+expect "--p-min: a threshold above p_min flags it" [ "$(cut -d, -f19 "$tmp/cav2/sweep.csv" | tail -n +2)" = "1" ]
 "$damper" sweep "$src/models/monotube.yaml" --velocities "50,300 mm/s" -o "$tmp/mono" -j 2 >"$tmp/mono.out" 2>&1
-expect "monotube: no cavitation" [ "$(cut -d, -f18 "$tmp/mono/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0 0 " ]
-expect "monotube: p_min above 10 bar" awk -F, 'NR > 1 { if (!($17 > 10e5)) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
-# the monotube's gas force: 14 bar on the 16 mm rod (281.5 N; the estimate
-# within 1 % with the seal friction and the floating piston)
-expect "monotube: F_gas about -p0 A_rod" awk -F, 'NR > 1 { e = $8 + 281.5; if (e < 0) e = -e; if (e > 2.8) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+expect "monotube: no cavitation" [ "$(cut -d, -f19 "$tmp/mono/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0 0 " ]
+expect "monotube: p_min above 10 bar" awk -F, 'NR > 1 { if (!($18 > 10e5)) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+# the monotube's gas force at rest at mid-stroke: 14 bar on the rod, the
+# model's annulus difference 1.6619e-3 - 1.4608e-3 m^2 (281.54 N); the
+# cycle's own force at v = 0 within 1 % of it (seal and floating piston)
+expect "monotube: F_gas = -p0 A_rod" awk -F, 'NR > 1 { e = $8 + 14e5 * (1.6619e-3 - 1.4608e-3); if (e < 0) e = -e; if (e > 0.01) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+expect "monotube: F_v0 within 1 % of it" awk -F, 'NR > 1 { e = $17 - $8; if (e < 0) e = -e; if (e > 2.8) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+# the twin-tube: 3 bar on a 12.5 mm rod, 36.8 N, at rest; its cycle's
+# force at v = 0 is far from it (the valves' and the oil's lag at the
+# stroke's reversal), which is why the static run corrects
+"$damper" sweep "$src/models/twin_tube.yaml" --velocities "0.1" -o "$tmp/tt" -j 1 >/dev/null 2>&1
+expect "twin-tube: F_gas = -p0 A_rod" near 8 '-3e5 * 3.14159265358979 * 0.00625 ^ 2' 0.01 "$tmp/tt/sweep.csv" 1
 expect "monotube: corrected rebound positive at 50 mm/s" awk -F, 'NR == 2 { exit !($9 > 0 && $4 < $9) }' "$tmp/mono/sweep.csv"
 
 # refusals, before any run (no DIR), exit 1 (usage), the option named
@@ -130,4 +141,8 @@ refused "damper sweep: --window: '10 bar' is not a share of the stroke amplitude
   sweep "$m/dyno_damper.yaml" --window "10 bar"
 refused "damper sweep: --sign: 'up' is neither 'rebound' nor 'compression' (the direction reported positive)" \
   sweep "$m/dyno_damper.yaml" --sign up
+refused "damper sweep: --p-min: 'abc' is not a number with a unit" \
+  sweep "$m/dyno_damper.yaml" --p-min abc
+refused "damper sweep: --velocities: unknown preset ''; the presets are thesis, octave, 3step" \
+  sweep "$m/dyno_damper.yaml" --velocities preset:
 expect_summary
