@@ -20,8 +20,8 @@ static const dm_param_def chamber_params[] = {
                 "effective bulk modulus of oil, entrained air and wall "
                 "compliance [Pa]; about 1.5e9 for pure oil, far lower "
                 "with air"),
-    DM_REAL("p0", "Pa", 1e5, -HUGE_VAL, HUGE_VAL,
-            "initial pressure [Pa] (absolute)"),
+    /* absolute: zero or below is no pressure an oil can hold */
+    DM_REAL_POS("p0", "Pa", 1e5, "initial pressure [Pa] (absolute), > 0"),
 };
 _Static_assert(sizeof chamber_params / sizeof chamber_params[0] ==
                    CHAMBER_NPARAMS,

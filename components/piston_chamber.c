@@ -57,8 +57,8 @@ static const dm_param_def piston_chamber_params[] = {
     DM_REAL_POS("V_dead", "m^3", 1e-7,
                 "dead volume [m^3]: the volume never falls below it (smooth "
                 "floor; not an end stop)"),
-    DM_REAL("p0", "Pa", 1e5, -HUGE_VAL, HUGE_VAL,
-            "initial pressure [Pa] (absolute)"),
+    /* absolute: zero or below is no pressure an oil can hold */
+    DM_REAL_POS("p0", "Pa", 1e5, "initial pressure [Pa] (absolute), > 0"),
     DM_REAL("p_ext", "Pa", 0.0, -HUGE_VAL, HUGE_VAL,
             "pressure on the other side of the wall, the force reference "
             "[Pa]; 0 = absolute (model every face of a piston)"),
