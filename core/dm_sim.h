@@ -16,10 +16,11 @@
  * later time (co-simulation: inputs may be set between steps).
  *
  * A handle is an index into the simulation's own tables; it stays valid
- * for the simulation's life and in its clones. Setting a parameter re-runs
- * the setup of the components involved before the next run (no YAML, no
- * file); a parameter whose value changes the structure of the equations is
- * refused by the setter with a message naming it. One dm_sim is used by
+ * for the simulation's life and in its clones. After a parameter is set,
+ * the next run rebuilds the instances from the model already read (every
+ * component's setup runs again; no YAML, no file); a parameter that shapes
+ * the structure of the equations (a composite's, a text one) is refused by
+ * the lookup with a message naming it. One dm_sim is used by
  * one thread at a time; dm_sim_clone gives another thread its own. The
  * library never prints. */
 #ifndef DM_SIM_H
