@@ -153,7 +153,7 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
 # writes its archive with libzip.
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
-target_include_directories(damper PRIVATE fmu)
+target_include_directories(damper PRIVATE fmu cli)
 target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads
                       PkgConfig::MATIO PkgConfig::LIBZIP)
 # --version names the KLU it was built with (klu.h)

@@ -48,8 +48,10 @@ int cli_sim_columns(const dm_sim *sim, const char ***names, const char ***units,
 /* Prints "damper: <message>" to stderr and returns the code. */
 int cli_fail(const dm_error *err);
 int cli_is_help(const char *arg);
-/* Writes s as XML text or attribute content (<, >, &, ", newline
- * escaped): the JUnit report, the SVG plots. */
+/* Writes s as XML text or attribute content (<, >, &, ", newline and tab
+ * escaped; other control characters, which XML 1.0 cannot hold, as
+ * spaces): the JUnit report, the SVG plots, the reports, the FMU's
+ * modelDescription.xml. */
 void cli_xml_escape(FILE *f, const char *s);
 /* JSON: a string with quotes and escapes; a number, or null when it is
  * not finite (JSON has no NaN). */

@@ -107,19 +107,23 @@ int cli_sim_columns(const dm_sim *sim, const char ***names, const char ***units,
 }
 
 void cli_xml_escape(FILE *f, const char *s) {
-  for (; *s; s++) {
-    if (*s == '<')
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p == '<')
       fputs("&lt;", f);
-    else if (*s == '>')
+    else if (*p == '>')
       fputs("&gt;", f);
-    else if (*s == '&')
+    else if (*p == '&')
       fputs("&amp;", f);
-    else if (*s == '"')
+    else if (*p == '"')
       fputs("&quot;", f);
-    else if (*s == '\n')
+    else if (*p == '\n')
       fputs("&#10;", f);
+    else if (*p == '\t')
+      fputs("&#9;", f);
+    else if (*p < 0x20)
+      fputc(' ', f); /* not representable in XML 1.0 */
     else
-      fputc(*s, f);
+      fputc(*p, f);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <yaml.h>
 #include <zip.h>
 
+#include "cli.h"
 #include "dm_builtin.h"
 #include "dm_file.h"
 #include "dm_model.h"
@@ -550,24 +551,7 @@ static int ex_desc_text(ex_ctx *x, const char *guid, dm_error *err) {
 
 static void xml_attr(FILE *f, const char *name, const char *value) {
   fprintf(f, " %s=\"", name);
-  for (const unsigned char *p = (const unsigned char *)value; *p; p++) {
-    if (*p == '<')
-      fputs("&lt;", f);
-    else if (*p == '>')
-      fputs("&gt;", f);
-    else if (*p == '&')
-      fputs("&amp;", f);
-    else if (*p == '"')
-      fputs("&quot;", f);
-    else if (*p == '\n')
-      fputs("&#10;", f);
-    else if (*p == '\t')
-      fputs("&#9;", f);
-    else if (*p < 0x20)
-      fputc(' ', f); /* not representable in XML 1.0 */
-    else
-      fputc(*p, f);
-  }
+  cli_xml_escape(f, value);
   fputc('"', f);
 }
 
