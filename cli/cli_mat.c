@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "dm_csv.h"
 #include "dm_file.h"
 #include "dm_strmap.h"
 #include "dm_version.h"
@@ -160,12 +161,10 @@ int cli_mat_open(cli_mat **out, const char *path, size_t n_cols,
 int cli_mat_row(cli_mat *w, const double *values, dm_error *err) {
   if (!w || !values)
     return dm_error_set(err, DM_EINTERNAL, "cli_mat_row: NULL argument");
-  for (size_t j = 0; j < w->n_cols; j++)
-    if (!isfinite(values[j]))
-      return dm_error_set(err, DM_EINTERNAL,
-                          "%s: row %zu, column %zu ('%s'): NaN/inf cannot be "
-                          "written",
-                          w->path, w->n_rows + 1, j + 1, w->names[j]);
+  int rc = dm_csv_row_finite(w->path, w->n_rows, (const char *const *)w->names,
+                             values, w->n_cols, err);
+  if (rc)
+    return rc;
   if (w->n_rows == w->cap) {
     size_t cap = w->cap ? 2 * w->cap : 256;
     if (cap > SIZE_MAX / sizeof(double) / w->n_cols)

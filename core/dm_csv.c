@@ -663,16 +663,26 @@ int dm_csv_writer_note(dm_csv_writer *w, const char *text, dm_error *err) {
   return DM_OK;
 }
 
-int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
-  if (!w || !values)
-    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_row: NULL argument");
-  /* Checked first so that a refused row leaves no partial line behind. */
-  for (size_t j = 0; j < w->n_cols; j++)
+int dm_csv_row_finite(const char *path, size_t row_index,
+                      const char *const *names, const double *values, size_t n,
+                      dm_error *err) {
+  for (size_t j = 0; j < n; j++)
     if (!isfinite(values[j]))
       return dm_error_set(err, DM_EINTERNAL,
                           "%s: row %zu, column %zu ('%s'): NaN/inf cannot be "
                           "written",
-                          w->path, w->n_rows + 1, j + 1, w->names[j]);
+                          path, row_index + 1, j + 1, names[j]);
+  return DM_OK;
+}
+
+int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err) {
+  if (!w || !values)
+    return dm_error_set(err, DM_EINTERNAL, "dm_csv_writer_row: NULL argument");
+  /* Checked first so that a refused row leaves no partial line behind. */
+  int rc = dm_csv_row_finite(w->path, w->n_rows, (const char *const *)w->names,
+                             values, w->n_cols, err);
+  if (rc)
+    return rc;
   for (size_t j = 0; j < w->n_cols; j++) {
     /* The first column (time) exactly, in its shortest round-trip form, so
      * that close samples late in a long run stay distinct; values with 10

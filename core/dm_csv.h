@@ -80,6 +80,12 @@ int dm_csv_writer_note(dm_csv_writer *w, const char *text, dm_error *err);
 /* Writes n_cols values with %.10g; NaN/inf are refused (DM_EINTERNAL) since
  * dm_csv_read would refuse them too. */
 int dm_csv_writer_row(dm_csv_writer *w, const double *values, dm_error *err);
+/* The check every results writer makes before it takes a row: all n
+ * values finite, or DM_EINTERNAL naming the file, the row (row_index + 1)
+ * and the column (its number and names[j]). */
+int dm_csv_row_finite(const char *path, size_t row_index,
+                      const char *const *names, const double *values, size_t n,
+                      dm_error *err);
 /* fflush, fsync, fclose, rename; frees w even on error (the temp file is
  * then removed). */
 int dm_csv_writer_close(dm_csv_writer *w, dm_error *err);
