@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dm_builtin.h"
+#include "dm_record.h"
 #include "dm_sim.h"
 
 int dm_simexp_load(const char *model, const char *const *sets, size_t n_sets,
@@ -59,12 +60,6 @@ static size_t simexp_resample(const double *rows, size_t n_rows, size_t w,
   return filled;
 }
 
-/* The rows a run records: time, then one value per compared output. */
-typedef struct simexp_rows {
-  double *rows;
-  size_t n, cap, w;
-} simexp_rows;
-
 struct dm_simexp {
   const dm_experiment *e;
   const dm_data *data;
@@ -73,22 +68,6 @@ struct dm_simexp {
   int *target_h;       /* per target: its parameter handle */
   int *out_h;          /* per compared output: its output handle */
 };
-
-static int simexp_keep(void *user, double t, const double *v, dm_error *err) {
-  simexp_rows *r = user;
-  if (r->n == r->cap) {
-    size_t cap = r->cap ? 2 * r->cap : 1024;
-    double *p = realloc(r->rows, cap * r->w * sizeof *p);
-    if (!p)
-      return dm_error_set(err, DM_ENOMEM, "out of memory");
-    r->rows = p;
-    r->cap = cap;
-  }
-  double *row = r->rows + r->n++ * r->w;
-  row[0] = t;
-  memcpy(row + 1, v, (r->w - 1) * sizeof *v);
-  return DM_OK;
-}
 
 /* The first copy of file f: the model read with sets, driven by the
  * file's drive columns, its span and step, handles looked up. */
@@ -199,21 +178,23 @@ int dm_simexp_eval(dm_simexp *x, size_t f, const double *values,
   for (size_t k = 0; !rc && k < x->n_targets; k++)
     if (values && !isnan(values[k]))
       rc = dm_sim_set(s, x->target_h[k], values[k], err);
-  simexp_rows r = {.w = 1 + x->e->n_compare};
+  dm_record r = {.n_probes = x->e->n_compare};
+  size_t w = 1 + r.n_probes;
   if (!rc) {
     dm_sim_stats st = {0};
-    rc = dm_sim_run(s, x->out_h, x->e->n_compare, simexp_keep, &r, &st, err);
+    rc = dm_sim_run(s, x->out_h, x->e->n_compare, dm_record_values, &r, &st,
+                    err);
     out->steps = st.steps;
-    out->n_valid = simexp_resample(r.rows, r.n, r.w, d, out->pred);
+    out->n_valid = simexp_resample(r.rows, r.n, w, d, out->pred);
     if (!rc && out->n_valid < d->n)
-      rc =
-          dm_error_set(err, DM_EINTERNAL,
-                       "the run ended at t = %g s before the data's last "
-                       "time %g s",
-                       r.n ? r.rows[(r.n - 1) * r.w] : d->t[0], d->t[d->n - 1]);
+      rc = dm_error_set(err, DM_EINTERNAL,
+                        "the run ended at t = %g s before the data's last "
+                        "time %g s",
+                        r.n ? dm_record_row(&r, r.n - 1)[0] : d->t[0],
+                        d->t[d->n - 1]);
   }
   dm_sim_pool_give(x->pools[f], s);
-  free(r.rows);
+  dm_record_free(&r);
   return rc;
 }
 

@@ -8,6 +8,7 @@
 #include "cli_out.h"
 #include "dm_csv.h"
 #include "dm_file.h"
+#include "dm_record.h"
 #include "dm_sim.h"
 
 static const char regress_usage[] =
@@ -33,33 +34,6 @@ typedef struct regress_result {
   char msg[2200]; /* room for a whole dm_error message and a prefix */
 } regress_result;
 
-/* The samples of a run: rows of time and the outputs' values. */
-typedef struct regress_rec {
-  size_t n_cols, n, cap;
-  double *rows;
-} regress_rec;
-
-static int regress_sample(void *user, double t, const double *values,
-                          dm_error *err) {
-  regress_rec *r = user;
-  if (r->n == r->cap) {
-    size_t cap = r->cap ? 2 * r->cap : 256;
-    double *rows = realloc(r->rows, cap * r->n_cols * sizeof *rows);
-    if (!rows)
-      return dm_error_set(err, DM_ENOMEM, "out of memory");
-    r->rows = rows;
-    r->cap = cap;
-  }
-  double *row = r->rows + r->n++ * r->n_cols;
-  row[0] = t;
-  memcpy(row + 1, values, (r->n_cols - 1) * sizeof *values);
-  return DM_OK;
-}
-
-static const double *regress_row(const regress_rec *r, size_t i) {
-  return r->rows + i * r->n_cols;
-}
-
 /* Runs one model and compares (or writes) its reference. */
 static void regress_one(const char *dir, const char *refs, const char *file,
                         int update, double rtol, double atol,
@@ -74,14 +48,14 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   dm_sim *sim = NULL;
   const char **paths = NULL, **units = NULL;
   size_t n_probes = 0;
-  regress_rec s = {0};
+  dm_record s = {0};
   int rc = cli_sim_open(path, &timeout, timeout != NULL, &sim, &err);
   if (!rc)
     rc = cli_sim_columns(sim, &paths, &units, &n_probes, &err);
   size_t n_cols = n_probes + 1;
   if (!rc) {
-    s.n_cols = n_cols;
-    rc = dm_sim_run(sim, NULL, 0, regress_sample, &s, NULL, &err);
+    s.n_probes = n_cols - 1;
+    rc = dm_sim_run(sim, NULL, 0, dm_record_values, &s, NULL, &err);
   }
   if (rc) {
     snprintf(res->msg, sizeof res->msg, "cannot run: %s", err.msg);
@@ -94,7 +68,7 @@ static void regress_one(const char *dir, const char *refs, const char *file,
     if (!rc)
       rc = dm_csv_writer_open(&w, ref, n_cols, (const char *const *)cols, &err);
     for (size_t i = 0; !rc && i < s.n; i++)
-      rc = dm_csv_writer_row(w, regress_row(&s, i), &err);
+      rc = dm_csv_writer_row(w, dm_record_row(&s, i), &err);
     if (w && rc)
       dm_csv_writer_abort(w);
     else if (w)
@@ -148,7 +122,7 @@ static void regress_one(const char *dir, const char *refs, const char *file,
       scale = fmax(scale, fabs(csv.data[i * csv.n_cols + j]));
     for (size_t i = 0; i < csv.n_rows; i++) {
       double r = csv.data[i * csv.n_cols + j];
-      double v = regress_row(&s, i)[j];
+      double v = dm_record_row(&s, i)[j];
       double allowed = rtol * fabs(r) + atol * scale;
       double e = fabs(v - r) / (allowed > 0 ? allowed : 1e-300);
       if (j == 0 && v != r)
@@ -162,19 +136,19 @@ static void regress_one(const char *dir, const char *refs, const char *file,
   }
   if (!res->msg[0]) {
     double r = csv.data[wrow * csv.n_cols + wcol];
-    double v = regress_row(&s, wrow)[wcol];
+    double v = dm_record_row(&s, wrow)[wcol];
     res->ok = worst <= 1.0;
     snprintf(res->msg, sizeof res->msg,
              "worst %.3g of the tolerance: '%s' at t = %.9g s: %.10g vs "
              "reference %.10g",
-             worst, csv.names[wcol], regress_row(&s, wrow)[0], v, r);
+             worst, csv.names[wcol], dm_record_row(&s, wrow)[0], v, r);
   }
   free(refcol);
   dm_csv_free(&csv);
 done:
   free(paths);
   free(units);
-  free(s.rows);
+  dm_record_free(&s);
   dm_sim_close(sim);
 }
 

@@ -16,6 +16,9 @@ typedef struct dm_record {
 /* A dm_sample_fn (dm_solver.h) with user = the dm_record: appends a row. */
 int dm_record_sample(void *user, double t, const double *y, const double *yp,
                      dm_error *err);
+/* A dm_sim_sample_fn (dm_sim.h) with user = the dm_record (n_probes
+ * values per row; net and probes unused): appends a row. */
+int dm_record_values(void *user, double t, const double *values, dm_error *err);
 /* Row i, or column j (0: time) of row i. */
 static inline double *dm_record_row(const dm_record *r, size_t i) {
   return r->rows + i * (1 + r->n_probes);
