@@ -89,6 +89,21 @@ static void smooth_setup_h(smooth_sys *s, const double *t) {
   }
 }
 
+/* (Q gamma)_i, with gamma (s->x, the interior curvatures) zero at both
+ * ends. */
+static double smooth_qg(const smooth_sys *s, size_t i) {
+  const double *x = s->x;
+  size_t n = s->n;
+  double qg = 0.0;
+  if (i >= 2)
+    qg += x[i - 2] / s->h[i - 1];
+  if (i >= 1 && i + 1 < n)
+    qg -= x[i - 1] * (1.0 / s->h[i - 1] + 1.0 / s->h[i]);
+  if (i + 2 < n)
+    qg += x[i] / s->h[i];
+  return qg;
+}
+
 /* Solves (R + alpha Q^T Q) gamma = Q^T y; returns the RMS of
  * y - g = alpha Q gamma, or -1 if the factorization broke down. */
 static double smooth_solve(smooth_sys *s, double alpha) {
@@ -127,14 +142,7 @@ static double smooth_solve(smooth_sys *s, double alpha) {
   }
   double ss = 0.0;
   for (size_t i = 0; i < n; i++) {
-    /* (Q gamma)_i with gamma zero at both ends */
-    double qg = 0.0;
-    if (i >= 2)
-      qg += x[i - 2] / s->h[i - 1];
-    if (i >= 1 && i + 1 < n)
-      qg -= x[i - 1] * (1.0 / s->h[i - 1] + 1.0 / s->h[i]);
-    if (i + 2 < n)
-      qg += x[i] / s->h[i];
+    double qg = smooth_qg(s, i);
     double r = alpha * qg;
     ss += r * r;
   }
@@ -147,13 +155,7 @@ static void smooth_result(const smooth_sys *s, double alpha, double *g,
   size_t n = s->n;
   const double *x = s->x;
   for (size_t i = 0; i < n; i++) {
-    double qg = 0.0;
-    if (i >= 2)
-      qg += x[i - 2] / s->h[i - 1];
-    if (i >= 1 && i + 1 < n)
-      qg -= x[i - 1] * (1.0 / s->h[i - 1] + 1.0 / s->h[i]);
-    if (i + 2 < n)
-      qg += x[i] / s->h[i];
+    double qg = smooth_qg(s, i);
     g[i] = s->y[i] - alpha * qg;
     m2[i] = i >= 1 && i + 1 < n ? x[i - 1] : 0.0;
   }
