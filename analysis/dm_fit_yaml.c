@@ -59,5 +59,13 @@ int dm_fit_write_yaml(const char *path, const char *model,
     }
   if (!e->n_free)
     fprintf(f, "  {}\n");
+  /* the fit section's starts at the fitted values (the bounds merge from
+   * the model): refitting starts at the optimum, and `fit --max-iter 0`
+   * predicts with the fitted model, not with the base's initial values.
+   * %.17g keeps a value on its bound inside [min, max]. */
+  if (e->n_free)
+    fprintf(f, "fit:\n");
+  for (size_t k = 0; k < e->n_free; k++)
+    fprintf(f, "  \"%s\": {initial: %.17g}\n", e->free[k].name, res->value[k]);
   return dm_file_commit(h, err);
 }

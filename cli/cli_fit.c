@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "dm_csv.h"
 #include "dm_file.h"
 #include "dm_fit.h"
 #include "dm_group.h"
@@ -322,6 +323,67 @@ static int fit_write_json(const char *path, const dm_study *s,
   return dm_file_commit(h, err);
 }
 
+/* DIR/trace_K.csv per data file: time, and per compared signal the
+ * measured value, the fitted model's (with its sensor offset: pred holds
+ * it) and their difference, in SI, so that the fit can be plotted again
+ * and its misfit read where it lives. Rows the model did not reach are
+ * left out. */
+static int fit_write_traces(const char *dir, const dm_study *s,
+                            const dm_fit_result *r, dm_error *err) {
+  size_t nc = s->e.n_compare, ncol = 1 + 3 * nc;
+  char **names = calloc(ncol, sizeof *names);
+  double *row = malloc(ncol * sizeof *row);
+  int rc = names && row
+               ? DM_OK
+               : dm_error_set(err, DM_ENOMEM, "out of memory for the traces");
+  if (!rc && !(names[0] = strdup("time [s]")))
+    rc = dm_error_set(err, DM_ENOMEM, "out of memory for the traces");
+  static const char *const what[3] = {"measured", "model", "residual"};
+  for (size_t c = 0; !rc && c < nc; c++)
+    for (int w = 0; !rc && w < 3; w++) {
+      const dm_exp_compare *cp = &s->e.compare[c];
+      size_t len = strlen(cp->column) + strlen(cp->unit) + 16;
+      char *nm = malloc(len);
+      if (!nm) {
+        rc = dm_error_set(err, DM_ENOMEM, "out of memory for the traces");
+        break;
+      }
+      snprintf(nm, len, "%s %s [%s]", cp->column, what[w], cp->unit);
+      names[1 + 3 * c + (size_t)w] = nm;
+    }
+  for (size_t f = 0; !rc && f < s->n_data; f++) {
+    const dm_data *d = &s->data[f];
+    char path[4096];
+    dm_csv_writer *w;
+    snprintf(path, sizeof path, "%s/trace_%zu.csv", dir, f + 1);
+    if ((rc = dm_csv_writer_open(&w, path, ncol, (const char *const *)names,
+                                 err)))
+      break;
+    for (size_t i = 0; !rc && i < d->n; i++) {
+      int ok = 1;
+      row[0] = d->t[i];
+      for (size_t c = 0; c < nc; c++) {
+        double m = r->pred[f * nc + c][i];
+        ok &= isfinite(m);
+        row[1 + 3 * c] = d->meas[c][i];
+        row[2 + 3 * c] = m;
+        row[3 + 3 * c] = d->meas[c][i] - m;
+      }
+      if (ok)
+        rc = dm_csv_writer_row(w, row, err);
+    }
+    if (rc)
+      dm_csv_writer_abort(w);
+    else
+      rc = dm_csv_writer_close(w, err);
+  }
+  for (size_t k = 0; names && k < ncol; k++)
+    free(names[k]);
+  free(names);
+  free(row);
+  return rc;
+}
+
 int cli_fit_check_finite(const dm_fit_result *r, double noise, dm_error *err) {
   const char *what = NULL, *name = "";
   double bad = 0;
@@ -458,8 +520,11 @@ int cli_fit(int argc, char **argv) {
     snprintf(path, sizeof path, "%s/fitted.yaml", dir);
     rc = dm_fit_write_yaml(path, s.model, &s.e, &r, "the fitted model", &err);
   }
+  if (!rc)
+    rc = fit_write_traces(dir, &s, &r, &err);
   if (!rc && !a.quiet)
-    printf("wrote %s/fit.json and %s/fitted.yaml\n", dir, dir);
+    printf("wrote %s/fit.json, %s/fitted.yaml and the traces %s/trace_K.csv\n",
+           dir, dir, dir);
   dm_fit_result_free(&r, s.n_data * s.e.n_compare);
   dm_study_free(&s);
   cli_fit_args_free(&a);

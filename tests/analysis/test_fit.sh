@@ -78,6 +78,21 @@ expect "mu[thin] $m1 is the first group's 0.031" awk -v a="$m1" 'BEGIN { exit !(
 expect "mu[thick] $m2 is the second group's 0.05" awk -v a="$m2" 'BEGIN { exit !(a > 0.0485 && a < 0.0515) }'
 expect "fitted.yaml runs" "$damper" run out/fitted.yaml -q -o f.csv
 expect "fitted.yaml holds the value" grep -q "mu: $(echo "$mu" | cut -c1-6)" out/fitted.yaml
+# the traces: measured, model (with its offset) and residual per sample;
+# their RMS is the fit's, and residual = measured - model
+expect "trace_1.csv has a row per sample" [ "$(wc -l <out/trace_1.csv)" -eq 1002 ]
+expect "trace header" [ "$(head -1 out/trace_1.csv)" = "time [s],dp measured [Pa],dp model [Pa],dp residual [Pa]" ]
+rms=$(sed -n 's/.*"train_rms": \([^,]*\),.*/\1/p' out/fit.json)
+expect "the traces' residual RMS is the fit's $rms and residual = measured - model (to the 10 digits written)" \
+  awk -F, -v r="$rms" 'NR > 1 { s += $4 * $4; n++; d = $2 - $3 - $4; if (d < 0) d = -d; if (d > m) m = d }
+    END { q = sqrt(s / n) / r - 1; if (q < 0) q = -q; exit !(q < 1e-6 && m < 1e-3) }' out/trace_1.csv
+# fitted.yaml starts its fit at the fitted values: a prediction with it is
+# the fit (the same error, the same offset), not the base's initial values
+"$damper" fit out/fitted.yaml --data data.csv --max-iter 0 -o outf >fitf.log 2>&1
+expect "a prediction with fitted.yaml exits 0" [ $? -eq 0 ]
+rmsf=$(sed -n 's/.*"train_rms": \([^,]*\),.*/\1/p' outf/fit.json)
+expect "the prediction's error $rmsf is the fit's $rms" \
+  awk -v a="$rmsf" -v b="$rms" 'BEGIN { d = a / b - 1; if (d < 0) d = -d; exit !(d < 1e-6) }'
 
 # bad input: exact first line of stderr and exit code
 check() {
