@@ -8,7 +8,7 @@
  *                loaded annulus (a Dahl presliding state)
  *   y[5] = p_r   p_e through a first-order filter: its rate is the
  *                sliding rate of the discs
- *   y[6] = x     lift state (disc dynamics only; 0 when quasi-static)
+ *   y[6] = x     lift state (disc dynamics or lag; 0 when quasi-static)
  *   y[7] = v     lift rate (disc dynamics only)
  * Residual, with dp_v = p_s - p_b the pressure difference on the stack and
  * L(p) the lift law of the stack (stack.h, smoothed at its kinks):
@@ -24,7 +24,12 @@
  *          a root function when p_r' reverses
  *   F[5] = t_rate p_r' + p_r - p_e
  *   F[6] = tau x' + x, F[7] = tau v' + v             quasi-static, or
- *   F[6] = x' - v, F[7] = m v' + c v - A_eff (dp_v - p_f - p_e)
+ *   F[6] = x' - v, F[7] = m v' + c v - A_eff (dp_v - p_f - p_e)  dynamics,
+ *   or with the lag (tau_open, tau_close > 0) the lift x follows L(p_e)
+ *   at first order, faster opening than closing (the squeeze film under
+ *   the closing discs), and the gap's area is pi D x:
+ *   F[6] = tau(d) x' - d, d = L(p_e) - x, tau(d) blending tau_close
+ *   (d < 0) into tau_open (d > 0) over shim_lag_w.
  * shim_stack_thermal (also here): the same with a port heat after b
  * (local 2 = T [K]; the internal unknowns move up by one); the gap law's
  * mu is the viscosity at T_ref and follows T (thermal_visc.h), and
@@ -61,6 +66,8 @@ enum {
   SHIM_C_EFF,
   SHIM_DP_SMOOTH,
   SHIM_T_RATE,
+  SHIM_TAU_OPEN,
+  SHIM_TAU_CLOSE,
   SHIM_NPARAMS
 };
 
@@ -91,6 +98,9 @@ static const double shim_rate_th = 0.1;
  * least shim_w_min [Pa]. */
 static const double shim_w_rel = 0.01;
 static const double shim_w_min = 1e4;
+/* The lag's time constant turns from tau_close to tau_open over this
+ * lift difference L(p_e) - x [m] (smooth, so that Newton sees no kink). */
+static const double shim_lag_w = 1e-6;
 
 static const dm_port_def shim_ports[] = {
     {"a", DM_HYDRAULIC, 0u,
@@ -177,7 +187,13 @@ static const dm_port_def shim_ports[] = {
           "t_rate", "s", 1e-5,                                                 \
           "time constant of the filter that gives the sliding rate of "        \
           "the discs [s]: friction follows the stack's motion with this "      \
-          "lag; keep it far below the time scales of the excitation")
+          "lag; keep it far below the time scales of the excitation"),         \
+      DM_REAL("tau_open", "s", 0.0, 0.0, HUGE_VAL,                             \
+              "time constant of the lift following its quasi-static value "    \
+              "while opening [s]; 0 (with tau_close 0): no lag"),              \
+      DM_REAL("tau_close", "s", 0.0, 0.0, HUGE_VAL,                            \
+              "time constant of the lift while closing [s] (the squeeze "      \
+              "film under the discs makes it the slower one)")
 
 static const dm_param_def shim_params[] = {SHIM_PARAMS};
 _Static_assert(sizeof shim_params / sizeof shim_params[0] == SHIM_NPARAMS,
@@ -193,7 +209,7 @@ static const dm_var_def shim_vars[] = {
     {"p_rate", "Pa", 1, 1e5,
      "the elastic pressure through a first-order filter (t_rate): its rate "
      "drives the sliding of the discs"},
-    {"x", "m", 1, 1e-4, "lift (disc dynamics only, else 0)"},
+    {"x", "m", 1, 1e-4, "lift (disc dynamics or lag only, else 0)"},
     {"v", "m/s", 1, 1e-2, "lift rate (disc dynamics only, else 0)"},
 };
 
@@ -242,6 +258,7 @@ typedef struct shim_data {
   double A_eff, D_seat, p_open;
   double w; /* kink half-width in use [Pa] */
   int dynamic;
+  int lag;   /* tau_open, tau_close > 0: the lift lags L(p_e) */
   int sigma; /* sliding direction: +1 opening, -1 closing (discrete) */
 } shim_data;
 
@@ -468,6 +485,15 @@ static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
   if (!d->dynamic && p[SHIM_C_EFF] > 0.0)
     return dm_error_set(err, DM_EINPUT,
                         "parameter c_eff needs a moving mass m_eff > 0");
+  d->lag = p[SHIM_TAU_OPEN] > 0.0 || p[SHIM_TAU_CLOSE] > 0.0;
+  if (d->lag && !(p[SHIM_TAU_OPEN] > 0.0 && p[SHIM_TAU_CLOSE] > 0.0))
+    return dm_error_set(err, DM_EINPUT,
+                        "parameters tau_open and tau_close: both > 0 for a "
+                        "lagging lift, or both 0");
+  if (d->lag && d->dynamic)
+    return dm_error_set(err, DM_EINPUT,
+                        "parameters tau_open/tau_close and m_eff: a lagging "
+                        "lift or disc dynamics, not both");
 
   static const int qs[][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3},
                               {2, 0}, {2, 1}, {2, 2}, {2, 3}, {3, 1}, {3, 2},
@@ -477,8 +503,14 @@ static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
                               {2, 0}, {2, 1}, {2, 2}, {2, 3}, {3, 3}, {3, 6},
                               {4, 3}, {4, 4}, {4, 5}, {5, 3}, {5, 5}, {6, 6},
                               {6, 7}, {7, 1}, {7, 2}, {7, 3}, {7, 4}, {7, 7}};
-  const int(*pat)[2] = d->dynamic ? dy : qs;
-  size_t np = d->dynamic ? sizeof dy / sizeof dy[0] : sizeof qs / sizeof qs[0];
+  static const int lg[][2] = {{0, 1}, {0, 2}, {0, 6}, {1, 1}, {1, 2}, {1, 6},
+                              {2, 0}, {2, 1}, {2, 2}, {2, 6}, {3, 1}, {3, 2},
+                              {3, 3}, {3, 4}, {4, 3}, {4, 4}, {4, 5}, {5, 3},
+                              {5, 5}, {6, 3}, {6, 6}, {7, 7}};
+  const int(*pat)[2] = d->dynamic ? dy : d->lag ? lg : qs;
+  size_t np = d->dynamic ? sizeof dy / sizeof dy[0]
+              : d->lag   ? sizeof lg / sizeof lg[0]
+                         : sizeof qs / sizeof qs[0];
   for (size_t k = 0; k < np; k++)
     if ((rc = dm_builder_depends(b, shim_idx(pat[k][0], off),
                                  shim_idx(pat[k][1], off))))
@@ -513,7 +545,9 @@ static int shim_init(dm_instance *inst, double t0, double *y, double *yp,
   y[SHIM_PE] = y[SHIM_PA] - y[SHIM_PB];
   y[SHIM_PF] = 0.0;
   y[SHIM_PR] = y[SHIM_PE];
-  y[SHIM_X] = d->dynamic ? shim_pel_inverse(d, y[SHIM_PE]) : 0.0;
+  y[SHIM_X] = d->dynamic ? shim_pel_inverse(d, y[SHIM_PE])
+              : d->lag   ? shim_pw_eval(&d->lift, y[SHIM_PE], NULL)
+                         : 0.0;
   y[SHIM_V] = 0.0;
   d->sigma = 1; /* the stack is first loaded */
   for (int k = SHIM_PS; k < SHIM_N; k++)
@@ -526,7 +560,9 @@ typedef struct shim_eval {
   double Qg, gg, gA; /* gap flow, dQ/d(p_s - p_b), dQ/dA */
   double gmu;        /* dQ/dmu */
   double r, dr;      /* share of the drop across the gap, dr/dA */
-  double L, dL;      /* lift and dL/dp_e */
+  double L, dL;      /* quasi-static lift L(p_e) and dL/dp_e */
+  double x;          /* the gap's lift: L, or the lagging state */
+  double tau, dtau;  /* lag: tau(d) and dtau/dd */
   double phi, dphi;  /* friction bound */
   double sl, dsl;    /* slip rate per Pa */
   double sigma;      /* sliding direction */
@@ -541,7 +577,15 @@ static void shim_compute(const dm_instance *inst, const dm_eval *ev, double mu,
   const shim_data *d = inst->data;
   const dm_orifice_law gap = shim_law(p, mu);
   e->L = shim_pw_eval(&d->lift, y[SHIM_PE], &e->dL);
-  const double A = shim_pi * d->D_seat * e->L + p[SHIM_A_LEAK];
+  e->x = d->lag ? y[SHIM_X] : e->L;
+  e->tau = e->dtau = 0.0;
+  if (d->lag) {
+    const double th = tanh((e->L - e->x) / shim_lag_w);
+    const double h = 0.5 * (p[SHIM_TAU_OPEN] - p[SHIM_TAU_CLOSE]);
+    e->tau = 0.5 * (p[SHIM_TAU_OPEN] + p[SHIM_TAU_CLOSE]) + h * th;
+    e->dtau = h * (1.0 - th * th) / shim_lag_w;
+  }
+  const double A = shim_pi * d->D_seat * e->x + p[SHIM_A_LEAK];
   e->Qg = dm_orifice_flow_mu(&gap, A, y[SHIM_PS] - y[SHIM_PB], &e->gg, &e->gA,
                              &e->gmu);
   /* Eqs. 3.12 = 3.13: (Cp Ap)^2 (p_a - p_s) = (Cg A)^2 (p_s - p_b) */
@@ -579,7 +623,8 @@ static int shim_residual_mu(dm_instance *inst, const dm_eval *ev, double mu,
                 d->A_eff * (dpv - y[SHIM_PF] - y[SHIM_PE]);
   } else {
     F[SHIM_PE] = y[SHIM_PE] - (dpv - y[SHIM_PF]);
-    F[SHIM_X] = shim_tau * yp[SHIM_X] + y[SHIM_X];
+    F[SHIM_X] = d->lag ? e.tau * yp[SHIM_X] - (e.L - y[SHIM_X])
+                       : shim_tau * yp[SHIM_X] + y[SHIM_X];
     F[SHIM_V] = shim_tau * yp[SHIM_V] + y[SHIM_V];
   }
   for (int k = 0; k < SHIM_N; k++)
@@ -599,20 +644,22 @@ static int shim_jacobian_mu(dm_instance *inst, const dm_eval *ev, double cj,
   shim_eval e;
   shim_compute(inst, ev, mu, &e);
 #define SJ(r, c) J[(r)*SHIM_N + (c)]
-  /* the flow Q_g(p_s - p_b, A(L(p_e))) in at a and out at b */
-  const double dA_dpe = shim_pi * d->D_seat * e.dL;
-  const double dQg_dpe = e.gA * dA_dpe;
+  /* the flow Q_g(p_s - p_b, A(x)) in at a and out at b, with the gap's
+   * lift x = L(p_e), or the lagging state */
+  const int ax = d->lag ? SHIM_X : SHIM_PE;
+  const double dA_dx = shim_pi * d->D_seat * (d->lag ? 1.0 : e.dL);
+  const double dQg_dx = e.gA * dA_dx;
   SJ(SHIM_PA, SHIM_PS) = e.gg;
   SJ(SHIM_PA, SHIM_PB) = -e.gg;
-  SJ(SHIM_PA, SHIM_PE) = dQg_dpe;
+  SJ(SHIM_PA, ax) = dQg_dx;
   SJ(SHIM_PB, SHIM_PS) = -e.gg;
   SJ(SHIM_PB, SHIM_PB) = e.gg;
-  SJ(SHIM_PB, SHIM_PE) = -dQg_dpe;
+  SJ(SHIM_PB, ax) = -dQg_dx;
   /* the pressure split p_s - p_b = r(A) (p_a - p_b) */
   SJ(SHIM_PS, SHIM_PA) = -e.r;
   SJ(SHIM_PS, SHIM_PS) = 1.0;
   SJ(SHIM_PS, SHIM_PB) = -1.0 + e.r;
-  SJ(SHIM_PS, SHIM_PE) = -e.dr * dA_dpe * (y[SHIM_PA] - y[SHIM_PB]);
+  SJ(SHIM_PS, ax) = -e.dr * dA_dx * (y[SHIM_PA] - y[SHIM_PB]);
   /* friction state: delta p_f' - sl(p_e) p_r' (phi(p_e) - sigma p_f) */
   const double prp = yp[SHIM_PR], g = e.phi - e.sigma * y[SHIM_PF];
   SJ(SHIM_PF, SHIM_PE) = -(e.dsl * g + e.sl * e.dphi) * prp;
@@ -636,7 +683,12 @@ static int shim_jacobian_mu(dm_instance *inst, const dm_eval *ev, double cj,
     SJ(SHIM_PE, SHIM_PS) = -1.0;
     SJ(SHIM_PE, SHIM_PB) = 1.0;
     SJ(SHIM_PE, SHIM_PF) = 1.0;
-    SJ(SHIM_X, SHIM_X) = cj * shim_tau + 1.0;
+    if (d->lag) { /* tau(d) x' - d, d = L(p_e) - x */
+      const double xp = yp[SHIM_X];
+      SJ(SHIM_X, SHIM_X) = cj * e.tau - e.dtau * xp + 1.0;
+      SJ(SHIM_X, SHIM_PE) = (e.dtau * xp - 1.0) * e.dL;
+    } else
+      SJ(SHIM_X, SHIM_X) = cj * shim_tau + 1.0;
     SJ(SHIM_V, SHIM_V) = cj * shim_tau + 1.0;
   }
 #undef SJ
@@ -687,13 +739,13 @@ static void shim_output_mu(dm_instance *inst, const dm_eval *ev, double mu,
   shim_compute(inst, ev, mu, &e);
   out[0] = e.Qg;
   out[1] = y[SHIM_PA] - y[SHIM_PB];
-  out[2] = e.L;
+  out[2] = e.x;
   out[3] = y[SHIM_PS];
   out[4] = d->A_eff * y[SHIM_PF];
   out[5] = y[SHIM_PF];
   out[6] = y[SHIM_PE];
   out[7] = shim_pw_eval(&d->ntot, y[SHIM_PE], NULL);
-  out[8] = d->dynamic ? y[SHIM_V] : e.dL * yp[SHIM_PE];
+  out[8] = d->dynamic ? y[SHIM_V] : d->lag ? yp[SHIM_X] : e.dL * yp[SHIM_PE];
 }
 
 static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
@@ -777,14 +829,16 @@ static int shim_thermal_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
   int rc = dm_thermal_visc_check(inst->p + SHIM_NPARAMS, err);
   if (rc || (rc = shim_setup_off(inst, b, 1, err)))
     return rc;
-  /* the gap flow feels T; the heat row is -(p_a - p_b) Q(p_s - p_b, p_e, T) */
+  /* the gap flow feels T; the heat row is -(p_a - p_b) Q(p_s - p_b, x, T)
+   * with the gap's lift x = L(p_e) or the lagging state */
+  const int lag = ((const shim_data *)inst->data)->lag;
   const int heat[][2] = {{SHIM_PA, SHIM_HEAT},
                          {SHIM_PB, SHIM_HEAT},
                          {SHIM_HEAT, SHIM_PA},
                          {SHIM_HEAT, SHIM_PB},
                          {SHIM_HEAT, SHIM_HEAT},
                          {SHIM_HEAT, shim_idx(SHIM_PS, 1)},
-                         {SHIM_HEAT, shim_idx(SHIM_PE, 1)}};
+                         {SHIM_HEAT, shim_idx(lag ? SHIM_X : SHIM_PE, 1)}};
   return dm_builder_depends_list(b, heat, sizeof heat / sizeof heat[0], err);
 }
 
@@ -835,7 +889,8 @@ static int shim_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
   shim_compute(inst, &be, mu, &e);
   const shim_data *d = inst->data;
   const double dQ_dT = e.gmu * dmu;
-  const double dQ_dpe = e.gA * shim_pi * d->D_seat * e.dL;
+  /* the gap's area follows x: L(p_e), or the lagging state */
+  const double dQ_dx = e.gA * shim_pi * d->D_seat * (d->lag ? 1.0 : e.dL);
   const double dp = ev->y[SHIM_PA] - ev->y[SHIM_PB];
 #define TJ(r, c) J[(r)*SHIM_NT + (c)]
   TJ(SHIM_PA, SHIM_HEAT) = dQ_dT;
@@ -844,7 +899,7 @@ static int shim_thermal_jacobian(dm_instance *inst, const dm_eval *ev,
   TJ(SHIM_HEAT, SHIM_PA) = -e.Qg;
   TJ(SHIM_HEAT, SHIM_PB) = e.Qg + dp * e.gg;
   TJ(SHIM_HEAT, shim_idx(SHIM_PS, 1)) = -dp * e.gg;
-  TJ(SHIM_HEAT, shim_idx(SHIM_PE, 1)) = -dp * dQ_dpe;
+  TJ(SHIM_HEAT, shim_idx(d->lag ? SHIM_X : SHIM_PE, 1)) = -dp * dQ_dx;
   TJ(SHIM_HEAT, SHIM_HEAT) = -dp * dQ_dT;
 #undef TJ
   for (int k = 0; k < SHIM_NT * SHIM_NT; k++)

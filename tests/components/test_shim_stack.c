@@ -6,6 +6,8 @@
  *  - with disc friction the loop opens with p_up > p_down, and its width H
  *    (paper Eq. 5) grows with the preload (paper Fig. 13);
  *  - with disc mass the slow bench gives the quasi-static curve;
+ *  - with a lag, a step of the drop gives the first-order closed forms,
+ *    with the opening and the closing time constants;
  *  - analytic Jacobian against differences at the opening point, at the
  *    stop and at zero sliding rate. */
 #include <stdlib.h>
@@ -245,6 +247,54 @@ static void test_bench_dynamic(void) {
   bench_free(&dy);
 }
 
+/* A step of the drop on a lagging stack (tests/models/valve_lag_step.yaml):
+ * the lift rises to L1 with tau_open and falls back with tau_close, as
+ * the first-order closed forms have it. */
+static void test_lag_step(void) {
+  const char *paths[] = {"valve.lift"};
+  dm_runsim s;
+  if (dm_runsim_run(&s, MODELS "valve_lag_step.yaml", NULL, 0, paths, 1)) {
+    CHECK(0, "valve_lag_step.yaml: %s", s.err.msg);
+    dm_runsim_free(&s);
+    return;
+  }
+  const double to = 0.3e-3, tc = 1.2e-3, t1 = 1.005e-3, t2 = 11.005e-3;
+  double L1 = 0, worst_o = 0, worst_c = 0;
+  for (size_t k = 0; k < s.n; k++)
+    if (fabs(s.t[k] - 10.9e-3) < 1e-9)
+      L1 = s.v[k];
+  CHECK(L1 > 1e-5, "the stack did not open: lift %g at 10.9 ms", L1);
+  for (size_t k = 0; k < s.n; k++) {
+    double t = s.t[k], x = s.v[k];
+    if (t > t1 && t < t1 + 5 * to)
+      worst_o = fmax(worst_o, fabs(x - L1 * (1 - exp(-(t - t1) / to))) / L1);
+    if (t > t2 && t < t2 + 3 * tc)
+      worst_c = fmax(worst_c, fabs(x - L1 * exp(-(t - t2) / tc)) / L1);
+  }
+  printf("lagging lift, step to %.4f mm: opening within %.2e of "
+         "L1 (1 - exp(-t/%.1f ms)), closing within %.2e of L1 exp(-t/%.1f "
+         "ms)\n",
+         L1 * 1e3, worst_o, to * 1e3, worst_c, tc * 1e3);
+  /* the tanh blend of the time constants acts only within a few um of
+   * the target: a few percent of L1 near the end of each transient */
+  CHECK(worst_o < 0.015, "opening off the closed form by %g", worst_o);
+  CHECK(worst_c < 0.015, "closing off the closed form by %g", worst_c);
+  /* swapping the constants gives another curve: the test can tell */
+  double at_o = 0, at_c = 0;
+  for (size_t k = 0; k < s.n; k++) {
+    if (fabs(s.t[k] - (t1 + to)) < 2.6e-5)
+      at_o = s.v[k] / L1;
+    if (fabs(s.t[k] - (t2 + tc)) < 2.6e-5)
+      at_c = s.v[k] / L1;
+  }
+  printf("  at t = tau: opened to %.3f (1 - 1/e = 0.632), closed to %.3f "
+         "(1/e = 0.368)\n",
+         at_o, at_c);
+  CHECK(fabs(at_o - 0.632) < 0.015, "opened to %g of L1 at tau_open", at_o);
+  CHECK(fabs(at_c - 0.368) < 0.015, "closed to %g of L1 at tau_close", at_c);
+  dm_runsim_free(&s);
+}
+
 /* ---- Jacobians at the special points ---------------------------------- */
 
 static const char *jac_valve =
@@ -304,6 +354,7 @@ static void jac_at(const char *what, const char *extra, double pe, double x,
         y[in->gidx[6]] = x;
         y[in->gidx[7]] = 0.0;
         yp[in->gidx[3]] = rate;
+        yp[in->gidx[6]] = 1e-3 * sgn[i]; /* the lift's rate (lag, dynamics) */
         yp[in->gidx[5]] = rate * sgn[i];
         yp[in->gidx[4]] = 2e5 * sgn[i];
         double cj = c == 0 ? 0.0 : c == 1 ? 1e3 : 1e6;
@@ -349,8 +400,10 @@ static void test_jacobians(void) {
   printf("Jacobian points: opening %.3f bar, stop %.3f bar\n", p_open * 1e-5,
          p_stop * 1e-5);
   CHECK(s->seg[s->n_seg - 1].on[s->i_stop], "last segment not on the stop");
-  const char *modes[] = {"m_eff: 0", "m_eff: 0.5 g"};
-  for (int md = 0; md < 2; md++) {
+  const char *modes[] = {"m_eff: 0", "m_eff: 0.5 g",
+                         "tau_open: 0.2 ms\n    tau_close: 1 ms"};
+  const char *mode_names[] = {"q-s", "dynamic", "lag"};
+  for (int md = 0; md < 3; md++) {
     char what[96];
     const double pts[] = {p_open, p_open - 0.5 * w, p_open + 0.5 * w, p_stop,
                           p_stop + 0.7 * w};
@@ -362,11 +415,12 @@ static void test_jacobians(void) {
     const char *names[] = {"at the opening", "opening - w/2", "opening + w/2",
                            "at the stop", "stop + 0.7 w"};
     for (int i = 0; i < 5; i++) {
-      snprintf(what, sizeof what, "%s, %s", names[i], md ? "dynamic" : "q-s");
-      jac_at(what, modes[md], pts[i], md ? xs[i] : 0.0, 3e5);
+      snprintf(what, sizeof what, "%s, %s", names[i], mode_names[md]);
+      /* the lag's state a little off its target, within the blend */
+      jac_at(what, modes[md], pts[i], md ? xs[i] + (md == 2) * 0.3e-6 : 0.0,
+             3e5);
     }
-    snprintf(what, sizeof what, "zero sliding rate, %s",
-             md ? "dynamic" : "q-s");
+    snprintf(what, sizeof what, "zero sliding rate, %s", mode_names[md]);
     jac_at(what, modes[md], 0.5 * (p_open + p_stop), md ? 0.5 * g.y_max : 0.0,
            0.0);
   }
@@ -378,6 +432,7 @@ int main(void) {
   test_bench_frictionless();
   test_bench_friction();
   test_bench_dynamic();
+  test_lag_step();
   test_jacobians();
   return dm_test_end();
 }
