@@ -32,11 +32,13 @@
  * See docs/components/shim_stack.md and docs/components/shim_stack_thermal.md.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "dm_component.h"
 #include "flow_law.h"
 #include "stack.h"
+#include "stack_fe.h"
 #include "thermal_visc.h"
 
 enum {
@@ -180,6 +182,34 @@ static const dm_port_def shim_ports[] = {
           "lag; keep it far below the time scales of the excitation")
 
 static const dm_param_def shim_params[] = {SHIM_PARAMS};
+
+/* shim_stack_fe: the discretized discs (stack_fe.h) after the common
+ * table. */
+enum {
+  SHIM_N_ELEM = SHIM_NPARAMS,
+  SHIM_MEMBRANE,
+  SHIM_DP_MAX,
+  SHIM_FE_NPARAMS
+};
+
+static const dm_param_def shim_fe_params[] = {
+    SHIM_PARAMS,
+    {"n_elem", "1", 16.0, 2.0, 256.0,
+     "plate elements over the largest disc's free span (clamp to rim); the "
+     "load, seat and rim radii are nodes",
+     DM_PARAM_REAL, DM_PARAM_INTEGER},
+    {"membrane", "1", 1.0, 0.0, 1.0,
+     "1: von Karman membrane stretching of every disc (stiffens once the "
+     "deflection nears the thickness); 0: bending only",
+     DM_PARAM_REAL, DM_PARAM_INTEGER},
+    DM_REAL_POS("dp_max", "Pa", 300e5,
+                "the stack's path is traced from 0 to this pressure "
+                "difference [Pa]; beyond it the lift law goes on with its "
+                "last slope"),
+};
+_Static_assert(sizeof shim_fe_params / sizeof shim_fe_params[0] ==
+                   SHIM_FE_NPARAMS,
+               "shim_stack_fe parameter table out of step with its enum");
 _Static_assert(sizeof shim_params / sizeof shim_params[0] == SHIM_NPARAMS,
                "shim_stack parameter table out of step with its enum");
 
@@ -207,8 +237,11 @@ static const dm_var_def shim_vars[] = {
        "effective area)"},                                                     \
       {"p_friction", "Pa", "friction pressure"},                               \
       {"p_elastic", "Pa", "elastic pressure"},                                 \
-      {"N_discs", "N", "sum of the contact forces between discs"}, {           \
-    "v", "m/s", "lift rate"                                                    \
+      {"N_discs", "N", "sum of the contact forces between discs"},             \
+      {"v", "m/s", "lift rate"}, {                                             \
+    "V_swept", "m^3",                                                          \
+        "volume swept by the loaded face since dp = 0, at the elastic "        \
+        "pressure (friction work is the integral of p_friction dV_swept)"      \
   }
 
 static const dm_output_def shim_outputs[] = {SHIM_OUTPUTS};
@@ -239,6 +272,7 @@ typedef struct shim_data {
   shim_pw slip; /* slip rate s(p_e) [m/Pa] */
   shim_pw ntot; /* normal load between the discs [N] */
   shim_pw pel;  /* P(x) [Pa], dynamic mode */
+  shim_pw vol;  /* swept volume of the loaded face V(p_e) [m^3] */
   double A_eff, D_seat, p_open;
   double w; /* kink half-width in use [Pa] */
   int dynamic;
@@ -351,10 +385,13 @@ static int shim_tables(shim_data *d, const dm_stack *s, const double *p,
   double ya = 0.0, sa = 0.0, fa = 0.0, fsa = 0.0, la = 0.0;
   double n1, n0 = shim_seg_normal(s, 0, &n1);
   d->ntot.f0 = n0; /* below dp = 0: the state at dp = 0 */
-  double na = n0, nsa = 0.0;
+  double na = n0, nsa = 0.0, va = 0.0, vsa = 0.0;
+  memset(&d->vol, 0, sizeof d->vol);
+  d->vol.w = w;
   for (int k = 0; k < s->n_seg; k++) {
     const dm_stack_seg *sg = &s->seg[k];
     const double x = sg->p0;
+    shim_pw_add(&d->vol, x, va, vsa, va, sg->dV);
     /* lift: continuous, non-decreasing; round-off kept out */
     double dy = sg->dy > 0.0 ? sg->dy : 0.0;
     shim_pw_add(&d->lift, x, ya, sa, ya, dy);
@@ -369,7 +406,9 @@ static int shim_tables(shim_data *d, const dm_stack *s, const double *p,
       ya += dy * len;
       fa = phi0 + phi1 * len;
       na = n0 + n1 * len;
+      va += sg->dV * len;
     }
+    vsa = sg->dV;
     sa = dy;
     fsa = phi1;
     la = slip;
@@ -409,12 +448,89 @@ static int shim_tables(shim_data *d, const dm_stack *s, const double *p,
   return DM_OK;
 }
 
+/* The smoothed functions of the discretized stack, piecewise linear
+ * through its traced path (the kinks at the samples rounded like those of
+ * the force method's law). Friction acts at every contact, the seat land
+ * included, seated or not. */
+static int shim_tables_fe(shim_data *d, const dm_stackfe_path *P,
+                          const double *p, dm_error *err) {
+  const double mu = p[SHIM_MU_F];
+  const double w = p[SHIM_DP_SMOOTH] > 0.0
+                       ? p[SHIM_DP_SMOOTH]
+                       : fmax(shim_w_min, shim_w_rel * P->p_open);
+  shim_pw *f[5] = {&d->lift, &d->phi, &d->slip, &d->ntot, &d->vol};
+  for (int i = 0; i < 5; i++) {
+    memset(f[i], 0, sizeof *f[i]);
+    f[i]->w = w;
+  }
+  memset(&d->pel, 0, sizeof d->pel);
+  d->w = w;
+  d->lift.hyperbolic = 1;
+  const int n = P->n;
+  double val[5], slope[5] = {0}, run[5], rs[5] = {0};
+  for (int k = 0; k < n; k++) {
+    const dm_stackfe_point *q = &P->pt[k], *q1 = &P->pt[k + (k + 1 < n)];
+    const double v[5] = {q->lift, mu * q->phi_mu, q->slip, q->N_discs,
+                         q->V - P->pt[0].V};
+    const double v1[5] = {q1->lift, mu * q1->phi_mu, q1->slip, q1->N_discs,
+                          q1->V - P->pt[0].V};
+    const double len = q1->dp - q->dp;
+    for (int i = 0; i < 5; i++) {
+      if (k == 0) {
+        f[i]->f0 = v[i];
+        run[i] = v[i];
+      }
+      /* the last piece goes on with the rate at its end */
+      slope[i] = len > 0.0 ? (v1[i] - v[i]) / len
+                 : i == 0  ? q->dlift
+                 : i == 4  ? q->dV
+                           : 0.0;
+      val[i] = v[i];
+    }
+    if (slope[0] < 0.0) /* the lift never falls: round-off kept out */
+      slope[0] = 0.0;
+    for (int i = 0; i < 5; i++) {
+      shim_pw_add(f[i], q->dp, run[i], rs[i], val[i], slope[i]);
+      run[i] = val[i] + slope[i] * len;
+      rs[i] = slope[i];
+    }
+  }
+  /* effective area just after the opening, and P(x) for the disc
+   * dynamics: the inverse of the lift law above the opening */
+  int first = -1;
+  for (int k = 0; k + 1 < n && first < 0; k++)
+    if (P->pt[k].dp >= P->p_open && P->pt[k + 1].lift > P->pt[k].lift)
+      first = k;
+  if (first < 0)
+    return dm_error_set(err, DM_EINPUT,
+                        "the stack has no range in which it lifts");
+  const dm_stackfe_point *o = &P->pt[first], *o1 = &P->pt[first + 1];
+  const double dy0 = (o1->lift - o->lift) / (o1->dp - o->dp);
+  d->A_eff = (o1->V - o->V) / (o1->lift - o->lift);
+  const double k_open = 1.0 / dy0, k_max = shim_seat_factor * k_open;
+  d->pel.w = w * dy0;
+  d->pel.f0 = o->dp;
+  d->pel.s0 = k_max;
+  double sl = k_max, pv = o->dp, yk = o->lift;
+  for (int k = first; k + 1 < n; k++) {
+    const dm_stackfe_point *q = &P->pt[k], *q1 = &P->pt[k + 1];
+    const double dy = (q1->lift - q->lift) / (q1->dp - q->dp);
+    const double ns = dy > 1.0 / k_max ? 1.0 / dy : k_max;
+    const double y0 = fmax(q->lift, yk);
+    pv += sl * (y0 - yk);
+    shim_pw_add(&d->pel, y0, pv, sl, pv, ns);
+    sl = ns;
+    yk = y0;
+  }
+  return DM_OK;
+}
+
 /* Local index of base unknown k in a type whose heat port (if any) sits at
  * local 2: off = 0 (shim_stack) or 1 (shim_stack_thermal). */
 static int shim_idx(int k, int off) { return k < SHIM_PS ? k : k + off; }
 
 /* Everything but the pattern's heat entries; off as in shim_idx. */
-static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
+static int shim_setup_off(dm_instance *inst, dm_builder *b, int off, int fe,
                           dm_error *err) {
   const double *p = inst->p;
   shim_data *d = inst->data;
@@ -455,13 +571,30 @@ static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
   g.y_max = p[SHIM_Y_MAX];
   g.E = p[SHIM_E];
   g.nu = p[SHIM_NU];
-  dm_stack *s;
-  if ((rc = dm_stack_new(&g, &s, err)))
-    return rc;
-  rc = shim_tables(d, s, p, err);
+  if (fe) {
+    const dm_stackfe_opt o = {.n_elem = (int)p[SHIM_N_ELEM],
+                              .membrane = p[SHIM_MEMBRANE] > 0.0,
+                              .k_contact = 0.0};
+    dm_stackfe_path *path = malloc(sizeof *path);
+    if (!path)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    /* samples closer than the kink rounding would add nothing */
+    rc = dm_stackfe_path_new(
+        &g, &o, p[SHIM_DP_MAX],
+        p[SHIM_DP_SMOOTH] > 0.0 ? p[SHIM_DP_SMOOTH] : shim_w_min, path, err);
+    if (!rc)
+      rc = shim_tables_fe(d, path, p, err);
+    d->p_open = path->p_open;
+    free(path);
+  } else {
+    dm_stack *s;
+    if ((rc = dm_stack_new(&g, &s, err)))
+      return rc;
+    rc = shim_tables(d, s, p, err);
+    d->p_open = s->p_open;
+    dm_stack_free(s);
+  }
   d->D_seat = 2.0 * g.r_seat;
-  d->p_open = s->p_open;
-  dm_stack_free(s);
   if (rc)
     return rc;
   d->dynamic = p[SHIM_M_EFF] > 0.0;
@@ -488,7 +621,7 @@ static int shim_setup_off(dm_instance *inst, dm_builder *b, int off,
 }
 
 static int shim_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
-  return shim_setup_off(inst, b, 0, err);
+  return shim_setup_off(inst, b, 0, 0, err);
 }
 
 /* x with P(x) = pe (P is increasing), by bisection. */
@@ -694,6 +827,7 @@ static void shim_output_mu(dm_instance *inst, const dm_eval *ev, double mu,
   out[6] = y[SHIM_PE];
   out[7] = shim_pw_eval(&d->ntot, y[SHIM_PE], NULL);
   out[8] = d->dynamic ? y[SHIM_V] : e.dL * yp[SHIM_PE];
+  out[9] = shim_pw_eval(&d->vol, y[SHIM_PE], NULL);
 }
 
 static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
@@ -725,6 +859,39 @@ const dm_component_type dm_type_shim_stack = {
     .n_outputs = sizeof shim_outputs / sizeof shim_outputs[0],
     .instance_size = sizeof(shim_data),
     .setup = shim_setup,
+    .init = shim_init,
+    .residual = shim_residual,
+    .jacobian = shim_jacobian,
+    .output = shim_output,
+    .n_roots = 1,
+    .roots = shim_roots,
+    .event = shim_event,
+};
+
+/* ---- shim_stack_fe: the same DAE on the discretized discs ---------------- */
+
+static int shim_fe_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
+  return shim_setup_off(inst, b, 0, 1, err);
+}
+
+const dm_component_type dm_type_shim_stack_fe = {
+    .abi_version = DM_ABI_VERSION,
+    .name = "shim_stack_fe",
+    .doc = "shim_stack with radially discretized discs: Kirchhoff annular "
+           "plate elements (optional membrane stretching), contact wherever "
+           "neighbouring discs meet over the radius, friction at every "
+           "contact and at the seat land; the lift law and the friction "
+           "bound from the traced frictionless path. " SHIM_DOC,
+    .ports = shim_ports,
+    .n_ports = sizeof shim_ports / sizeof shim_ports[0],
+    .params = shim_fe_params,
+    .n_params = SHIM_FE_NPARAMS,
+    .vars = shim_vars,
+    .n_vars = sizeof shim_vars / sizeof shim_vars[0],
+    .outputs = shim_outputs,
+    .n_outputs = sizeof shim_outputs / sizeof shim_outputs[0],
+    .instance_size = sizeof(shim_data),
+    .setup = shim_fe_setup,
     .init = shim_init,
     .residual = shim_residual,
     .jacobian = shim_jacobian,
@@ -775,7 +942,7 @@ static double shim_thermal_mu(const dm_instance *inst, double T,
 
 static int shim_thermal_setup(dm_instance *inst, dm_builder *b, dm_error *err) {
   int rc = dm_thermal_visc_check(inst->p + SHIM_NPARAMS, err);
-  if (rc || (rc = shim_setup_off(inst, b, 1, err)))
+  if (rc || (rc = shim_setup_off(inst, b, 1, 0, err)))
     return rc;
   /* the gap flow feels T; the heat row is -(p_a - p_b) Q(p_s - p_b, p_e, T) */
   const int heat[][2] = {{SHIM_PA, SHIM_HEAT},
