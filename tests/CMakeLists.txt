@@ -103,6 +103,7 @@ dm_test(test_eqtype unit/test_eqtype.c)
 dm_test(test_plate components/test_plate.c)
 dm_test(test_stack components/test_stack.c)
 dm_test(test_shim_stack components/test_shim_stack.c)
+dm_test(test_stack_fe components/test_stack_fe.c)
 dm_test(test_stack_cli components/test_stack_cli.c ../cli/cli_stack.c ../cli/cli_common.c)
 # cli_common loads models through the analysis library
 target_link_libraries(test_stack_cli PRIVATE damperlab_analysis)
