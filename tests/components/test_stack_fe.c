@@ -18,6 +18,7 @@
 
 #include "../unit/dm_runsim.h"
 #include "../unit/dm_test.h"
+#include "dm_hyst.h"
 #include "plate.h"
 #include "plate_fe.h"
 #include "stack_fe.h"
@@ -443,6 +444,7 @@ static void test_bench_work(void) {
         Wf);
   dm_stack_geom g = two_discs("17.6x0.15*5,17.6x0.20,17.6x0.25", 6e-3);
   g.preload = 0.2e-3;
+  g.r_clamp = 4.25e-3; /* as in the model */
   dm_stackfe_opt o = {16, 1, 0.0};
   dm_stackfe *s;
   dm_error err = {0};
@@ -458,6 +460,94 @@ static void test_bench_work(void) {
         2 * phi);
 }
 
+/* ---- the paper's four valves on one geometry ---------------------------- */
+
+typedef struct {
+  double H, p_open, lift, slope;
+} valve_run;
+
+/* One bench run: H (paper Eq. 5), the opening pressure on the rising
+ * branch (lift above 1 % of its largest), the lift at the peak flow and
+ * the rising branch's slope between 9 and 27 l/min. */
+static void valve_bench(const char *discs, double h_pre, valve_run *v) {
+  char s1[128], s2[64];
+  snprintf(s1, sizeof s1, "valve.discs=%s", discs);
+  snprintf(s2, sizeof s2, "valve.h_pre=%.17g", h_pre);
+  const char *sets[] = {s1, s2};
+  const char *paths[] = {"pump.Q", "valve.dp", "valve.lift"};
+  dm_runsim r;
+  memset(v, 0, sizeof *v);
+  int rc = dm_runsim_run(&r, "models/valve_bench_fe.yaml", sets, 2, paths, 3);
+  CHECK(rc == 0, "%s: %s", discs, r.err.msg);
+  if (rc) {
+    dm_runsim_free(&r);
+    return;
+  }
+  double *q = malloc(3 * r.n * sizeof *q), *p = q + r.n, *l = p + r.n;
+  for (size_t k = 0; k < r.n; k++) {
+    q[k] = dm_runsim_at(&r, k, 0);
+    p[k] = dm_runsim_at(&r, k, 1);
+    l[k] = dm_runsim_at(&r, k, 2);
+  }
+  dm_hyst h;
+  dm_error err = {0};
+  CHECK(dm_hyst_width(q, p, r.n, NULL, &h, &err) == 0, "%s", err.msg);
+  double lmax = 0.0;
+  for (size_t k = 0; k <= h.i_top; k++)
+    lmax = fmax(lmax, l[k]);
+  v->H = h.H;
+  v->p_open = dm_hyst_first_crossing(p, l, h.i_top + 1, 0.01 * lmax);
+  v->lift = l[h.i_top];
+  double pq[2];
+  const double at[2] = {9.0 / 60000, 27.0 / 60000};
+  for (int i = 0; i < 2; i++)
+    for (size_t k = 1; k <= h.i_top; k++)
+      if (q[k] >= at[i]) {
+        pq[i] = p[k - 1] +
+                (p[k] - p[k - 1]) * (at[i] - q[k - 1]) / (q[k] - q[k - 1]);
+        break;
+      }
+  v->slope = (pq[1] - pq[0]) / 18.0; /* Pa per l/min */
+  free(q);
+  dm_runsim_free(&r);
+}
+
+/* Table 1 of the paper on the bench of models/valve_bench_fe.yaml: one
+ * clamp, port and land geometry, mu 0.25 for every valve. Asserted are
+ * the paper's numbers this model reaches (docs/hysteresis-study.md lists
+ * the others with their measured values). */
+static void test_four_valves(void) {
+  static const char *const discs[4] = {
+      "17.6x0.15*5,17.6x0.20,17.6x0.25", "17.6x0.15,17.6x0.20,17.6x0.25*2",
+      "17.6x0.15*2,15.3x0.20*2,14.4x0.20,13.0x0.15,12.0x0.20", "17.6x0.15*8"};
+  valve_run v[4], v0;
+  printf("the paper's four valves (clamp 4.25 mm, opening radius 6 mm, "
+         "preload 0.20 mm, mu 0.25):\n");
+  for (int i = 0; i < 4; i++) {
+    valve_bench(discs[i], 0.2e-3, &v[i]);
+    printf("  Valve %d: opening %.2f bar, H %.3f %%, lift at 30 l/min %.4f "
+           "mm, slope %.3f bar per l/min\n",
+           i + 1, v[i].p_open * 1e-5, v[i].H, v[i].lift * 1e3,
+           v[i].slope * 1e-5);
+  }
+  valve_bench(discs[0], 0.0, &v0);
+  printf("  Valve 1 without preload: H %.3f %%, slope %.3f bar per l/min\n",
+         v0.H, v0.slope * 1e-5);
+  for (int i = 0; i < 2; i++)
+    CHECK(v[i].p_open > 32e5 && v[i].p_open < 37e5,
+          "Valve %d opens at %g bar (paper 32-37)", i + 1, v[i].p_open * 1e-5);
+  for (int i = 0; i < 4; i++)
+    CHECK(i == 1 || v[1].H < v[i].H, "Valve 2 (H %g) not narrower than %d (%g)",
+          v[1].H, i + 1, v[i].H);
+  CHECK(fabs(v[0].H / 8.3 - 1) < 0.15, "Valve 1 H %g %% (paper 8.3)", v[0].H);
+  CHECK(fabs(v0.H / 5.7 - 1) < 0.15, "Valve 1 H %g %% without preload (5.7)",
+        v0.H);
+  CHECK(fabs(v[0].lift / 0.100e-3 - 1) < 0.10, "Valve 1 lift %g mm (0.100)",
+        v[0].lift * 1e3);
+  CHECK(fabs(v[1].lift / 0.115e-3 - 1) < 0.10, "Valve 2 lift %g mm (0.115)",
+        v[1].lift * 1e3);
+}
+
 int main(void) {
   test_convergence();
   test_element_derivatives();
@@ -465,5 +555,6 @@ int main(void) {
   test_contact_full();
   test_friction_bound();
   test_bench_work();
+  test_four_valves();
   return dm_test_end();
 }
