@@ -5,11 +5,13 @@
 #include "cli.h"
 #include "cli_out.h"
 #include "dm_file.h"
+#include "dm_measured.h"
 #include "dm_sim.h"
 
 static const char run_usage[] =
     "usage: damper run MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE "
-    "...] [--timeout T] [-q]\n"
+    "...] [--drive C.P=FILE:COLUMN ...] [--interp spline|smooth|linear]\n"
+    "                  [--timeout T] [-q]\n"
     "\n"
     "Simulates the model from solver.t_start to solver.t_end and writes the\n"
     "model's outputs (every node and internal unknown if it lists none) at\n"
@@ -23,6 +25,16 @@ static const char run_usage[] =
     "                own input files (exit 6)\n"
     "  --set A.B=V   override parameter B of component A (or solver.KEY)\n"
     "                with a value such as '35 bar'; may be repeated\n"
+    "  --drive C.P=FILE:COLUMN\n"
+    "                drive input C.P (a signal parameter such as dyno.x, or\n"
+    "                an input declared under inputs:) with a column of a\n"
+    "                CSV file (its time column: time, t or Time, any case;\n"
+    "                units from the header, e.g. 'x [mm]'), replacing what\n"
+    "                the model gives it; the file must cover solver.t_start\n"
+    "                .. t_end; may be repeated\n"
+    "  --interp I    how --drive samples become a function of time: spline\n"
+    "                (default: a measured motion's rate stays continuous),\n"
+    "                smooth (a smoothing spline for noisy data) or linear\n"
     "  --timeout T   stop after T of wall-clock time (e.g. '10 s'), as\n"
     "                --set solver.max_wall_time=T; exit code 4\n"
     "  -q            no summary on stdout\n"
@@ -68,11 +80,16 @@ static char *run_default_out(const char *model) {
 int cli_run(int argc, char **argv) {
   const char *model = NULL, *out_path = NULL;
   const char **sets = calloc((size_t)argc, sizeof *sets);
-  size_t n_sets = 0;
+  const char **drives = calloc((size_t)argc, sizeof *drives);
+  size_t n_sets = 0, n_drives = 0;
+  dm_sim_interp interp = DM_SIM_SPLINE;
   int quiet = 0;
   char timeout[256];
-  if (!sets)
+  if (!sets || !drives) {
+    free(sets);
+    free(drives);
     return DM_ENOMEM;
+  }
   for (int i = 1; i < argc; i++) {
     if (cli_is_help(argv[i])) {
       fputs(run_usage, stdout);
@@ -87,12 +104,32 @@ int cli_run(int argc, char **argv) {
     } else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc) {
       snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
       sets[n_sets++] = timeout;
+    } else if (strcmp(argv[i], "--drive") == 0 && i + 1 < argc) {
+      drives[n_drives++] = argv[++i];
+    } else if (strcmp(argv[i], "--interp") == 0 && i + 1 < argc) {
+      const char *v = argv[++i];
+      if (strcmp(v, "spline") == 0)
+        interp = DM_SIM_SPLINE;
+      else if (strcmp(v, "smooth") == 0)
+        interp = DM_SIM_SMOOTH;
+      else if (strcmp(v, "linear") == 0)
+        interp = DM_SIM_LINEAR;
+      else {
+        fprintf(stderr,
+                "damper run: --interp: '%s' is not spline, smooth or "
+                "linear\n",
+                v);
+        free(sets);
+        free(drives);
+        return DM_EUSAGE;
+      }
     } else if (strcmp(argv[i], "-q") == 0) {
       quiet = 1;
     } else if (argv[i][0] == '-' || model) {
       fprintf(stderr, "damper run: unexpected argument '%s'\n\n%s", argv[i],
               run_usage);
       free(sets);
+      free(drives);
       return DM_EUSAGE;
     } else {
       model = argv[i];
@@ -101,7 +138,22 @@ int cli_run(int argc, char **argv) {
   if (!model) {
     fputs(run_usage, stderr);
     free(sets);
+    free(drives);
     return DM_EUSAGE;
+  }
+  /* --drive C.P=FILE:COLUMN, checked before the model is read */
+  for (size_t k = 0; k < n_drives; k++) {
+    const char *d = drives[k], *eq = strchr(d, '='),
+               *colon = eq ? strrchr(eq, ':') : NULL;
+    if (!eq || eq == d || !colon || colon == eq + 1 || !colon[1]) {
+      fprintf(stderr,
+              "damper run: --drive '%s' is not COMP.PARAM=FILE:COLUMN (e.g. "
+              "dyno.x=dyno.csv:x)\n",
+              d);
+      free(sets);
+      free(drives);
+      return DM_EUSAGE;
+    }
   }
   dm_error err = {0};
   dm_sim *sim = NULL;
@@ -111,6 +163,14 @@ int cli_run(int argc, char **argv) {
   run_out ro = {0};
   size_t n_paths = 0;
   int rc = cli_sim_open(model, sets, n_sets, &sim, &err);
+  for (size_t k = 0; !rc && k < n_drives; k++) {
+    const char *d = drives[k], *eq = strchr(d, '='), *colon = strrchr(eq, ':');
+    char input[CLI_MAX_PATH + 1], file[4096];
+    snprintf(input, sizeof input, "%.*s", (int)(eq - d), d);
+    snprintf(file, sizeof file, "%.*s", (int)(colon - eq - 1), eq + 1);
+    if ((rc = dm_measured_drive(sim, input, file, colon + 1, interp, &err)))
+      dm_error_prefix(&err, "--drive %s: ", input);
+  }
   if (!rc) {
     dm_sim_get_info(sim, &mi, sizeof mi);
     rc = cli_sim_columns(sim, &paths, &units, &n_paths, &err);
@@ -225,6 +285,7 @@ int cli_run(int argc, char **argv) {
   free(ro.row);
   free(def_out);
   free(sets);
+  free(drives);
   dm_sim_close(sim);
   return rc;
 }

@@ -119,18 +119,23 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   size_t n_legend = 0; /* unlabelled series take no legend line */
   for (size_t k = 0; k < n_series; k++) {
     size_t ci = s[k].color > 0 ? (size_t)s[k].color - 1 : k;
-    const char *c = svg_colors[ci % (sizeof svg_colors / sizeof *svg_colors)];
-    fprintf(f,
-            "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" "
-            "stroke-width=\"1.5\"%s points=\"",
-            c, s[k].dashed ? " stroke-dasharray=\"6 4\"" : "");
-    for (size_t i = 0, first = 1; i < s[k].n; i++)
+    const char *c =
+        s[k].color < 0
+            ? "#000000"
+            : svg_colors[ci % (sizeof svg_colors / sizeof *svg_colors)];
+    if (s[k].markers != 2)
+      fprintf(f,
+              "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" "
+              "stroke-width=\"1.5\"%s points=\"",
+              c, s[k].dashed ? " stroke-dasharray=\"6 4\"" : "");
+    for (size_t i = 0, first = 1; s[k].markers != 2 && i < s[k].n; i++)
       if (isfinite(s[k].x[i]) && isfinite(s[k].y[i])) {
         fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(s[k].x[i]),
                 SY(s[k].y[i]));
         first = 0;
       }
-    fputs("\"/>\n", f);
+    if (s[k].markers != 2)
+      fputs("\"/>\n", f);
     for (size_t i = 0; s[k].markers && i < s[k].n; i++)
       if (isfinite(s[k].x[i]) && isfinite(s[k].y[i]))
         fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",

@@ -12,9 +12,11 @@ typedef struct svg_series {
   const double *x, *y;
   size_t n;
   const char *label;
-  int markers; /* draw a dot at each point */
+  int markers; /* 1: a dot at each point; 2: dots only, no line (measured
+                  points) */
   int dashed;  /* dashed line (e.g. the falling branch of a loop) */
-  int color;   /* palette entry + 1; 0: the series' own position */
+  int color;   /* palette entry + 1; 0: the series' own position; -1:
+                  black (measured data) */
 } svg_series;
 
 /* Writes one plot (width x height px) with axes, ticks, labels and a

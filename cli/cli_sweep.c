@@ -15,6 +15,7 @@
 #include "dm_builtin.h"
 #include "dm_csv.h"
 #include "dm_dyno.h"
+#include "dm_measured.h"
 #include "dm_sim.h"
 #include "dm_units.h"
 
@@ -24,6 +25,7 @@ static const char sweep_usage[] =
     "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
     "                    [--timeout T] [--set C.P=V ...] [--window W]\n"
     "                    [--sign rebound|compression] [--p-min P]\n"
+    "                    [--data FILE ...]\n"
     "\n"
     "The dyno program: for every velocity (and every value of --over) the\n"
     "input --drive (default dyno.x) becomes a sine of amplitude --stroke\n"
@@ -54,9 +56,18 @@ static const char sweep_usage[] =
     "--timeout T (e.g. '30 s') bounds each run's wall-clock time, as\n"
     "solver.max_wall_time; a run that reaches it is reported as failed.\n"
     "--set changes the model for every run, as for damper run (the stroke\n"
-    "and the time span are the program's).\n";
+    "and the time span are the program's).\n"
+    "--data FILE (may be repeated): a measured dyno run (columns time, x\n"
+    "and F, units in the header, the model's sign convention) put beside\n"
+    "the model: its force at peak velocity against the model's at the same\n"
+    "velocity (DIR/data.csv, the deviation per velocity), its points on\n"
+    "fv.svg and its loops on fv_loops.svg and loops.svg. Without\n"
+    "--velocities the runs are at the files' peak velocities, and without\n"
+    "--stroke at their amplitudes.\n";
 
 #define SWEEP_MAX_SETS 32
+/* measured files (--data) */
+#define SWEEP_MAX_DATA 64
 /* hydraulic chambers whose pressure is watched (the first ones) */
 #define SWEEP_MAX_CH 64
 /* the vapour pressure of a chamber without p_vap (the oil's default) */
@@ -69,6 +80,7 @@ static const char sweep_usage[] =
 
 typedef struct sweep_run {
   double v, over; /* peak velocity [m/s], --over value (NaN if none) */
+  double stroke;  /* the sine's amplitude [m] */
   char over_text[64];
   int done, rc;
   dm_dyno_cycle cyc; /* the last cycle by the dyno conventions */
@@ -102,6 +114,7 @@ typedef struct sweep_ctx {
   int cycles;
   double sign;         /* +1: rebound positive, -1: compression positive */
   double half_window;  /* |x| around mid-stroke, HUGE_VAL: whole cycle */
+  double window_share; /* --window as a share of the amplitude, or NaN */
   size_t n_ch, stride; /* chambers watched; doubles per loop row */
   char ch_name[SWEEP_MAX_CH][DM_MODEL_MAX_NAME + 1];
   double ch_thr[SWEEP_MAX_CH]; /* cavitation threshold per chamber [Pa] */
@@ -112,6 +125,14 @@ typedef struct sweep_ctx {
   size_t n_user_sets;
   int h_drive, h_out[3 + SWEEP_MAX_CH];
   int partial; /* interrupted before every run was done */
+  /* --data: the measured runs, their rows (t, x, v, F) and their cycle by
+   * the same conventions; the model's force at their peak velocities
+   * (NaN outside the velocities run) */
+  size_t n_data;
+  dm_measured data[SWEEP_MAX_DATA];
+  double *data_rows[SWEEP_MAX_DATA];
+  dm_dyno_cycle data_cyc[SWEEP_MAX_DATA];
+  double data_model[SWEEP_MAX_DATA][2];
   pthread_mutex_t lock;
 } sweep_ctx;
 
@@ -213,7 +234,7 @@ static void sweep_one(void *ctx, size_t k) {
   sweep_ctx *cx = ctx;
   sweep_run *r = &cx->runs[k];
   const sweep_prep *pp = &cx->prep[k / cx->n_vel];
-  double f = r->v / (2.0 * M_PI * cx->stroke), T = 1.0 / f;
+  double f = r->v / (2.0 * M_PI * r->stroke), T = 1.0 / f;
   dm_error err = {0};
   sweep_loop s = {.stride = cx->stride, .r = r};
   dm_sim_stats st = {0};
@@ -225,7 +246,7 @@ static void sweep_one(void *ctx, size_t k) {
     double t0;
     dm_sim_get_time(sim, &t0, NULL, NULL);
     s.t_last_cycle = (cx->cycles - 1) * T * (1.0 - 1e-9);
-    rc = dm_sim_set_input_sine(sim, cx->h_drive, cx->stroke, f, 0, 0, &err);
+    rc = dm_sim_set_input_sine(sim, cx->h_drive, r->stroke, f, 0, 0, &err);
     if (!rc)
       rc = dm_sim_set_time(sim, t0, cx->cycles * T, T / 400, &err);
     if (!rc)
@@ -237,7 +258,9 @@ static void sweep_one(void *ctx, size_t k) {
     size_t cols[SWEEP_MAX_CH];
     for (size_t i = 0; i < cx->n_ch; i++)
       cols[i] = 4 + i;
-    dm_dyno_cycle_eval(r->loop, r->loop_n, cx->stride, 1, 2, 3, cx->half_window,
+    dm_dyno_cycle_eval(r->loop, r->loop_n, cx->stride, 1, 2, 3,
+                       isfinite(cx->window_share) ? cx->window_share * r->stroke
+                                                  : cx->half_window,
                        &r->cyc);
     /* the static run's, or without it the cycle's own force at v = 0 */
     r->f_gas = isfinite(pp->f_static) ? pp->f_static : r->cyc.f_static;
@@ -258,6 +281,91 @@ static void sweep_one(void *ctx, size_t k) {
   /* stopped by Ctrl-C: not done, and not a failure of the model */
   r->done = !(rc == DM_EINTR || (rc && cli_stop));
   pthread_mutex_unlock(&cx->lock);
+}
+
+static void sweep_data_free(sweep_ctx *cx) {
+  for (size_t j = 0; j < cx->n_data; j++) {
+    dm_measured_free(&cx->data[j]);
+    free(cx->data_rows[j]);
+    cx->data_rows[j] = NULL;
+  }
+}
+
+/* The model's raw force at each measured file's peak velocities: its
+ * force-at-peak-velocity curve of the first --over value, interpolated
+ * linearly between the velocities run (NaN outside them). */
+static void sweep_data_eval(sweep_ctx *cx) {
+  double *v = malloc(2 * cx->n_vel * sizeof *v + 1);
+  double *f = malloc(2 * cx->n_vel * sizeof *f + 1);
+  for (size_t j = 0; j < cx->n_data; j++)
+    cx->data_model[j][0] = cx->data_model[j][1] = NAN;
+  if (!v || !f) {
+    free(v);
+    free(f);
+    return;
+  }
+  for (int br = 0; br < 2; br++) {
+    size_t m = 0;
+    for (size_t b = 0; b < cx->n_vel; b++) {
+      const sweep_run *r = &cx->runs[b];
+      if (!r->done || r->rc)
+        continue;
+      v[m] = br ? -r->v : r->v;
+      f[m++] = br ? r->cyc.f_at_vmin : r->cyc.f_at_vmax;
+    }
+    for (size_t j = 0; j < cx->n_data; j++)
+      cx->data_model[j][br] = dm_measured_curve_at(
+          v, f, m, br ? cx->data_cyc[j].v_min : cx->data_cyc[j].v_max);
+  }
+  free(v);
+  free(f);
+}
+
+/* DIR/data.csv: per measured file and direction, the peak velocity, the
+ * measured and the model's force there, and the deviation model -
+ * measured (N and % of the measured); in_range 0 where the model's
+ * velocities do not reach the file's (the model's columns then 0). */
+static int sweep_data_write(const sweep_ctx *cx, dm_error *err) {
+  static const char *const cols[] = {"file",
+                                     "v_peak_rebound [m/s]",
+                                     "F_rebound_measured [N]",
+                                     "F_rebound_model [N]",
+                                     "dev_rebound [N]",
+                                     "dev_rebound [%]",
+                                     "v_peak_compression [m/s]",
+                                     "F_compression_measured [N]",
+                                     "F_compression_model [N]",
+                                     "dev_compression [N]",
+                                     "dev_compression [%]",
+                                     "in_range"};
+  char path[4096];
+  snprintf(path, sizeof path, "%s/data.csv", cx->dir);
+  dm_csv_writer *w = NULL;
+  int rc = dm_csv_writer_open(&w, path, 12, cols, err);
+  for (size_t j = 0; !rc && j < cx->n_data; j++) {
+    const dm_dyno_cycle *c = &cx->data_cyc[j];
+    double fm[2] = {c->f_at_vmax, c->f_at_vmin};
+    double row[12] = {(double)(j + 1)};
+    int in = 1;
+    for (int br = 0; br < 2; br++) {
+      double mo = cx->data_model[j][br];
+      in &= isfinite(mo);
+      double *q = row + 1 + 5 * br;
+      q[0] = cx->sign * (br ? c->v_min : c->v_max);
+      q[1] = cx->sign * fm[br];
+      q[2] = isfinite(mo) ? cx->sign * mo : 0.0;
+      q[3] = isfinite(mo) ? cx->sign * (mo - fm[br]) : 0.0;
+      q[4] = isfinite(mo) && fm[br] != 0
+                 ? cx->sign * 100.0 * (mo - fm[br]) / fabs(fm[br])
+                 : 0.0;
+    }
+    row[11] = in;
+    rc = dm_csv_writer_row(w, row, err);
+  }
+  if (!rc)
+    return dm_csv_writer_close(w, err);
+  dm_csv_writer_abort(w);
+  return rc;
 }
 
 /* A force for a table of one decimal: no "-0.0" for a force that is zero
@@ -302,11 +410,18 @@ static int sweep_loop_series(const sweep_ctx *cx, const sweep_run *r, int cx_,
 static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   char path[4096];
   size_t n = 2 * n_vel;
-  size_t n_sr = 2 * n_over + n_vel + 1;
-  double *x = calloc(n_over * n + 1, sizeof *x);
-  double *y = calloc(n_over * n + 1, sizeof *y);
+  size_t n_sr = 2 * n_over + n_vel + cx->n_data + 2;
+  /* the model's curves, then the measured points */
+  double *x = calloc(n_over * n + 2 * cx->n_data + 1, sizeof *x);
+  double *y = calloc(n_over * n + 2 * cx->n_data + 1, sizeof *y);
+  /* the measured points and loops are shifted by the model's gas force
+   * (of the first --over value), so that the gap between model and data
+   * is the raw deviation */
+  double f_gas0 =
+      cx->n_runs && isfinite(cx->runs[0].f_gas) ? cx->runs[0].f_gas : 0.0;
+  int loop_col[SWEEP_MAX_DATA];
   svg_series *sr = calloc(n_sr, sizeof *sr);
-  char(*labels)[96] = calloc(n_over + n_vel + 1, sizeof *labels);
+  char(*labels)[96] = calloc(n_over + n_vel + cx->n_data + 1, sizeof *labels);
   if (!x || !y || !sr || !labels) {
     free(x);
     free(y);
@@ -347,6 +462,18 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       sr[ns++] = (svg_series){xs + n_vel, ys + n_vel, mc, mr ? NULL : labels[a],
                               1,          0,          col};
   }
+  if (cx->n_data) {
+    double *xs = x + n_over * n, *ys = y + n_over * n;
+    for (size_t j = 0; j < cx->n_data; j++) {
+      const dm_dyno_cycle *c = &cx->data_cyc[j];
+      xs[2 * j] = cx->sign * c->v_max;
+      ys[2 * j] = cx->sign * (c->f_at_vmax - f_gas0);
+      xs[2 * j + 1] = cx->sign * c->v_min;
+      ys[2 * j + 1] = cx->sign * (c->f_at_vmin - f_gas0);
+    }
+    sr[ns++] =
+        (svg_series){xs, ys, 2 * cx->n_data, "measured (--data)", 2, 0, -1};
+  }
   snprintf(path, sizeof path, "%s/fv.svg", cx->dir);
   const char *vlabel = cx->sign > 0
                            ? "velocity [m/s] (compression < 0 < rebound)"
@@ -357,6 +484,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   /* loops of the first --over value (at most 64): F-v, then F-x */
   for (int plot = 0; plot < 2 && !rc; plot++) {
     size_t nl = 0;
+    double loop_v[64];
     for (size_t b = 0; b < n_vel && nl < 64; b++) {
       const sweep_run *r = &cx->runs[b];
       if (!r->done || r->rc || !r->loop_n)
@@ -365,8 +493,37 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       if (sweep_loop_series(cx, r, plot ? 1 : 2, !plot, &lx, &lf))
         continue;
       snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
-      sr[nl] = (svg_series){lx, lf, r->loop_n, labels[n_over + nl], 0, 0, 0};
+      loop_v[nl] = r->v;
+      sr[nl] = (svg_series){lx, lf, r->loop_n,  labels[n_over + nl],
+                            0,  0,  (int)nl + 1};
       nl++;
+    }
+    /* each measured loop dashed, in the colour of the model's loop
+     * nearest in velocity */
+    size_t nm = nl;
+    for (size_t j = 0; j < cx->n_data; j++) {
+      const dm_measured *d = &cx->data[j];
+      const double vj = 0.5 * (cx->data_cyc[j].v_max - cx->data_cyc[j].v_min);
+      double *lx = malloc(d->n * sizeof *lx), *lf = malloc(d->n * sizeof *lf);
+      if (!lx || !lf) {
+        free(lx);
+        free(lf);
+        continue;
+      }
+      for (size_t i = 0; i < d->n; i++) {
+        lx[i] = cx->sign * (plot ? d->a[i] : d->rate[i]);
+        lf[i] = cx->sign * (plot ? d->b[i] : d->b[i] - f_gas0);
+      }
+      size_t near = 0;
+      for (size_t q = 1; q < nl; q++)
+        if (fabs(loop_v[q] - vj) < fabs(loop_v[near] - vj))
+          near = q;
+      loop_col[j] = nl ? (int)near + 1 : -1;
+      const char *base = strrchr(d->path, '/');
+      snprintf(labels[n_over + n_vel + j], sizeof labels[0],
+               "measured %s (v = %.3g m/s)", base ? base + 1 : d->path, vj);
+      sr[nm++] = (svg_series){lx, lf, d->n,       labels[n_over + n_vel + j],
+                              0,  1,  loop_col[j]};
     }
     if (plot)
       snprintf(path, sizeof path, "%s/loops.svg", cx->dir);
@@ -375,12 +532,12 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     rc = plot ? svg_plot_file(path, "Force-displacement loops (last cycle)",
                               cx->sign > 0 ? "displacement [m] (extension > 0)"
                                            : "displacement [m] (extension < 0)",
-                              "force [N]", sr, nl, 720, 440)
+                              "force [N]", sr, nm, 720, 440)
               : svg_plot_file(path,
                               "Force-velocity loops (last cycle, less the gas "
                               "force)",
-                              vlabel, "force [N]", sr, nl, 720, 440);
-    for (size_t i = 0; i < nl; i++) {
+                              vlabel, "force [N]", sr, nm, 720, 440);
+    for (size_t i = 0; i < nm; i++) {
       free((double *)sr[i].x);
       free((double *)sr[i].y);
     }
@@ -452,6 +609,36 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     }
   }
   fputs("</table>\n", f);
+  if (cx->n_data) {
+    fputs("<h2>Measured (--data)</h2>\n<p>The force at peak velocity of each "
+          "file, raw, against the model's at the same velocity (interpolated "
+          "between the velocities run); deviation = model - measured. On the "
+          "plots the measured points and loops are shifted by the model's "
+          "gas force, like the model's.</p>\n<table border=\"1\" "
+          "cellpadding=\"3\"><tr><th>file</th><th>direction</th><th>v peak "
+          "[m/s]</th><th>measured [N]</th><th>model [N]</th><th>deviation "
+          "[N]</th><th>deviation [%]</th></tr>\n",
+          f);
+    for (size_t j = 0; j < cx->n_data; j++)
+      for (int br = 0; br < 2; br++) {
+        const dm_dyno_cycle *c = &cx->data_cyc[j];
+        double vm = br ? c->v_min : c->v_max;
+        double fm = br ? c->f_at_vmin : c->f_at_vmax;
+        double mo = cx->data_model[j][br];
+        fputs("<tr><td>", f);
+        cli_xml_escape(f, cx->data[j].path);
+        fprintf(f, "</td><td>%s</td><td>%.4g</td><td>%.1f</td>",
+                br ? "compression" : "rebound", cx->sign * vm,
+                sw_t(cx->sign * fm));
+        if (isfinite(mo))
+          fprintf(f, "<td>%.1f</td><td>%.1f</td><td>%.1f</td></tr>\n",
+                  sw_t(cx->sign * mo), sw_t(cx->sign * (mo - fm)),
+                  fm != 0 ? cx->sign * 100.0 * (mo - fm) / fabs(fm) : 0.0);
+        else
+          fputs("<td colspan=\"3\">outside the velocities run</td></tr>\n", f);
+      }
+    fputs("</table>\n", f);
+  }
   return svg_report_close(h, f);
 }
 
@@ -465,8 +652,11 @@ int cli_sweep(int argc, char **argv) {
                   .stroke = 0.025,
                   .cycles = 3,
                   .sign = 1.0,
-                  .half_window = HUGE_VAL};
+                  .half_window = HUGE_VAL,
+                  .window_share = NAN};
   const char *window = NULL;
+  const char *data_paths[SWEEP_MAX_DATA];
+  int vel_given = 0, stroke_given = 0;
   double p_min_thr = NAN;
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
@@ -483,6 +673,13 @@ int cli_sweep(int argc, char **argv) {
       *(a[2] == 'd' ? &cx.drive : &cx.force) = argv[++i];
     } else if (v && strcmp(a, "--velocities") == 0) {
       vel = argv[++i];
+      vel_given = 1;
+    } else if (v && strcmp(a, "--data") == 0) {
+      if (cx.n_data == SWEEP_MAX_DATA) {
+        fprintf(stderr, "damper sweep: more than %d --data\n", SWEEP_MAX_DATA);
+        return DM_EUSAGE;
+      }
+      data_paths[cx.n_data++] = argv[++i];
     } else if (v && strcmp(a, "--window") == 0) {
       window = argv[++i];
     } else if (v && strcmp(a, "--sign") == 0) {
@@ -529,6 +726,7 @@ int cli_sweep(int argc, char **argv) {
       cx.cycles = (int)c;
     } else if (v && strcmp(a, "--stroke") == 0) {
       dm_error err = {0};
+      stroke_given = 1;
       if (dm_units_convert(argv[++i], "m", &cx.stroke, &err) ||
           !(cx.stroke > 0)) {
         fprintf(stderr, "damper sweep: --stroke: %s\n",
@@ -563,6 +761,7 @@ int cli_sweep(int argc, char **argv) {
       if (!bad) {
         snprintf(num, sizeof num, "%.*s", (int)(pc - window), window);
         bad = dm_units_convert(num, "1", &w, &err) || !(w > 0 && w <= 100);
+        cx.window_share = w / 100.0;
         w *= cx.stroke / 100.0;
       }
     } else
@@ -591,11 +790,13 @@ int cli_sweep(int argc, char **argv) {
   }
   /* DIR and its files checked before any run: the model's own files
    * (read once here) must not be among the outputs */
-  static const char *const set[] = {
-      "loop_*.csv", "sweep.csv",   "fv.svg", "fv_loops.svg",
-      "loops.svg",  "report.html", NULL};
-  const char *extra[] = {cx.model};
-  cli_resdir rd = {.extra = extra, .n_extra = 1};
+  static const char *const set[] = {"loop_*.csv",   "sweep.csv", "fv.svg",
+                                    "fv_loops.svg", "loops.svg", "report.html",
+                                    "data.csv",     NULL};
+  const char *extra[1 + SWEEP_MAX_DATA] = {cx.model};
+  for (size_t j = 0; j < cx.n_data; j++)
+    extra[1 + j] = data_paths[j];
+  cli_resdir rd = {.extra = extra, .n_extra = 1 + cx.n_data};
   dm_error derr = {0};
   {
     dm_registry *reg;
@@ -642,14 +843,78 @@ int cli_sweep(int argc, char **argv) {
       return cli_fail(&derr);
     }
   }
-  if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr))
+  /* the measured runs, reduced by the conventions of the model's */
+  for (size_t j = 0; j < cx.n_data; j++) {
+    int rc = dm_measured_load(data_paths[j], DM_MEAS_DYNO, NULL, NULL,
+                              &cx.data[j], &derr);
+    const dm_measured *d = &cx.data[j];
+    double *rows = rc ? NULL : malloc(4 * d->n * sizeof *rows);
+    if (!rc && !rows)
+      rc = dm_error_set(&derr, DM_ENOMEM, "out of memory");
+    double xlo = HUGE_VAL, xhi = -HUGE_VAL;
+    for (size_t i = 0; !rc && i < d->n; i++) {
+      double *q = rows + 4 * i;
+      q[0] = d->t[i];
+      q[1] = d->a[i];
+      q[2] = d->rate[i];
+      q[3] = d->b[i];
+      xlo = fmin(xlo, d->a[i]);
+      xhi = fmax(xhi, d->a[i]);
+    }
+    cx.data_rows[j] = rows;
+    if (!rc) {
+      double amp = 0.5 * (xhi - xlo);
+      dm_dyno_cycle_eval(rows, d->n, 4, 1, 2, 3,
+                         isfinite(cx.window_share) ? cx.window_share * amp
+                                                   : cx.half_window,
+                         &cx.data_cyc[j]);
+      if (!(cx.data_cyc[j].v_max > 0 && cx.data_cyc[j].v_min < 0 && amp > 0))
+        rc = dm_error_set(&derr, DM_EINPUT,
+                          "--data %s: the velocity (from column '%s') does not "
+                          "change sign: not a dyno cycle",
+                          data_paths[j], d->col_a);
+    }
+    if (rc) {
+      cx.n_data = j + 1;
+      sweep_data_free(&cx);
+      return cli_fail(&derr);
+    }
+  }
+  if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr)) {
+    sweep_data_free(&cx);
     return cli_fail(&derr);
+  }
   double *vels;
+  double *strokes = NULL;
   size_t n_vel;
-  /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
-  if (cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
-                        "50,100 mm/s", &vels, &n_vel, &aerr))
+  if (cx.n_data && !vel_given) {
+    /* the files' peak velocities (the mean of the two directions') and,
+     * without --stroke, their amplitudes */
+    n_vel = cx.n_data;
+    vels = malloc(n_vel * sizeof *vels);
+    strokes = malloc(n_vel * sizeof *strokes);
+    if (!vels || !strokes) {
+      free(vels);
+      free(strokes);
+      sweep_data_free(&cx);
+      return DM_ENOMEM;
+    }
+    for (size_t j = 0; j < n_vel; j++) {
+      const dm_measured *d = &cx.data[j];
+      double xlo = HUGE_VAL, xhi = -HUGE_VAL;
+      for (size_t i = 0; i < d->n; i++) {
+        xlo = fmin(xlo, d->a[i]);
+        xhi = fmax(xhi, d->a[i]);
+      }
+      vels[j] = 0.5 * (cx.data_cyc[j].v_max - cx.data_cyc[j].v_min);
+      strokes[j] = stroke_given ? cx.stroke : 0.5 * (xhi - xlo);
+    }
+  } else if (cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
+                               "50,100 mm/s", &vels, &n_vel, &aerr)) {
+    /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
+    sweep_data_free(&cx);
     return cli_usage_error("sweep", &aerr);
+  }
   /* --over comp.param=v1,v2: values kept as text (they may carry units). */
   char over_key[CLI_MAX_PATH + 1], **over_vals = NULL, *no_over[1] = {NULL};
   char **overs = no_over;
@@ -658,6 +923,8 @@ int cli_sweep(int argc, char **argv) {
     char *key;
     if (cli_over_parse("--over", over, &key, &over_vals, &n_over, &aerr)) {
       free(vels);
+      free(strokes);
+      sweep_data_free(&cx);
       return cli_usage_error("sweep", &aerr);
     }
     snprintf(over_key, sizeof over_key, "%s", key); /* at most 257 */
@@ -671,6 +938,8 @@ int cli_sweep(int argc, char **argv) {
             "at most %d are allowed\n",
             n_vel, n_over, n_over * n_vel, CLI_MAX_RUNS);
     free(vels);
+    free(strokes);
+    sweep_data_free(&cx);
     free(over_vals);
     return DM_EUSAGE;
   }
@@ -678,6 +947,8 @@ int cli_sweep(int argc, char **argv) {
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
   if (!cx.runs) {
     free(vels);
+    free(strokes);
+    sweep_data_free(&cx);
     free(over_vals);
     return DM_ENOMEM;
   }
@@ -687,6 +958,7 @@ int cli_sweep(int argc, char **argv) {
     for (size_t b = 0; b < n_vel; b++) {
       sweep_run *r = &cx.runs[a * n_vel + b];
       r->v = vels[b];
+      r->stroke = strokes ? strokes[b] : cx.stroke;
       snprintf(r->over_text, sizeof r->over_text, "%s",
                overs[a] ? overs[a] : "");
     }
@@ -695,6 +967,8 @@ int cli_sweep(int argc, char **argv) {
   if (!cx.prep) {
     free(over_vals);
     free(vels);
+    free(strokes);
+    sweep_data_free(&cx);
     free(cx.runs);
     return DM_ENOMEM;
   }
@@ -703,10 +977,12 @@ int cli_sweep(int argc, char **argv) {
                   (size_t)jobs < n_vel ? (size_t)jobs : n_vel, 1);
   free(over_vals);
   free(vels);
+  free(strokes);
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx) || cli_stop;
   for (size_t k = 0; k < cx.n_runs; k++)
     cx.partial |= !cx.runs[k].done;
+  sweep_data_eval(&cx);
   /* The new set replaces the old one from here: marked incomplete until
    * every file is written. */
   dm_error err = {0};
@@ -809,6 +1085,8 @@ int cli_sweep(int argc, char **argv) {
     rc = dm_csv_writer_close(w, &err);
   else if (w)
     dm_csv_writer_abort(w);
+  if (!rc && cx.n_data)
+    rc = sweep_data_write(&cx, &err);
   if (!rc && (rc = sweep_report(&cx, n_over, n_vel)))
     dm_error_set(&err, rc, "%s: cannot write the plots and report", cx.dir);
   if (!rc)
@@ -847,6 +1125,27 @@ int cli_sweep(int argc, char **argv) {
              cx.n_ch ? (r->cavitation ? "YES (" : "no (") : "-",
              cx.n_ch ? cx.ch_name[r->p_where] : "", cx.n_ch ? ")" : "");
     }
+    if (cx.n_data)
+      printf("measured (--data, wrote data.csv): force at peak velocity, raw; "
+             "dev = model - measured\n%-24s %10s %11s %11s %9s %7s\n",
+             "file", "v [m/s]", "meas. [N]", "model [N]", "dev [N]", "dev %");
+    for (size_t j = 0; j < cx.n_data; j++)
+      for (int br = 0; br < 2; br++) {
+        const dm_dyno_cycle *c = &cx.data_cyc[j];
+        double vm = br ? c->v_min : c->v_max,
+               fm = br ? c->f_at_vmin : c->f_at_vmax;
+        double mo = cx.data_model[j][br];
+        const char *base = strrchr(cx.data[j].path, '/');
+        base = base ? base + 1 : cx.data[j].path;
+        if (isfinite(mo))
+          printf("%-24.24s %10.4g %11.1f %11.1f %9.1f %7.1f\n", base,
+                 cx.sign * vm, sw_t(cx.sign * fm), sw_t(cx.sign * mo),
+                 sw_t(cx.sign * (mo - fm)),
+                 fm != 0 ? cx.sign * 100.0 * (mo - fm) / fabs(fm) : 0.0);
+        else
+          printf("%-24.24s %10.4g %11.1f %11s %9s %7s\n", base, cx.sign * vm,
+                 sw_t(cx.sign * fm), "-", "-", "-");
+      }
   }
   for (size_t k = 0; k < cx.n_runs; k++)
     free(cx.runs[k].loop);
@@ -854,6 +1153,7 @@ int cli_sweep(int argc, char **argv) {
   for (size_t a = 0; a < n_over; a++)
     dm_sim_pool_free(cx.prep[a].pool);
   free(cx.prep);
+  sweep_data_free(&cx);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;

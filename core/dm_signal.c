@@ -71,13 +71,15 @@ double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
   case SIG_TABLE: {
     /* the rate is right-continuous: at the first point it is the first
      * segment's slope, which a run starting there needs to begin
-     * consistently */
+     * consistently; at the last point it is the last segment's, so that
+     * a run ending where a measured drive ends sees its motion to the
+     * end (held constant only after it) */
     if (t < s->t[0] || s->n == 1) {
       v = s->v[0];
-    } else if (t >= s->t[s->n - 1]) {
+    } else if (t > s->t[s->n - 1]) {
       v = s->v[s->n - 1];
     } else {
-      size_t lo = 0, hi = s->n - 1; /* t[lo] <= t < t[hi] */
+      size_t lo = 0, hi = s->n - 1; /* t[lo] <= t < t[hi], or t = t[hi] */
       while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
         if (s->t[mid] <= t)

@@ -152,6 +152,9 @@ set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME sweep_dyno_conventions
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dyno.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+add_test(NAME measured_data
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_measured.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
@@ -298,6 +301,8 @@ dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
 dm_test(test_dyno analysis/test_dyno.c)
 target_link_libraries(test_dyno PRIVATE damperlab_analysis)
+dm_test(test_measured analysis/test_measured.c)
+target_link_libraries(test_measured PRIVATE damperlab_analysis)
 dm_test(test_data analysis/test_data.c)
 target_link_libraries(test_data PRIVATE damperlab_analysis)
 # The independent data generator for the diagnosis (tests/diagnose/indep,
