@@ -148,7 +148,8 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c cli/cli_out.c cli/cli_mat.c
-               cli/cli_fmu.c fmu/fmu_export.c fmu/fmu_desc.c)
+               cli/cli_fmu.c cli/cli_progress.c fmu/fmu_export.c
+               fmu/fmu_desc.c)
 # Results as MATLAB files (damper run -o OUT.mat): libmatio; FMU export
 # writes its archive with libzip.
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)

@@ -10,10 +10,12 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_resdir.h"
 #include "cli_svg.h"
 #include "dm_builtin.h"
 #include "dm_csv.h"
 #include "dm_hyst.h"
+#include "dm_measured.h"
 #include "dm_sim.h"
 #include "dm_solver.h"
 #include "dm_units.h"
@@ -23,7 +25,7 @@ static const char bench_usage[] =
     "                    [--dp PATH] [--lift PATH|none] [--qmax LIST]\n"
     "                    [--ramp-time T] [--ramps N] [--open-lift Y]\n"
     "                    [--over COMP.PARAM=V1,V2,...] [--set C.P=V ...]\n"
-    "                    [-o DIR] [-j N]\n"
+    "                    [-o DIR] [-j N] [--data FILE ...]\n"
     "\n"
     "The valve flow stand: for every peak flow of --qmax (default 30 l/min)\n"
     "and every value of --over, the input --input (default pump.Q) becomes\n"
@@ -39,9 +41,18 @@ static const char bench_usage[] =
     "(H against the --over value) and DIR/report.html. Runs in parallel on\n"
     "-j threads (default: all cores); a failing run is reported and the\n"
     "others go on; Ctrl-C keeps the runs that finished. --set changes the\n"
-    "model for every run, as for damper run.\n";
+    "model for every run, as for damper run. DIR is created if missing;\n"
+    "its files are replaced as a set (DIR/INCOMPLETE while they are\n"
+    "written), as for damper sweep.\n"
+    "--data FILE (may be repeated): a measured flow-stand run (columns\n"
+    "time, Q and dp, units in the header) beside the model: its loop on\n"
+    "dpq.svg, its p_max and H against the model's at its peak flow\n"
+    "(DIR/data.csv). Without --qmax the runs are at the files' peak\n"
+    "flows, and without --ramp-time the ramps take as long as the first\n"
+    "file's rise to its peak.\n";
 
 #define BENCH_MAX_SETS 32
+#define BENCH_MAX_DATA 64
 
 typedef struct bench_run {
   double qmax;        /* peak flow [m^3/s] */
@@ -71,6 +82,12 @@ typedef struct bench_ctx {
   char (*prep_msg)[sizeof(((dm_error *)0)->msg)];
   int h_input, h_out[3], n_out;
   pthread_mutex_t lock;
+  /* --data: the measured loops, their H and p_max, and the model's at
+   * their peak flows (NaN outside the peak flows run) */
+  size_t n_data;
+  dm_measured data[BENCH_MAX_DATA];
+  dm_hyst data_h[BENCH_MAX_DATA];
+  double data_model[BENCH_MAX_DATA][2]; /* p_max, H */
 } bench_ctx;
 
 typedef struct bench_rec {
@@ -238,8 +255,6 @@ static void bench_one(void *ctx, size_t k) {
   r->n = s.n;
   if (!rc)
     rc = bench_measure(cx, r, &err);
-  if (!rc)
-    rc = bench_write_loop(cx, k, &err);
   pthread_mutex_lock(&cx->lock);
   r->rc = rc;
   r->steps = st.steps;
@@ -266,9 +281,11 @@ static int bench_plot_loops(const bench_ctx *cx) {
   size_t n = 0;
   for (size_t k = 0; k < cx->n_runs; k++)
     n += bench_ok(&cx->runs[k]) ? cx->runs[k].n : 0;
+  for (size_t j = 0; j < cx->n_data; j++)
+    n += cx->data[j].n;
   double *x = malloc((n + 1) * sizeof *x), *y = malloc((n + 1) * sizeof *y);
-  svg_series *sr = calloc(2 * cx->n_runs + 1, sizeof *sr);
-  char(*labels)[160] = calloc(cx->n_runs + 1, sizeof *labels);
+  svg_series *sr = calloc(2 * cx->n_runs + cx->n_data + 1, sizeof *sr);
+  char(*labels)[160] = calloc(cx->n_runs + cx->n_data + 1, sizeof *labels);
   int rc = x && y && sr && labels ? 0 : DM_ENOMEM;
   size_t ns = 0, at = 0;
   for (size_t k = 0; !rc && k < cx->n_runs; k++) {
@@ -286,6 +303,28 @@ static int bench_plot_loops(const bench_ctx *cx) {
     sr[ns++] =
         (svg_series){x + at + top, y + at + top, r->n - top, NULL, 0, 1, color};
     at += r->n;
+  }
+  /* each measured loop as dots, in the colour of the run nearest in peak
+   * flow (of the first --over value) */
+  for (size_t j = 0; !rc && j < cx->n_data; j++) {
+    const dm_measured *d = &cx->data[j];
+    size_t m = 0, step = d->n / 400 + 1; /* at most ~400 dots */
+    for (size_t i = 0; i < d->n; i += step, m++) {
+      x[at + m] = d->a[i] * 60000.0;
+      y[at + m] = d->b[i] * 1e-5;
+    }
+    size_t near = 0;
+    for (size_t b = 1; b < cx->n_q; b++)
+      if (fabs(cx->runs[b].qmax - cx->data_h[j].q_max) <
+          fabs(cx->runs[near].qmax - cx->data_h[j].q_max))
+        near = b;
+    const char *base = strrchr(d->path, '/');
+    snprintf(labels[cx->n_runs + j], sizeof labels[0],
+             "measured %s (Qmax %.3g l/min)", base ? base + 1 : d->path,
+             cx->data_h[j].q_max * 60000.0);
+    sr[ns++] = (svg_series){x + at, y + at,       m, labels[cx->n_runs + j], 2,
+                            0,      (int)near + 1};
+    at += m;
   }
   char path[4096];
   snprintf(path, sizeof path, "%s/dpq.svg", cx->dir);
@@ -337,6 +376,77 @@ static int bench_plot_h(const bench_ctx *cx, size_t n_over, size_t n_q) {
   return rc;
 }
 
+/* The model's p_max and H at each measured file's peak flow: over the
+ * peak flows run (of the first --over value), interpolated linearly. */
+static void bench_data_eval(bench_ctx *cx) {
+  double *q = malloc((3 * cx->n_q + 1) * sizeof *q);
+  double *p = q ? q + cx->n_q : NULL, *hh = q ? p + cx->n_q : NULL;
+  size_t m = 0;
+  for (size_t j = 0; j < cx->n_data; j++)
+    cx->data_model[j][0] = cx->data_model[j][1] = NAN;
+  if (!q)
+    return;
+  for (size_t b = 0; b < cx->n_q; b++) {
+    const bench_run *r = &cx->runs[b];
+    if (!r->done || r->rc)
+      continue;
+    q[m] = r->qmax;
+    p[m] = r->h.p_max;
+    hh[m++] = r->h.H;
+  }
+  for (size_t j = 0; j < cx->n_data; j++) {
+    cx->data_model[j][0] = dm_measured_curve_at(q, p, m, cx->data_h[j].q_max);
+    cx->data_model[j][1] = dm_measured_curve_at(q, hh, m, cx->data_h[j].q_max);
+  }
+  free(q);
+}
+
+static void bench_data_free(bench_ctx *cx) {
+  for (size_t j = 0; j < cx->n_data; j++)
+    dm_measured_free(&cx->data[j]);
+}
+
+/* DIR/data.csv: per measured file its peak flow, p_max and H measured
+ * and the model's there, the deviations model - measured (p_max also in
+ * % of the measured; H in points of %); in_range 0 where the peak flows
+ * run do not reach the file's (the model's columns then 0). */
+static int bench_data_write(const bench_ctx *cx, dm_error *err) {
+  static const char *const cols[] = {"file",
+                                     "Qmax [m^3/s]",
+                                     "p_max_measured [Pa]",
+                                     "p_max_model [Pa]",
+                                     "dev_p_max [Pa]",
+                                     "dev_p_max [%]",
+                                     "H_measured [%]",
+                                     "H_model [%]",
+                                     "dev_H [%]",
+                                     "in_range"};
+  char path[4096];
+  snprintf(path, sizeof path, "%s/data.csv", cx->dir);
+  dm_csv_writer *w = NULL;
+  int rc = dm_csv_writer_open(&w, path, 10, cols, err);
+  for (size_t j = 0; !rc && j < cx->n_data; j++) {
+    const dm_hyst *h = &cx->data_h[j];
+    double mp = cx->data_model[j][0], mh = cx->data_model[j][1];
+    int in = isfinite(mp) && isfinite(mh);
+    double row[10] = {(double)(j + 1),
+                      h->q_max,
+                      h->p_max,
+                      in ? mp : 0.0,
+                      in ? mp - h->p_max : 0.0,
+                      in ? 100.0 * (mp - h->p_max) / h->p_max : 0.0,
+                      h->H,
+                      in ? mh : 0.0,
+                      in ? mh - h->H : 0.0,
+                      in};
+    rc = dm_csv_writer_row(w, row, err);
+  }
+  if (!rc)
+    return dm_csv_writer_close(w, err);
+  dm_csv_writer_abort(w);
+  return rc;
+}
+
 static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
   int rc = bench_plot_loops(cx);
   if (!rc && cx->over_key)
@@ -385,6 +495,36 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
     }
   }
   fputs("</table>\n", f);
+  if (cx->n_data) {
+    fputs("<h2>Measured (--data)</h2>\n<p>Each file's peak pressure drop and "
+          "H against the model's at the same peak flow (interpolated between "
+          "the peak flows run); deviation = model - measured.</p>\n"
+          "<table border=\"1\" cellpadding=\"3\"><tr><th>file</th><th>Qmax "
+          "[l/min]</th><th>p_max measured [bar]</th><th>p_max model "
+          "[bar]</th><th>deviation [bar]</th><th>deviation [%]</th><th>H "
+          "measured [%]</th><th>H model [%]</th></tr>\n",
+          f);
+    for (size_t j = 0; j < cx->n_data; j++) {
+      const dm_hyst *dh = &cx->data_h[j];
+      double mp = cx->data_model[j][0], mh = cx->data_model[j][1];
+      fputs("<tr><td>", f);
+      cli_xml_escape(f, cx->data[j].path);
+      fprintf(f, "</td><td>%g</td><td>%.2f</td>", dh->q_max * 60000.0,
+              dh->p_max * 1e-5);
+      if (isfinite(mp) && isfinite(mh))
+        fprintf(f,
+                "<td>%.2f</td><td>%.2f</td><td>%.1f</td><td>%.2f</td>"
+                "<td>%.2f</td></tr>\n",
+                mp * 1e-5, (mp - dh->p_max) * 1e-5,
+                100.0 * (mp - dh->p_max) / dh->p_max, dh->H, mh);
+      else
+        fprintf(f,
+                "<td colspan=\"3\">outside the peak flows run</td><td>%.2f"
+                "</td><td>-</td></tr>\n",
+                dh->H);
+    }
+    fputs("</table>\n", f);
+  }
   return svg_report_close(h, f);
 }
 
@@ -464,6 +604,8 @@ int cli_bench(int argc, char **argv) {
                   .t_ramp = 2.0,
                   .ramps = 1};
   const char *qlist = "30 l/min", *over = NULL;
+  const char *data_paths[BENCH_MAX_DATA];
+  int qmax_given = 0, ramp_given = 0;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   dm_error aerr = {0};
   for (int i = 1; i < argc; i++) {
@@ -494,6 +636,13 @@ int cli_bench(int argc, char **argv) {
       cx.user_sets[cx.n_user_sets++] = argv[++i];
     } else if (v && strcmp(a, "--qmax") == 0) {
       qlist = argv[++i];
+      qmax_given = 1;
+    } else if (v && strcmp(a, "--data") == 0) {
+      if (cx.n_data == BENCH_MAX_DATA) {
+        fprintf(stderr, "damper bench: more than %d --data\n", BENCH_MAX_DATA);
+        return DM_EUSAGE;
+      }
+      data_paths[cx.n_data++] = argv[++i];
     } else if (v && strcmp(a, "--over") == 0) {
       over = argv[++i];
     } else if (v && strcmp(a, "-o") == 0) {
@@ -509,6 +658,7 @@ int cli_bench(int argc, char **argv) {
     } else if (v && strcmp(a, "--ramp-time") == 0) {
       if (bench_quantity(a, argv[++i], "s", &cx.t_ramp))
         return DM_EUSAGE;
+      ramp_given = 1;
     } else if (v && strcmp(a, "--open-lift") == 0) {
       if (bench_quantity(a, argv[++i], "m", &cx.open_lift))
         return DM_EUSAGE;
@@ -525,17 +675,47 @@ int cli_bench(int argc, char **argv) {
     fputs(bench_usage, stderr);
     return DM_EUSAGE;
   }
-  /* Peak flows with units; bare numbers are m^3/s, up to 0.01 (600 l/min). */
+  /* the measured loops, reduced as the model's are */
+  for (size_t j = 0; j < cx.n_data; j++) {
+    dm_error err = {0};
+    int rc = dm_measured_load(data_paths[j], DM_MEAS_BENCH, NULL, NULL,
+                              &cx.data[j], &err);
+    if (!rc && (rc = dm_hyst_width(cx.data[j].a, cx.data[j].b, cx.data[j].n,
+                                   NULL, &cx.data_h[j], &err)))
+      dm_error_prefix(&err, "--data %s: ", data_paths[j]);
+    if (rc) {
+      cx.n_data = j + 1;
+      bench_data_free(&cx);
+      return cli_fail(&err);
+    }
+  }
+  if (cx.n_data && !ramp_given) {
+    const dm_measured *d = &cx.data[0];
+    cx.t_ramp = d->t[cx.data_h[0].i_top] - d->t[0];
+  }
+  /* Peak flows with units; bare numbers are m^3/s, up to 0.01 (600 l/min);
+   * with --data and no --qmax, the files' peak flows. */
   double *qs;
   size_t n_q;
-  if (cli_numbers_parse("--qmax", qlist, "m^3/s", BENCH_BARE_MAX_Q,
-                        "30,60 l/min", &qs, &n_q, &aerr))
+  if (cx.n_data && !qmax_given) {
+    n_q = cx.n_data;
+    if (!(qs = malloc(n_q * sizeof *qs))) {
+      bench_data_free(&cx);
+      return DM_ENOMEM;
+    }
+    for (size_t j = 0; j < n_q; j++)
+      qs[j] = cx.data_h[j].q_max;
+  } else if (cli_numbers_parse("--qmax", qlist, "m^3/s", BENCH_BARE_MAX_Q,
+                               "30,60 l/min", &qs, &n_q, &aerr)) {
+    bench_data_free(&cx);
     return cli_usage_error("bench", &aerr);
+  }
   for (size_t b = 0; b < n_q; b++)
     if (!(qs[b] > 0)) {
       fprintf(stderr, "damper bench: --qmax: %g m^3/s is not positive\n",
               qs[b]);
       free(qs);
+      bench_data_free(&cx);
       return DM_EUSAGE;
     }
   char *over_key = NULL, **over_vals = NULL, *no_over[1] = {NULL};
@@ -544,6 +724,7 @@ int cli_bench(int argc, char **argv) {
   if (over) {
     if (cli_over_parse("--over", over, &over_key, &over_vals, &n_over, &aerr)) {
       free(qs);
+      bench_data_free(&cx);
       return cli_usage_error("bench", &aerr);
     }
     cx.over_key = over_key;
@@ -555,6 +736,7 @@ int cli_bench(int argc, char **argv) {
             "most %d are allowed\n",
             n_q, n_over, n_over * n_q, CLI_MAX_RUNS);
     free(qs);
+    bench_data_free(&cx);
     free(over_key);
     free(over_vals);
     return DM_EUSAGE;
@@ -563,6 +745,7 @@ int cli_bench(int argc, char **argv) {
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
   if (!cx.runs) {
     free(qs);
+    bench_data_free(&cx);
     free(over_key);
     free(over_vals);
     return DM_ENOMEM;
@@ -578,14 +761,6 @@ int cli_bench(int argc, char **argv) {
   /* The output directory, the model, the flow input and the output paths
    * checked once, before any run: a mistake there would fail every run
    * the same way. */
-  struct stat sb;
-  if (stat(cx.dir, &sb) || !S_ISDIR(sb.st_mode) || access(cx.dir, W_OK)) {
-    fprintf(stderr, "damper: -o %s: not a writable directory\n", cx.dir);
-    free(cx.runs);
-    free(qs);
-    free(over_key);
-    return DM_EIO;
-  }
   cx.n_q = n_q;
   cx.pools = calloc(n_over, sizeof *cx.pools);
   cx.prep_rc = calloc(n_over, sizeof *cx.prep_rc);
@@ -596,6 +771,7 @@ int cli_bench(int argc, char **argv) {
     free(cx.prep_msg);
     free(cx.runs);
     free(qs);
+    bench_data_free(&cx);
     free(over_key);
     return DM_ENOMEM;
   }
@@ -611,6 +787,7 @@ int cli_bench(int argc, char **argv) {
       free(cx.prep_msg);
       free(cx.runs);
       free(qs);
+      bench_data_free(&cx);
       free(over_key);
       return cli_fail(&err);
     }
@@ -618,6 +795,29 @@ int cli_bench(int argc, char **argv) {
       dm_sim_pool_free(p0);
     else
       cx.pools[0] = p0;
+  }
+  /* DIR (created if missing) and its files checked before any run: the
+   * model and the data files must not be among the outputs */
+  static const char *const set[] = {"loop_*.csv", "bench.csv",   "dpq.svg",
+                                    "h.svg",      "report.html", "data.csv",
+                                    NULL};
+  const char *extra[1 + BENCH_MAX_DATA] = {cx.model};
+  for (size_t j = 0; j < cx.n_data; j++)
+    extra[1 + j] = data_paths[j];
+  cli_resdir rd = {.extra = extra, .n_extra = 1 + cx.n_data};
+  {
+    dm_error err = {0};
+    if (cli_resdir_begin(&rd, cx.dir, "bench", set, 0, &err)) {
+      dm_sim_pool_free(cx.pools[0]);
+      free(cx.pools);
+      free(cx.prep_rc);
+      free(cx.prep_msg);
+      free(cx.runs);
+      free(qs);
+      bench_data_free(&cx);
+      free(over_key);
+      return cli_fail(&err);
+    }
   }
   for (size_t a = 0; cx.over_key && a < n_over && !cli_stop; a++) {
     dm_error err = {0};
@@ -627,12 +827,24 @@ int cli_bench(int argc, char **argv) {
   }
   pthread_mutex_init(&cx.lock, NULL);
   int stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
-  /* Rows in run order, whatever the number of threads. */
+  bench_data_eval(&cx);
+  /* The new set replaces the old one from here, marked incomplete until
+   * every file is written; rows in run order, whatever the number of
+   * threads. */
   dm_error err = {0};
   size_t done = 0, failed = 0;
-  int rc = bench_write_table(&cx, &done, &failed, &err);
+  int rc = cli_resdir_mark(&rd, &err);
+  for (size_t k = 0; !rc && k < cx.n_runs; k++)
+    if (bench_ok(&cx.runs[k]))
+      rc = bench_write_loop(&cx, k, &err);
+  if (!rc)
+    rc = bench_write_table(&cx, &done, &failed, &err);
+  if (!rc && cx.n_data)
+    rc = bench_data_write(&cx, &err);
   if (!rc && (rc = bench_report(&cx, n_over, n_q)))
     dm_error_set(&err, rc, "%s: cannot write the plots and report", cx.dir);
+  if (!rc)
+    rc = cli_resdir_commit(&rd, &err);
   if (rc) {
     fprintf(stderr, "damper: %s\n", err.msg);
   } else {
@@ -652,6 +864,26 @@ int cli_bench(int argc, char **argv) {
                r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5,
                r->h.area);
     }
+    if (cx.n_data)
+      printf("measured (--data, wrote data.csv): dev = model - measured\n"
+             "%-24s %12s %13s %13s %9s %7s %9s %9s\n",
+             "file", "Qmax [l/min]", "p_max meas.", "p_max model", "dev [bar]",
+             "dev %", "H meas.", "H model");
+    for (size_t j = 0; j < cx.n_data; j++) {
+      const dm_hyst *dh = &cx.data_h[j];
+      double mp = cx.data_model[j][0], mh = cx.data_model[j][1];
+      const char *base = strrchr(cx.data[j].path, '/');
+      base = base ? base + 1 : cx.data[j].path;
+      if (isfinite(mp) && isfinite(mh))
+        printf("%-24.24s %12.4g %13.2f %13.2f %9.2f %7.1f %9.3f %9.3f\n", base,
+               dh->q_max * 60000.0, dh->p_max * 1e-5, mp * 1e-5,
+               (mp - dh->p_max) * 1e-5, 100.0 * (mp - dh->p_max) / dh->p_max,
+               dh->H, mh);
+      else
+        printf("%-24.24s %12.4g %13.2f %13s %9s %7s %9.3f %9s\n", base,
+               dh->q_max * 60000.0, dh->p_max * 1e-5, "-", "-", "-", dh->H,
+               "-");
+    }
   }
   for (size_t k = 0; k < cx.n_runs; k++) {
     free(cx.runs[k].t);
@@ -666,6 +898,7 @@ int cli_bench(int argc, char **argv) {
   free(cx.prep_rc);
   free(cx.prep_msg);
   free(qs);
+  bench_data_free(&cx);
   free(over_key);
   pthread_mutex_destroy(&cx.lock);
   if (rc)

@@ -1,17 +1,17 @@
 /* The worker pool of the test programs (sweep, bench) on the core's pool
- * (dm_pool.h): tasks taken in order by -j threads, a progress bar on a
- * terminal, Ctrl-C stops handing out new tasks, and the running ones stop
- * at their next solver step (cli_stop, set by the handler of
- * cli_signal.c). */
-#include <unistd.h>
-
+ * (dm_pool.h): tasks taken in order by -j threads, a progress line on
+ * stderr once they take longer than a second (cli_progress.h), Ctrl-C stops
+ * handing out new tasks, and the running ones stop at their next solver step
+ * (cli_stop, set by the handler of cli_signal.c). */
 #include "cli.h"
+#include "cli_progress.h"
 #include "dm_pool.h"
 
 typedef struct cli_pool {
   void (*task)(void *, size_t);
   void *ctx;
   size_t n;
+  cli_progress pr;
 } cli_pool;
 
 static void cli_pool_task(void *arg, size_t k) {
@@ -20,21 +20,17 @@ static void cli_pool_task(void *arg, size_t k) {
 }
 
 static void cli_pool_bar(void *arg, size_t finished) {
-  const cli_pool *p = arg;
-  int w = 40, fill = (int)((size_t)w * finished / p->n);
-  fprintf(stderr, "\r[%.*s%*s] %zu/%zu", fill,
-          "========================================", w - fill, "", finished,
-          p->n);
-  fflush(stderr);
+  cli_pool *p = arg;
+  cli_progress_update(&p->pr, finished == p->n, "%zu of %zu runs done",
+                      finished, p->n);
 }
 
 int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
                  void *ctx) {
-  cli_pool p = {task, ctx, n};
-  int tty = isatty(STDERR_FILENO);
+  cli_pool p = {.task = task, .ctx = ctx, .n = n};
   int nt = jobs < 1 ? 1 : jobs > 256 ? 256 : (int)jobs;
-  dm_pool_run(n, nt, cli_pool_task, &p, &cli_stop, tty ? cli_pool_bar : NULL);
-  if (tty && n)
-    fputc('\n', stderr);
+  cli_progress_begin(&p.pr);
+  dm_pool_run(n, nt, cli_pool_task, &p, &cli_stop, cli_pool_bar);
+  cli_progress_end(&p.pr);
   return cli_stop ? 1 : 0;
 }

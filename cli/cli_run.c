@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "cli_out.h"
+#include "cli_progress.h"
 #include "dm_file.h"
 #include "dm_measured.h"
 #include "dm_sim.h"
@@ -49,6 +50,8 @@ typedef struct run_out {
   double *row; /* time + n values */
   double *first, *last;
   cli_out *w;
+  double t_end;
+  cli_progress pr; /* a line on stderr for a run longer than a second */
 } run_out;
 
 static int run_sample(void *user, double t, const double *values,
@@ -59,6 +62,7 @@ static int run_sample(void *user, double t, const double *values,
   if (o->first[0] != o->first[0])
     memcpy(o->first, o->row, (o->n + 1) * sizeof *o->row);
   memcpy(o->last, o->row, (o->n + 1) * sizeof *o->row);
+  cli_progress_update(&o->pr, 0, "t = %.4g of %.4g s", t, o->t_end);
   return cli_out_row(o->w, o->row, err);
 }
 
@@ -206,7 +210,12 @@ int cli_run(int argc, char **argv) {
   if (!rc) {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
+    ro.t_end = mi.t_end;
+    cli_progress_begin(&ro.pr);
     rc = dm_sim_run(sim, NULL, 0, run_sample, &ro, &st, &err);
+    cli_progress_update(&ro.pr, 1, "t = %.4g of %.4g s", st.t_reached,
+                        mi.t_end);
+    cli_progress_end(&ro.pr);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     dm_error cerr = {0};
     /* The samples computed so far are kept even when the solver failed;

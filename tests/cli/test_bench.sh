@@ -96,12 +96,14 @@ expect "the report shows the failure" grep -q "failed: " "$tmp/fail/report.html"
 "$damper" bench "$model" --lift none -o "$tmp/f" >/dev/null 2>&1
 expect "--lift none" awk -F, 'NR == 2 { exit !($5 == -1 && $6 > 30e5 && $6 < 40e5) }' "$tmp/f/bench.csv"
 
-# Ctrl-C after the first run: exit 130, the finished runs written
-"$damper" bench "$model" --ramps 50 --over valve.h_pre=0,0.05mm,0.1mm,0.15mm,0.2mm,0.25mm \
-  -j 1 -o "$tmp/int" >"$tmp/int.out" 2>&1 &
+# Ctrl-C once the progress line says runs are done (it comes after the
+# first second): exit 130, the finished runs written as a set
+hp=0,0.02mm,0.04mm,0.06mm,0.08mm,0.1mm,0.12mm,0.14mm,0.16mm,0.18mm,0.2mm,0.22mm,0.24mm,0.26mm,0.28mm,0.3mm
+"$damper" bench "$model" --ramps 50 --over valve.h_pre=$hp \
+  -j 1 -o "$tmp/int" >"$tmp/int.out" 2>"$tmp/int.err" &
 pid=$!
 i=0
-while [ ! -f "$tmp/int/loop_1.csv" ] && [ $i -lt 600 ]; do
+while ! grep -q "^damper: progress: [0-9]* of 16 runs done" "$tmp/int.err" 2>/dev/null && [ $i -lt 600 ]; do
   sleep 0.05
   i=$((i + 1))
 done
@@ -109,10 +111,13 @@ kill -INT $pid
 wait $pid
 expect "Ctrl-C exits 130" [ $? -eq 130 ]
 rows=$(awk -F, 'NR > 1 && $11 == 1' "$tmp/int/bench.csv" | wc -l)
-expect "Ctrl-C keeps the finished runs ($rows of 6)" [ "$rows" -ge 1 -a "$rows" -lt 6 ]
+expect "Ctrl-C keeps the finished runs ($rows of 16)" [ "$rows" -ge 1 -a "$rows" -lt 16 ]
+expect "Ctrl-C: a loop file per finished run" [ "$(ls "$tmp/int" | grep -c '^loop_.*\.csv$')" -eq "$rows" ]
+expect "Ctrl-C: no INCOMPLETE mark left" [ ! -e "$tmp/int/INCOMPLETE" ]
 expect "Ctrl-C: no unfinished run in the table" [ "$(grep -v '^#' "$tmp/int/bench.csv" | awk 'END { print NR - 1 }')" -eq "$rows" ]
 expect "Ctrl-C: the table is marked partial in its last line" \
-  [ "$(tail -n 1 "$tmp/int/bench.csv")" = "# partial: interrupted by SIGINT; $rows of 6 runs done" ]
+  [ "$(tail -n 1 "$tmp/int/bench.csv")" = "# partial: interrupted by SIGINT; $rows of 16 runs done" ]
+expect "the progress line: N of 16 runs done (T s)" grep -q "^damper: progress: [0-9]* of 16 runs done ([0-9.]* s)$" "$tmp/int.err"
 
 # bad input
 "$damper" bench >/dev/null 2>&1
@@ -135,9 +140,37 @@ mkdir "$tmp/neg"
 "$damper" bench "$model" --flow tank.Q -o "$tmp/neg" >"$tmp/e.out" 2>&1
 expect "a flow that never rises: exit 4" [ $? -eq 4 ]
 expect "a flow that never rises: message" grep -q "the loop of --flow tank.Q and --dp valve.dp: hysteresis: peak flow 0 and peak pressure .* must be positive" "$tmp/e.out"
+# -o DIR is created, as for the other commands, and its set replaced
+"$damper" bench "$model" -o "$tmp/none" --over valve.h_pre=0,0.1mm >"$tmp/e.out" 2>&1
+expect "a missing output directory is created" [ $? -eq 0 -a -f "$tmp/none/loop_2.csv" ]
+touch "$tmp/none/mine.txt"
 "$damper" bench "$model" -o "$tmp/none" >"$tmp/e.out" 2>&1
-expect "no output directory: exit 6" [ $? -eq 6 ]
-expect "no output directory: message" grep -q "damper: -o $tmp/none: not a writable directory" "$tmp/e.out"
+expect "the earlier set's files are replaced (no loop_2.csv), others kept" [ $? -eq 0 -a ! -e "$tmp/none/loop_2.csv" -a -f "$tmp/none/loop_1.csv" -a -f "$tmp/none/mine.txt" ]
+"$damper" bench "$model" -o "$src/models/valve_bench.yaml" >"$tmp/e.out" 2>&1
+expect "-o a file: exit 6" [ $? -eq 6 ]
+
+# --data: a measured orifice (Cd 0.77) with a 0.5 bar lower falling branch
+# beside the model's (Cd 0.7): p_max model / measured = (0.77 / 0.7)^2,
+# H measured = 0.5 bar / p_max
+awk 'BEGIN { rho = 860; A = 10e-6; Cd = 0.77; print "Time (sec),Q [l/min],dp [bar]"
+  for (i = 0; i <= 2000; i++) { t = i * 0.001; q = (t <= 1 ? t : 2 - t) * 40 / 60000
+    dp = rho / 2 * (q / (Cd * A)) ^ 2 / 1e5; if (t > 1 && q > 0) dp -= 0.5
+    printf "%.6f,%.9f,%.9f\n", t, q * 60000, dp } }' >"$tmp/bm.csv"
+"$damper" bench "$src/tests/models/bench_orifice.yaml" --lift none --data "$tmp/bm.csv" -o "$tmp/bd" -j 1 >"$tmp/bd.out" 2>&1
+expect "bench --data exits 0" [ $? -eq 0 ] || cat "$tmp/bd.out"
+expect "bench --data: the run at the file's peak flow" grep -q "^peak flows: 40 l/min$" "$tmp/bd.out"
+dcol() { awk -F, -v c="$1" 'NR == 2 { print $c }' "$tmp/bd/data.csv"; }
+expect "data.csv header" [ "$(head -n 1 "$tmp/bd/data.csv")" = "file,Qmax [m^3/s],p_max_measured [Pa],p_max_model [Pa],dev_p_max [Pa],dev_p_max [%],H_measured [%],H_model [%],dev_H [%],in_range" ]
+expect "measured p_max = rho/2 (Q / (Cd A))^2" awk -v v="$(dcol 3)" 'BEGIN { e = v - 430 * (40 / 60000 / 0.77e-5) ^ 2; exit !(e < 1 && e > -1) }'
+expect "model / measured p_max = 1.21 (dev 21 %)" awk -v v="$(dcol 6)" 'BEGIN { e = v - 21; exit !(e < 0.01 && e > -0.01) }'
+expect "measured H = 0.5 bar / p_max" awk -v h="$(dcol 7)" -v p="$(dcol 3)" 'BEGIN { e = h - 100 * 0.5e5 / p; exit !(e < 1e-3 && e > -1e-3) }'
+expect "model H = 0" awk -v h="$(dcol 8)" 'BEGIN { exit !(h < 1e-3 && h > -1e-3) }'
+expect "the ramp time is the file's (1 s): 2 s of loop" [ "$(tail -n 1 "$tmp/bd/loop_1.csv" | cut -d, -f1)" = "2" ]
+expect "dpq.svg: the measured loop" grep -q "measured bm.csv (Qmax 40 l/min)" "$tmp/bd/dpq.svg"
+printf 'time,Q,dp\n0,0,0\n1,0,1\n2,0,2\n3,0,3\n' >"$tmp/bz.csv"
+out=$("$damper" bench "$src/tests/models/bench_orifice.yaml" --lift none --data "$tmp/bz.csv" -o "$tmp/bz" 2>&1)
+expect "--data with no flow: exit 2" [ $? -eq 2 ]
+expect "--data with no flow: message" [ "$out" = "damper: --data $tmp/bz.csv: hysteresis: peak flow 0 and peak pressure 3 must be positive" ]
 "$damper" bench "$model" --over valve.h_pre -o "$tmp" >"$tmp/e.out" 2>&1
 expect "--over without values: exit 1" [ $? -eq 1 ]
 "$damper" bench --help | grep -q "usage: damper bench MODEL.yaml"

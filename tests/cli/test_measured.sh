@@ -48,6 +48,15 @@ expect "run --interp cubic" [ "$out" = "damper run: --interp: 'cubic' is not spl
 out=$("$damper" run "$m/dyno_preload.yaml" --drive dyno.y=$tmp/m1.csv:x -o "$tmp/r2.csv" 2>&1)
 expect "run --drive of a parameter that is not there" [ "$out" = "damper: --drive dyno.y: $m/dyno_preload.yaml: input 'dyno.y': component 'dyno' (position_source) has no parameter 'y'; it has x" ]
 
+# a run longer than a second: a progress line on stderr (none for a short
+# one)
+"$damper" run "$m/dyno_preload.yaml" --set solver.t_end=900s -o "$tmp/long.csv" -q 2>"$tmp/long.err"
+expect "a long run: progress lines on stderr" grep -q "^damper: progress: t = [0-9.e+]* of 900 s ([0-9.]* s)$" "$tmp/long.err"
+expect "a long run: the last line says where it ended" [ "$(tail -n 1 "$tmp/long.err" | sed 's/ ([0-9.]* s)$//')" = "damper: progress: t = 900 of 900 s" ]
+"$damper" run "$m/dyno_preload.yaml" -o "$tmp/short.csv" -q 2>"$tmp/short.err"
+expect "a short run: nothing on stderr" [ ! -s "$tmp/short.err" ]
+rm -f "$tmp/long.csv"
+
 # sweep --data: the runs at the files' peak velocities and amplitudes
 "$damper" sweep "$m/dyno_preload.yaml" --data "$tmp/m1.csv" --data "$tmp/m2.csv" -o "$tmp/sw" -j 2 >"$tmp/sw.out" 2>&1
 expect "sweep --data exits 0" [ $? -eq 0 ] || cat "$tmp/sw.out"
