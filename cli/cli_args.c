@@ -148,6 +148,10 @@ int cli_numbers_parse(const char *opt, const char *text, const char *unit,
     } else if (!isfinite(v[i])) {
       rc = dm_error_set(err, DM_EUSAGE, "%s: '%.*s%s' is not finite", opt,
                         ARGS_QUOTE(tok));
+    } else if (!*u && bare_max < 0) {
+      rc = dm_error_set(err, DM_EUSAGE,
+                        "%s: '%.*s%s' has no unit; give one, e.g. '%s'", opt,
+                        ARGS_QUOTE(tok), example);
     } else if (!*u && bare_max > 0 && fabs(v[i]) > bare_max) {
       rc = dm_error_set(err, DM_EUSAGE,
                         "%s: '%.*s%s' has no unit: a bare number is %s, and "
@@ -261,4 +265,21 @@ void cli_values_print(FILE *f, const char *label, const double *v, size_t n,
   for (size_t i = 0; i < n; i++)
     fprintf(f, "%s %g", i ? "," : "", v[i] * scale);
   fprintf(f, " %s\n", unit);
+}
+
+int cli_quantity_parse(const char *opt, const char *text, const char *unit,
+                       double bare_max, const char *example, double *out,
+                       dm_error *err) {
+  double *v;
+  size_t n;
+  int rc = cli_numbers_parse(opt, text, unit, bare_max, example, &v, &n, err);
+  if (rc)
+    return rc;
+  if (n != 1)
+    rc = dm_error_set(err, DM_EUSAGE, "%s: one value, not a list of %zu", opt,
+                      n);
+  else
+    *out = v[0];
+  free(v);
+  return rc;
 }

@@ -26,7 +26,8 @@
  * value may carry its own unit ("50mm/s,0.1 m/s"); a value without one
  * takes the unit of the last value ("50,100 mm/s"); when the last has none
  * either, the values are bare numbers in `unit`, refused when their
- * magnitude is above bare_max (0: no bound) with a hint to give a unit
+ * magnitude is above bare_max (0: no bound; < 0: every bare number, for a
+ * quantity no unit is natural for) with a hint to give a unit
  * (`example` is the hint's list, e.g. "50,100 mm/s"). Values are decimal
  * numbers with an optional exponent; NaN, infinity and values that
  * overflow are refused, as are empty values and more than CLI_MAX_LIST
@@ -34,6 +35,12 @@
 int cli_numbers_parse(const char *opt, const char *text, const char *unit,
                       double bare_max, const char *example, double **out,
                       size_t *n, dm_error *err);
+
+/* One quantity ("25 mm"), by the rules of cli_numbers_parse (a bare
+ * number in `unit` up to bare_max); a list is refused. */
+int cli_quantity_parse(const char *opt, const char *text, const char *unit,
+                       double bare_max, const char *example, double *out,
+                       dm_error *err);
 
 /* --over COMP.PARAM=V1,V2,...: *key is the COMP.PARAM part and vals[0..n-1]
  * the values as written (trimmed), all inside one allocation: free(*key)

@@ -660,8 +660,14 @@ int cli_bench(int argc, char **argv) {
         return DM_EUSAGE;
       ramp_given = 1;
     } else if (v && strcmp(a, "--open-lift") == 0) {
-      if (bench_quantity(a, argv[++i], "m", &cx.open_lift))
+      /* a bare number is m, refused above 1 cm (0.05 is mm) */
+      if (cli_quantity_parse(a, argv[++i], "m", 0.01, "0.05 mm", &cx.open_lift,
+                             &aerr))
+        return cli_usage_error("bench", &aerr);
+      if (!(cx.open_lift > 0)) {
+        fprintf(stderr, "damper bench: --open-lift: must be positive\n");
         return DM_EUSAGE;
+      }
     } else if (a[0] == '-' || cx.model) {
       fprintf(stderr, "damper bench: unexpected argument '%s'\n\n%s", a,
               bench_usage);

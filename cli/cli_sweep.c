@@ -644,6 +644,8 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
 
 /* A bare velocity above this is a mistake for mm/s (50 means 50 m/s). */
 #define SWEEP_BARE_MAX_V 10.0
+/* A bare stroke or window above this is a mistake for mm [m]. */
+#define SWEEP_BARE_MAX_X 0.5
 
 int cli_sweep(int argc, char **argv) {
   sweep_ctx cx = {.drive = "dyno.x",
@@ -696,13 +698,10 @@ int cli_sweep(int argc, char **argv) {
         return DM_EUSAGE;
       }
     } else if (v && strcmp(a, "--p-min") == 0) {
-      dm_error err = {0};
-      if (dm_units_convert(argv[++i], "Pa", &p_min_thr, &err) ||
-          !isfinite(p_min_thr)) {
-        fprintf(stderr, "damper sweep: --p-min: %s\n",
-                err.msg[0] ? err.msg : "must be a finite pressure");
-        return DM_EUSAGE;
-      }
+      /* no bare number: Pa and bar are both natural for it */
+      if (cli_quantity_parse(a, argv[++i], "Pa", -1, "0.3 bar", &p_min_thr,
+                             &aerr))
+        return cli_usage_error("sweep", &aerr);
     } else if (v && strcmp(a, "--over") == 0) {
       over = argv[++i];
     } else if (v && strcmp(a, "--set") == 0) {
@@ -725,12 +724,13 @@ int cli_sweep(int argc, char **argv) {
         return cli_usage_error("sweep", &aerr);
       cx.cycles = (int)c;
     } else if (v && strcmp(a, "--stroke") == 0) {
-      dm_error err = {0};
       stroke_given = 1;
-      if (dm_units_convert(argv[++i], "m", &cx.stroke, &err) ||
-          !(cx.stroke > 0)) {
-        fprintf(stderr, "damper sweep: --stroke: %s\n",
-                err.msg[0] ? err.msg : "must be positive");
+      /* a bare number is m, refused above SWEEP_BARE_MAX_X (25 is mm) */
+      if (cli_quantity_parse(a, argv[++i], "m", SWEEP_BARE_MAX_X, "25 mm",
+                             &cx.stroke, &aerr))
+        return cli_usage_error("sweep", &aerr);
+      if (!(cx.stroke > 0)) {
+        fprintf(stderr, "damper sweep: --stroke: must be positive\n");
         return DM_EUSAGE;
       }
     } else if (a[0] == '-' || cx.model) {
@@ -764,8 +764,14 @@ int cli_sweep(int argc, char **argv) {
         cx.window_share = w / 100.0;
         w *= cx.stroke / 100.0;
       }
-    } else
+    } else {
+      dm_error qerr = {0};
+      if (cli_quantity_parse("--window", window, "m", SWEEP_BARE_MAX_X, "2 mm",
+                             &w, &qerr) &&
+          strstr(qerr.msg, "has no unit"))
+        return cli_usage_error("sweep", &qerr);
       bad = dm_units_convert(window, "m", &w, &err) || !(w > 0) || !isfinite(w);
+    }
     if (bad) {
       fprintf(stderr,
               "damper sweep: --window: '%s' is not a share of the stroke "
@@ -880,7 +886,18 @@ int cli_sweep(int argc, char **argv) {
       return cli_fail(&derr);
     }
   }
+  /* Velocities with units; bare numbers are m/s, up to 10 m/s: refused
+   * before DIR is made. */
+  double *vels_read = NULL;
+  size_t n_vels_read = 0;
+  if ((!cx.n_data || vel_given) &&
+      cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
+                        "50,100 mm/s", &vels_read, &n_vels_read, &aerr)) {
+    sweep_data_free(&cx);
+    return cli_usage_error("sweep", &aerr);
+  }
   if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr)) {
+    free(vels_read);
     sweep_data_free(&cx);
     return cli_fail(&derr);
   }
@@ -896,6 +913,7 @@ int cli_sweep(int argc, char **argv) {
     if (!vels || !strokes) {
       free(vels);
       free(strokes);
+      free(vels_read);
       sweep_data_free(&cx);
       return DM_ENOMEM;
     }
@@ -909,12 +927,12 @@ int cli_sweep(int argc, char **argv) {
       vels[j] = 0.5 * (cx.data_cyc[j].v_max - cx.data_cyc[j].v_min);
       strokes[j] = stroke_given ? cx.stroke : 0.5 * (xhi - xlo);
     }
-  } else if (cli_numbers_parse("--velocities", vel, "m/s", SWEEP_BARE_MAX_V,
-                               "50,100 mm/s", &vels, &n_vel, &aerr)) {
-    /* Velocities with units; bare numbers are m/s, up to 10 m/s. */
-    sweep_data_free(&cx);
-    return cli_usage_error("sweep", &aerr);
+  } else {
+    vels = vels_read;
+    n_vel = n_vels_read;
+    vels_read = NULL;
   }
+  free(vels_read);
   /* --over comp.param=v1,v2: values kept as text (they may carry units). */
   char over_key[CLI_MAX_PATH + 1], **over_vals = NULL, *no_over[1] = {NULL};
   char **overs = no_over;

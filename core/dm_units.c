@@ -76,6 +76,10 @@ static const units_atom units_atoms[] = {
     {"in", 254, -4, 0, UNITS_LENGTH, 0},
     {"ft", 3048, -4, 0, UNITS_LENGTH, 0},
     {"lbf", 4.4482216152605, 0, 0, UNITS_FORCE, 0},
+    /* "lbs" as dyno exports label a force column ("Force (lbs)"): lbf */
+    {"lbs", 4.4482216152605, 0, 0, UNITS_FORCE, 0},
+    /* kilogram-force, the standard g0 = 9.80665 m/s^2 exactly */
+    {"kgf", 9.80665, 0, 0, UNITS_FORCE, 0},
     /* poise and stokes, for oil data sheets in cP and cSt */
     {"P", 1, -1, 0, {-1, 1, -1, 0}, UNITS_PREFIX},
     {"St", 1, -4, 0, {2, 0, -1, 0}, UNITS_PREFIX},
@@ -84,8 +88,22 @@ static const units_atom units_atoms[] = {
     {"%", 1, -2, 0, UNITS_NONE, 0},
     {"1", 1, 0, 0, UNITS_NONE, 0},
     {"degC", 1, 0, 273.15, {0, 0, 0, 1}, UNITS_AFFINE},
+    {"\xc2\xb0"
+     "C",
+     1,
+     0,
+     273.15,
+     {0, 0, 0, 1},
+     UNITS_AFFINE}, /* °C */
     /* 255.37... = 459.67 * 5/9, correctly rounded */
     {"degF", 5.0 / 9.0, 0, 255.37222222222223, {0, 0, 0, 1}, UNITS_AFFINE},
+    {"\xc2\xb0"
+     "F",
+     5.0 / 9.0,
+     0,
+     255.37222222222223,
+     {0, 0, 0, 1},
+     UNITS_AFFINE}, /* °F */
 };
 
 typedef struct units_prefix {

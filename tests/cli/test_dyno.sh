@@ -141,8 +141,23 @@ refused "damper sweep: --window: '10 bar' is not a share of the stroke amplitude
   sweep "$m/dyno_damper.yaml" --window "10 bar"
 refused "damper sweep: --sign: 'up' is neither 'rebound' nor 'compression' (the direction reported positive)" \
   sweep "$m/dyno_damper.yaml" --sign up
-refused "damper sweep: --p-min: 'abc' is not a number with a unit" \
+refused "damper sweep: --p-min: 'abc' is not a number (NaN and infinity are refused)" \
   sweep "$m/dyno_damper.yaml" --p-min abc
+# bare numbers where a quantity has a unit (issue 13 item 3)
+refused "damper sweep: --p-min: '2' has no unit; give one, e.g. '0.3 bar'" \
+  sweep "$m/dyno_damper.yaml" --p-min 2
+refused "damper sweep: --stroke: '25' has no unit: a bare number is m, and 25 m is more than the 0.5 m that is plausible; give a unit, e.g. '25 mm'" \
+  sweep "$m/dyno_damper.yaml" --stroke 25
+refused "damper sweep: --window: '3' has no unit: a bare number is m, and 3 m is more than the 0.5 m that is plausible; give a unit, e.g. '2 mm'" \
+  sweep "$m/dyno_damper.yaml" --window 3
+refused "damper sweep: --stroke: one value, not a list of 2" \
+  sweep "$m/dyno_damper.yaml" --stroke 25,30mm
+refused "damper sweep: --velocities: '50' has no unit: a bare number is m/s, and 50 m/s is more than the 10 m/s that is plausible; give a unit, e.g. '50,100 mm/s'" \
+  sweep "$m/dyno_damper.yaml" --velocities 50,100
+refused "damper bench: --open-lift: '0.05' has no unit: a bare number is m, and 0.05 m is more than the 0.01 m that is plausible; give a unit, e.g. '0.05 mm'" \
+  bench "$src/models/valve_bench.yaml" --open-lift 0.05
+refused "damper bench: --qmax: '10' has no unit: a bare number is m^3/s, and 10 m^3/s is more than the 0.01 m^3/s that is plausible; give a unit, e.g. '30,60 l/min'" \
+  bench "$src/models/valve_bench.yaml" --qmax 10,20,30
 refused "damper sweep: --velocities: unknown preset ''; the presets are thesis, octave, 3step" \
   sweep "$m/dyno_damper.yaml" --velocities preset:
 expect_summary

@@ -152,6 +152,18 @@ static void test_more_units(void) {
   CHECK_VALUE("98.6 degF", "K", 310.15);
   CHECK_VALUE("0 degF", "K", 255.37222222222223);
   CHECK_VALUE("-17.5 degC", "K", 255.65);
+  /* kgf from the standard g0; "lbs" is how dyno exports label force (lbf);
+   * the degree sign (UTF-8) as dyno exports write temperatures */
+  CHECK_VALUE("1 kgf", "N", 9.80665);
+  CHECK_VALUE("100 kgf", "N", 980.665);
+  CHECK_VALUE("1 kgf/cm^2", "Pa", 98066.5);
+  CHECK_VALUE("100 lbs", "N", 444.82216152605);
+  CHECK_VALUE("80 \xc2\xb0"
+              "C",
+              "K", 353.15);
+  CHECK_VALUE("212 \xc2\xb0"
+              "F",
+              "K", 373.15);
   CHECK_VALUE("7 1", "1", 7.0);
   CHECK_VALUE("2 1/s", "Hz", 2.0);
   CHECK_VALUE("3 N * s / m", "kg/s", 3.0);
