@@ -83,6 +83,7 @@ add_library(damperlab STATIC
   core/dm_record.c
   core/dm_hyst.c
   core/dm_smooth.c
+  core/dm_ichint.c
   core/dm_sim.c)
 # The vector loops IDA runs every step: vectorized (element-wise, so the
 # results are the same; reductions keep their order without -ffast-math).
@@ -203,6 +204,11 @@ target_include_directories(damperlab_plugin INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/damperlab>)
 set_target_properties(damperlab_plugin PROPERTIES EXPORT_NAME plugin)
 install(TARGETS damper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the manual page and the bash completion
+install(FILES docs/damper.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES scripts/damper.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME damper)
 # The Python module (ctypes on libdamperlab.so; docs/python.md), where
 # Debian's python3 looks: PREFIX/lib/python3/dist-packages.
 install(DIRECTORY python/damperlab

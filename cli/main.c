@@ -16,16 +16,20 @@ static const struct main_cmd {
   const char *args, *what; /* for the usage */
 } main_cmds[] = {
     {"run", cli_run,
-     "MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE ...] [-q]",
+     "MODEL.yaml [-o OUT.csv|OUT.mat] [--set comp.param=VALUE ...]\n"
+     "      [--drive comp.param=FILE:COLUMN ...] [-q]",
      "simulate a model and write its outputs as CSV or a MATLAB file"},
     {"check", cli_check, "MODEL.yaml",
      "structural check and Jacobians against finite differences at the "
      "initial point"},
     {"list", cli_list, "[TYPE]",
      "component types with ports, parameters, units"},
-    {"sweep", cli_sweep, "MODEL.yaml [--velocities LIST] [--over C.P=V1,...]",
-     "the dyno program: force-velocity curve, loops"},
-    {"bench", cli_bench, "MODEL.yaml [--qmax LIST] [--over C.P=V1,...]",
+    {"sweep", cli_sweep,
+     "MODEL.yaml [--velocities LIST] [--over C.P=V1,...] [--data FILE ...]",
+     "the dyno program: force-velocity curve, loops, measured data beside "
+     "them"},
+    {"bench", cli_bench,
+     "MODEL.yaml [--qmax LIST] [--over C.P=V1,...] [--data FILE ...]",
      "the valve flow stand: dp-Q loops, hysteresis width H, opening "
      "pressure"},
     {"regress", cli_regress, "SUITE_DIR [--update] [--junit FILE]",

@@ -73,6 +73,13 @@ static inline double dm_netlist_yp(const dm_netlist *net, size_t i,
              : yp[i];
 }
 
+/* For a failed initialization: lines ("\n  node 'N': ...") naming each
+ * hydraulic node where two or more components set the initial pressure
+ * (a p0), with their values and whether they disagree, and a hint for a
+ * chamber on a gas reservoir's node. Writes at most len bytes (with the
+ * NUL) into buf and returns the length; "" when nothing is suspect. */
+size_t dm_netlist_ic_hint(const dm_netlist *net, char *buf, size_t len);
+
 /* Builds instances (setup is called here), the unknowns and the pattern,
  * and runs the structural check. */
 int dm_netlist_build(const dm_model *m, dm_netlist **out, dm_error *err);

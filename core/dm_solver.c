@@ -438,10 +438,13 @@ static int solver_fail(solver_ctx *cx, int flag, const char *stage, double t,
   }
   solver_blame(cx, flag, strstr(stage, "initial") != NULL, t, blame,
                sizeof blame);
-  return dm_error_set(err, DM_ESOLVER, "%s: %s failed at t = %.9g s: %s%s%s%s",
-                      cx->net->model->file, stage, t,
-                      dm_solver_flag_words(flag), blame,
-                      cx->ida_msg[0] ? "\n  IDA said: " : "", cx->ida_msg);
+  char hint[640] = "";
+  if (strstr(stage, "initial"))
+    dm_netlist_ic_hint(cx->net, hint, sizeof hint);
+  return dm_error_set(
+      err, DM_ESOLVER, "%s: %s failed at t = %.9g s: %s%s%s%s%s",
+      cx->net->model->file, stage, t, dm_solver_flag_words(flag), blame, hint,
+      cx->ida_msg[0] ? "\n  IDA said: " : "", cx->ida_msg);
 }
 
 static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,

@@ -162,6 +162,21 @@ expect "failure names IDA's flag and the time" grep -q "integration failed at t 
 expect "failure says where the samples are" grep -Eq "samples? computed up to t = .* (is|are) in $tmp/fail.csv" "$tmp/f.err"
 expect "partial file kept" [ "$(wc -l <"$tmp/fail.csv")" -ge 2 ]
 
+# a chamber on a gas reservoir's node: the initialization failure names the
+# node, the components that set its pressure, and the likely cause
+cat >"$tmp/twin_bad.yaml" <<EOF
+extends: $src/models/twin_tube.yaml
+name: twin_bad
+components:
+  extra: {type: chamber, V: 50 cm^3, p0: 1 bar}
+connections:
+  res: [reserve.a, base.b, extra.a]
+EOF
+"$damper" run "$tmp/twin_bad.yaml" -o "$tmp/tb.csv" 2>"$tmp/tb.err"
+expect "two volumes on a reservoir's node: exit 4" [ $? -eq 4 ]
+expect "the node and the components that disagree" grep -qx "  node 'res': 2 components set its initial pressure, and they disagree: reserve.a (gas_reservoir, p0 = 3 bar), extra.a (chamber, p0 = 1 bar)" "$tmp/tb.err" || cat "$tmp/tb.err"
+expect "the hint" grep -qx "  hint: two volumes on a reservoir's node: a gas_reservoir is its node's capacitance (its oil volume and gas); a chamber there is a second one. Remove it, or connect it through a restriction" "$tmp/tb.err"
+
 # run writes the same bytes as before it was on the prepared simulation
 # (references written by the damper of commit 3c1c352): the monotube's
 # first 50 ms, the model without outputs, and the partial file of the

@@ -25,4 +25,8 @@ expect "--version's ABI is dm_component.h's $abi" \
 expect "an unknown command exits 1" [ $? -eq 1 ]
 expect "and names it" grep -q "^damper: unknown command 'nope'" err.txt
 rm -f err.txt
+# the man page names every command of the table the usage is written from
+for c in $("$damper" --help | awk '/^commands:/ { on = 1; next } on && /^$/ { exit } on && /^  [a-z]/ { print $1 }'); do
+  expect "docs/damper.1 has the command $c" grep -q "^\.B $c\b" "$root/docs/damper.1"
+done
 expect_summary

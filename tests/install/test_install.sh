@@ -32,6 +32,18 @@ soname=$(readelf -d "$libdir/libdamperlab.so.$v" | sed -n 's/.*(SONAME).*\[\(.*\
 expect "SONAME libdamperlab.so.0 ($soname)" [ "$soname" = libdamperlab.so.0 ]
 expect "the static libraries are not installed" \
   [ -z "$(find "$prefix" -name '*.a')" ]
+# the manual page (renders without a groff warning) and the bash
+# completion (completes the commands and a command's options)
+expect "man page installed" [ -f "$prefix/share/man/man1/damper.1" ]
+if command -v groff >/dev/null 2>&1; then
+  expect "man page renders without warnings" [ -z "$(groff -man -ww -z "$prefix/share/man/man1/damper.1" 2>&1)" ]
+fi
+comp=$prefix/share/bash-completion/completions/damper
+expect "bash completion installed" [ -f "$comp" ]
+if command -v bash >/dev/null 2>&1; then
+  expect "completion: the commands" [ "$(bash -c ". '$comp'; COMP_WORDS=(damper sw); COMP_CWORD=1; _damper; echo \${COMPREPLY[*]}")" = "sweep" ]
+  expect "completion: an option of sweep" [ "$(bash -c ". '$comp'; COMP_WORDS=(damper sweep --dat); COMP_CWORD=2; _damper; echo \${COMPREPLY[*]}")" = "--data" ]
+fi
 
 # Exported: the public API and nothing else. Every defined dynamic symbol
 # (but the linker's own) is declared in an installed header, and every
