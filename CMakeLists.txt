@@ -83,6 +83,7 @@ add_library(damperlab STATIC
   core/dm_record.c
   core/dm_hyst.c
   core/dm_smooth.c
+  core/dm_ichint.c
   core/dm_sim.c)
 # The vector loops IDA runs every step: vectorized (element-wise, so the
 # results are the same; reductions keep their order without -ffast-math).
@@ -148,7 +149,8 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c cli/cli_out.c cli/cli_mat.c
-               cli/cli_fmu.c fmu/fmu_export.c fmu/fmu_desc.c)
+               cli/cli_fmu.c cli/cli_progress.c fmu/fmu_export.c
+               fmu/fmu_desc.c)
 # Results as MATLAB files (damper run -o OUT.mat): libmatio; FMU export
 # writes its archive with libzip.
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
@@ -202,6 +204,11 @@ target_include_directories(damperlab_plugin INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/damperlab>)
 set_target_properties(damperlab_plugin PROPERTIES EXPORT_NAME plugin)
 install(TARGETS damper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the manual page and the bash completion
+install(FILES docs/damper.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES scripts/damper.bash-completion
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME damper)
 # The Python module (ctypes on libdamperlab.so; docs/python.md), where
 # Debian's python3 looks: PREFIX/lib/python3/dist-packages.
 install(DIRECTORY python/damperlab
