@@ -9,9 +9,9 @@
 #include "dm_units.h"
 
 /* "comp.param" -> the component and the parameter's definition. */
-static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
-                     const char *what, const dm_param_def **def,
-                     dm_error *err) {
+static int exp_param_at(const dm_model *m, const dm_ynode *at, const char *key,
+                        const char *what, const dm_param_def **def,
+                        double *value, dm_error *err) {
   const char *dot = strrchr(key, '.');
   char comp[DM_MODEL_MAX_NAME + 1];
   if (!dot || dot == key || !dot[1] || (size_t)(dot - key) > DM_MODEL_MAX_NAME)
@@ -31,7 +31,15 @@ static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
                          "(see 'damper list %s')",
                          what, key, t->name, dot + 1, t->name);
   *def = &t->params[pi];
+  if (value)
+    *value = m->comps[ci].p[pi];
   return DM_OK;
+}
+
+static int exp_param(const dm_model *m, const dm_ynode *at, const char *key,
+                     const char *what, const dm_param_def **def,
+                     dm_error *err) {
+  return exp_param_at(m, at, key, what, def, NULL, err);
 }
 
 /* {column: x, interp: smooth | spline | linear, noise: 2 um} */
@@ -210,10 +218,12 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
     n = tg->n;
   }
   const dm_param_def *first = NULL;
+  double first_value = 0.0;
   for (size_t i = 0; i < n; i++) {
     const dm_param_def *def;
     if ((rc = dm_yaml_expect(items[i], DM_Y_SCALAR, "a fit target", err)) ||
-        (rc = exp_param(m, items[i], items[i]->str, "fit", &def, err)))
+        (rc = exp_param_at(m, items[i], items[i]->str, "fit", &def,
+                           i ? NULL : &first_value, err)))
       return rc;
     if (def->kind != DM_PARAM_REAL)
       return dm_yaml_error(err, items[i],
@@ -236,13 +246,19 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
     f->n_targets = i + 1;
   }
   f->unit = first->unit;
-  if ((rc = exp_value(v, "initial", f->unit, f->name, &f->initial, err)) ||
-      (rc = exp_value(v, "min", f->unit, f->name, &f->min, err)) ||
+  /* `initial: model`: the start is the first target's value in the model
+   * as loaded (its file and --set), e.g. a gas charge the user knows */
+  const dm_ynode *iv = dm_yaml_get(v, "initial");
+  if (iv && iv->kind == DM_Y_SCALAR && strcmp(iv->str, "model") == 0)
+    f->initial = first_value;
+  else if ((rc = exp_value(v, "initial", f->unit, f->name, &f->initial, err)))
+    return rc;
+  if ((rc = exp_value(v, "min", f->unit, f->name, &f->min, err)) ||
       (rc = exp_value(v, "max", f->unit, f->name, &f->max, err)))
     return rc;
   if (!(f->min < f->max))
     return dm_yaml_error(err, v, "fit '%s': min must be below max", f->name);
-  if (f->initial < f->min || f->initial > f->max)
+  if (!(f->initial >= f->min && f->initial <= f->max))
     return dm_yaml_error(err, v,
                          "fit '%s': initial %g is outside [min, max] = "
                          "[%g, %g] %s",

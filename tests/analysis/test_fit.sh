@@ -58,6 +58,11 @@ expect "the bound $bnd is 2 % of the measured range" \
 expect "a prediction exits 0" [ $? -eq 0 ]
 expect "a prediction says so" grep -q "a prediction: the model as given" fitp.log
 expect "a prediction keeps mu" grep -q '"params": {"tube.mu": 0.02,' outp/fit.json
+# `initial: model`: the start is the model's value, as --set gives it
+sed 's/  tube.mu: {initial: 0.02 Pa\*s/  tube.mu: {initial: model/' m.yaml >im.yaml
+"$damper" fit im.yaml --data data.csv --max-iter 0 --set tube.mu=0.031Pa*s -o outim >fitim.log 2>&1
+expect "initial: model exits 0" [ $? -eq 0 ] || cat fitim.log
+expect "initial: model starts at the --set value" grep -q '"params": {"tube.mu": 0.031,' outim/fit.json
 # groups: a second data set through a tube of another oil (mu 0.05); the
 # shared fit cannot explain both, mu per group does and finds both values
 awk 'BEGIN { srand(12); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
@@ -127,6 +132,8 @@ check "no experiment section" 2 "damper: noexp.yaml: the model has no 'experimen
 sed 's/  tube.mu: {initial: 0.02 Pa\*s/  tube.mu: {initial: 0.5 Pa*s/' m.yaml >init.yaml
 check "initial outside the bounds" 2 "damper: init.yaml:16:12: fit 'tube.mu': initial 0.5 is outside [min, max] = [0.001, 0.2] Pa*s" \
   "$damper" fit init.yaml --data data.csv
+check "initial: model outside the bounds" 2 "damper: im.yaml:16:12: fit 'tube.mu': initial 0.5 is outside [min, max] = [0.001, 0.2] Pa*s" \
+  "$damper" fit im.yaml --data data.csv --set tube.mu=0.5Pa*s
 sed 's/  tube.mu: {/  tube.muu: {/' m.yaml >param.yaml
 check "unknown parameter" 2 "damper: param.yaml:16:3: fit 'tube.muu': type 'laminar_restriction' has no parameter 'muu' (see 'damper list laminar_restriction')" \
   "$damper" fit param.yaml --data data.csv

@@ -705,6 +705,18 @@ class Dyno:
                     f.write("%.6g,%.6f,%.4f" % (t[j], xm[j] * 1e3, Fm[j]))
                     f.write(",%.3f\n" % Tm[j] if temp else "\n")
             res.append((t, x, F, Z))
+        # what the damper's drawing says, as a user would know it: bore and
+        # rod to 0.1 mm, the oil and gas volumes at mid-stroke to 1 cm^3
+        # (SI), and the gas charge as filled (absolute, to 0.5 bar); nothing
+        # of the valves, the seals or the oil
+        with open(os.path.join(outdir, "spec.txt"), "w") as f:
+            f.write("gas_charge %.6g\n" % (round(g["p_g0"] / 0.5e5) * 0.5e5))
+            f.write("bore %.4f\nrod %.4f\n" % (round(g["D"] * 1e4) / 1e4,
+                                               round(g["d"] * 1e4) / 1e4))
+            for k, name in (("V_r0", "rebound_volume"),
+                            ("V_c0", "compression_volume"),
+                            ("V_g0", "gas_volume")):
+                f.write("%s %.6g\n" % (name, round(g[k] * 1e6) / 1e6))
         return res
 
     def truth(self, res):
