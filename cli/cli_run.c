@@ -98,6 +98,7 @@ int cli_run(int argc, char **argv) {
     if (cli_is_help(argv[i])) {
       fputs(run_usage, stdout);
       free(sets);
+      free(drives);
       return 0;
     } else if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) {
       out_path = argv[++i];
