@@ -1,6 +1,8 @@
 #include "dm_diagnose.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,8 +54,25 @@ typedef struct diag_ctx {
   const char *const *data;
   size_t n_data;
   double rtol;
-  double h_ref; /* the held-out RMS the screening must beat (0: none) */
+  double h_ref;      /* the held-out RMS the screening must beat (0: none) */
+  const char *round; /* its name, for the progress */
+  size_t n_todo, n_done;
+  pthread_mutex_t lock; /* the count and the progress calls */
 } diag_ctx;
+
+/* One progress call, under the lock when threads share it. */
+static void diag_say(const dm_diagnose_opts *o, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static void diag_say(const dm_diagnose_opts *o, const char *fmt, ...) {
+  if (!o->progress)
+    return;
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  o->progress(o->progress_user, buf);
+}
 
 /* Screening: the effect's own parameters (and the offsets) fitted with
  * every baseline parameter held where the baseline fit left it. A cheap
@@ -182,22 +201,34 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
 
 static void diag_pool_task(void *arg, size_t k) {
   diag_ctx *cx = arg;
-  if (k > 0 && cx->cand[k].applicable)
+  if (k > 0 && cx->cand[k].applicable) {
     diag_fit_one(cx, &cx->cand[k]);
+    pthread_mutex_lock(&cx->lock);
+    cx->n_done++;
+    diag_say(cx->o, "%s: %zu of %zu candidates fitted (%s done)", cx->round,
+             cx->n_done, cx->n_todo, dm_effects[k].id);
+    pthread_mutex_unlock(&cx->lock);
+  }
 }
 
 /* Fits the applicable candidates of a round, in parallel (dm_pool). */
 static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
                            const char *const *data, size_t n_data, double rtol,
-                           double h_ref) {
+                           double h_ref, const char *round) {
   diag_ctx cx = {.cand = cand,
                  .o = o,
                  .data = data,
                  .n_data = n_data,
                  .rtol = rtol,
-                 .h_ref = h_ref};
+                 .h_ref = h_ref,
+                 .round = round};
+  for (size_t k = 1; k < DM_EFFECT_COUNT; k++)
+    cx.n_todo += cand[k].applicable != 0;
+  diag_say(o, "%s: fitting %zu candidates", round, cx.n_todo);
+  pthread_mutex_init(&cx.lock, NULL);
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
   dm_pool_run(DM_EFFECT_COUNT, nt, diag_pool_task, &cx, NULL, NULL);
+  pthread_mutex_destroy(&cx.lock);
 }
 
 /* The rule of dm_diagnose.h for the candidates of a round against the
@@ -320,7 +351,8 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
         snprintf(dg->second[k].reason, sizeof dg->second[k].reason,
                  "did not lower the held-out error on its own");
       }
-    diag_fit_round(dg->second, o, data, n_data, dg->rtol, c1->fit.rms_holdout);
+    diag_fit_round(dg->second, o, data, n_data, dg->rtol, c1->fit.rms_holdout,
+                   "round 2 (a second effect)");
     int misfits = diag_misfits(&c1->fit, dg->noise_rms);
     dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
   }
@@ -441,6 +473,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                        .starts = o->starts >= 0
                                      ? o->starts
                                      : dm_fit_default_starts(s->e.n_free)};
+  diag_say(o, "fitting the baseline (%zu parameters, %zu files)", s->e.n_free,
+           s->n_data);
   if ((rc = dm_fit_run(&pb, &dg->base, err))) {
     dm_error_prefix(err, "the baseline: ");
     dm_study_free(s);
@@ -474,7 +508,7 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
    * for a device it was not built for absorbs part of an effect (valve
    * preloads stand in for a seal's friction), so the effect alone on top
    * of it may not help while the full refit does */
-  diag_fit_round(dg->cand, o, data, n_data, dg->rtol, 0.0);
+  diag_fit_round(dg->cand, o, data, n_data, dg->rtol, 0.0, "round 1");
   dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);
@@ -492,6 +526,9 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                     : "none";
   if (dg->cause)
     diag_second_round(dg, cdir, o, data, n_data);
+  if (dg->cause)
+    diag_say(o, "refitting %s on all the data",
+             dg->cause2 ? "the two causes" : dm_effects[dg->cause].id);
   if (dg->cause)
     diag_refit_all(dg,
                    dg->cause2 ? &dg->second[dg->cause2] : &dg->cand[dg->cause],

@@ -98,6 +98,12 @@ typedef struct dm_diagnose_opts {
   int starts; /* the baseline's global look (dm_fit_problem.starts); -1:
                  dm_fit_default_starts */
   const dm_groups *groups; /* NULL: one group */
+  /* Told what the diagnosis is doing ("fitting the baseline", "round 1:
+   * 3 of 6 candidates fitted, compliance done"), from any of its threads,
+   * one call at a time; NULL: nothing. The library never prints: the
+   * caller shows it. */
+  void (*progress)(void *user, const char *what);
+  void *progress_user;
 } dm_diagnose_opts;
 
 /* The candidate of the verdict (the pair of forward selection when a

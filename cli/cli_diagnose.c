@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "cli_diag.h"
+#include "cli_progress.h"
 #include "cli_resdir.h"
 #include "dm_file.h"
 #include "dm_ident.h"
@@ -143,6 +144,12 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
   printf("  %.1f s\n", dg->seconds);
 }
 
+/* The diagnosis' stages on stderr, once it has run a second
+ * (cli_progress; dm_diagnose calls one at a time). */
+static void diag_progress(void *user, const char *what) {
+  cli_progress_update(user, 0, "diagnose: %s", what);
+}
+
 int cli_diagnose(int argc, char **argv) {
   cli_fit_args a;
   int rc = cli_fit_opts(argc, argv, diag_usage, &a);
@@ -178,15 +185,20 @@ int cli_diagnose(int argc, char **argv) {
   dm_groups grp;
   cli_fit_groups(&a, &grp);
   const char *stage = cli_resdir_where(&rd);
+  cli_progress prog;
+  cli_progress_begin(&prog);
   dm_diagnose_opts o = {.dir = stage,
                         .sets = a.sets,
                         .n_sets = a.n_sets,
                         .threads = a.threads,
                         .max_iter = a.max_iter,
                         .starts = a.starts,
-                        .groups = &grp};
+                        .groups = &grp,
+                        .progress = a.quiet ? NULL : diag_progress,
+                        .progress_user = &prog};
   dm_diagnosis dg;
   rc = dm_diagnose_run(a.model, a.data, a.n_data, &o, &dg, &err);
+  cli_progress_end(&prog);
   if (!rc && cli_stop) { /* fits stopped half way decide nothing */
     dm_diagnose_free(&dg);
     rc = dm_error_set(&err, DM_EINTR,
