@@ -12,6 +12,7 @@
 #include "cli.h"
 #include "cli_resdir.h"
 #include "cli_svg.h"
+#include "dm_accuracy.h"
 #include "dm_builtin.h"
 #include "dm_csv.h"
 #include "dm_dyno.h"
@@ -25,7 +26,7 @@ static const char sweep_usage[] =
     "                    [--over COMP.PARAM=V1,V2,...] [-o DIR] [-j N]\n"
     "                    [--timeout T] [--set C.P=V ...] [--window W]\n"
     "                    [--sign rebound|compression] [--p-min P]\n"
-    "                    [--data FILE ...]\n"
+    "                    [--data FILE ...] [--resolution R]\n"
     "\n"
     "The dyno program: for every velocity (and every value of --over) the\n"
     "input --drive (default dyno.x) becomes a sine of amplitude --stroke\n"
@@ -57,6 +58,11 @@ static const char sweep_usage[] =
     "solver.max_wall_time; a run that reaches it is reported as failed.\n"
     "--set changes the model for every run, as for damper run (the stroke\n"
     "and the time span are the program's).\n"
+    "--resolution R (default '0.1 %'): the forces reported are resolved to\n"
+    "R of each run's peak force, the lowest pressure to 1 %; the solver\n"
+    "runs at rtol = atol = R / 10 (atol as a share of each unknown's\n"
+    "nominal scale). --set solver.rtol or solver.atol overrides both, and\n"
+    "the resolution is then the user's to judge.\n"
     "--data FILE (may be repeated): a measured dyno run (columns time, x\n"
     "and F, units in the header, the model's sign convention) put beside\n"
     "the model: its force at peak velocity against the model's at the same\n"
@@ -110,6 +116,9 @@ typedef struct sweep_prep {
 typedef struct sweep_ctx {
   const char *model, *drive, *force, *over_key, *dir;
   const char *timeout; /* "solver.max_wall_time=T", or NULL */
+  /* the tolerances from --resolution (none when the user gave his own) */
+  char tol_sets[2][64];
+  size_t n_tol_sets;
   double stroke;
   int cycles;
   double sign;         /* +1: rebound positive, -1: compression positive */
@@ -176,10 +185,12 @@ static int sweep_static_sample(void *user, double t, const double *v,
 static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
                           size_t copies, int static_run) {
   char over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
-  const char *sets[SWEEP_MAX_SETS + 2];
+  const char *sets[SWEEP_MAX_SETS + 4];
   size_t n_sets = 0;
   for (size_t i = 0; i < cx->n_user_sets; i++)
     sets[n_sets++] = cx->user_sets[i];
+  for (size_t i = 0; i < cx->n_tol_sets; i++)
+    sets[n_sets++] = cx->tol_sets[i];
   if (cx->over_key && over_text) {
     snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
     sets[n_sets++] = over;
@@ -647,6 +658,20 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
 /* A bare stroke or window above this is a mistake for mm [m]. */
 #define SWEEP_BARE_MAX_X 0.5
 
+/* --resolution: a share in (0, 10] % ("0.1 %"); -1 if it is not one. */
+static double sweep_share_parse(const char *text) {
+  const char *pc = strchr(text, '%');
+  char num[64];
+  double w = NAN;
+  dm_error err = {0};
+  if (!pc || pc[1 + strspn(pc + 1, " ")] || (size_t)(pc - text) >= sizeof num)
+    return -1.0;
+  snprintf(num, sizeof num, "%.*s", (int)(pc - text), text);
+  if (dm_units_convert(num, "1", &w, &err) || !(w > 0 && w <= 10))
+    return -1.0;
+  return w / 100.0;
+}
+
 int cli_sweep(int argc, char **argv) {
   sweep_ctx cx = {.drive = "dyno.x",
                   .force = "dyno.F",
@@ -657,6 +682,7 @@ int cli_sweep(int argc, char **argv) {
                   .half_window = HUGE_VAL,
                   .window_share = NAN};
   const char *window = NULL;
+  double resolution = 1e-3; /* share of each run's peak force */
   const char *data_paths[SWEEP_MAX_DATA];
   int vel_given = 0, stroke_given = 0;
   double p_min_thr = NAN;
@@ -682,6 +708,15 @@ int cli_sweep(int argc, char **argv) {
         return DM_EUSAGE;
       }
       data_paths[cx.n_data++] = argv[++i];
+    } else if (v && strcmp(a, "--resolution") == 0) {
+      resolution = sweep_share_parse(argv[++i]);
+      if (!(resolution > 0)) {
+        fprintf(stderr,
+                "damper sweep: --resolution: '%s' is not a share of the "
+                "peak force in (0, 10] %% (e.g. '0.1 %%')\n",
+                argv[i]);
+        return DM_EUSAGE;
+      }
     } else if (v && strcmp(a, "--window") == 0) {
       window = argv[++i];
     } else if (v && strcmp(a, "--sign") == 0) {
@@ -745,6 +780,9 @@ int cli_sweep(int argc, char **argv) {
     fputs(sweep_usage, stderr);
     return DM_EUSAGE;
   }
+  double tol = dm_accuracy_rtol(resolution);
+  cx.n_tol_sets =
+      dm_accuracy_sets(tol, cx.user_sets, cx.n_user_sets, cx.tol_sets);
   if (window) {
     /* a share of the amplitude ("10 %") or a length ("2 mm"), either side
      * of mid-stroke */
@@ -1115,6 +1153,14 @@ int cli_sweep(int argc, char **argv) {
     printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, fv_loops.svg, "
            "loops.svg and report.html\n",
            done, cx.n_runs, failed, path);
+    if (cx.n_tol_sets)
+      printf("forces resolved to %.3g %% of each run's peak force, p_min to "
+             "1 %%: solver rtol = atol = %.3g (--resolution)\n",
+             100.0 * resolution, tol);
+    else
+      printf("solver tolerances from --set (the resolution of %.3g %% of "
+             "the peak force is not applied)\n",
+             100.0 * resolution);
     printf("%s positive; peak forces over %s; corr = less the gas force "
            "(at rest at mid-stroke); at v_pk = at peak velocity\n",
            cx.sign > 0 ? "rebound" : "compression",

@@ -153,6 +153,11 @@ set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME sweep_dyno_conventions
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dyno.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# The sweep's tolerances from its stated resolution, against a tight
+# reference on the monotube's stencil.
+add_test(NAME sweep_resolution
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resolution.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME measured_data
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_measured.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
