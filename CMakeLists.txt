@@ -73,6 +73,7 @@ add_library(damperlab STATIC
   core/dm_dae.c
   core/dm_probe.c
   core/dm_solver.c
+  core/dm_fixed.c
   core/dm_nvector.c
   core/dm_numfmt.c
   core/dm_pool.c

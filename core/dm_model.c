@@ -620,9 +620,19 @@ static int model_solver_error(model_ctx *cx, const dm_ynode *at,
 }
 
 static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
-  static const char *const keys[] = {
-      "t_start",  "t_end",     "dt_out",        "rtol",          "atol",
-      "max_step", "max_steps", "linear_solver", "max_wall_time", NULL};
+  static const char *const keys[] = {"t_start",
+                                     "t_end",
+                                     "dt_out",
+                                     "rtol",
+                                     "atol",
+                                     "max_step",
+                                     "max_steps",
+                                     "linear_solver",
+                                     "max_wall_time",
+                                     "method",
+                                     "h",
+                                     "max_newton",
+                                     NULL};
   dm_solver_opts *o = &cx->m->opts;
   *o = (dm_solver_opts){.t0 = 0.0,
                         .t_end = 1.0,
@@ -631,7 +641,9 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
                         .atol = 1e-6,
                         .max_step = 0.0,
                         .max_steps = 100000,
-                        .linsol = DM_LINSOL_KLU};
+                        .linsol = DM_LINSOL_KLU,
+                        .h = 1e-4,
+                        .max_newton = 4};
   int rc;
   if (solver && ((rc = dm_yaml_expect(solver, DM_Y_MAP, "key 'solver'", err)) ||
                  (rc = dm_yaml_check_keys(solver, keys, "'solver'", err))))
@@ -647,7 +659,7 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
                             "option",
                             cx->sets[i].key);
     }
-  double max_steps = (double)o->max_steps;
+  double max_steps = (double)o->max_steps, max_newton = 4;
   if ((rc = model_solver_value(cx, solver, "t_start", "s", &o->t0, err)) ||
       (rc = model_solver_value(cx, solver, "t_end", "s", &o->t_end, err)) ||
       (rc = model_solver_value(cx, solver, "dt_out", "s", &o->dt_out, err)) ||
@@ -658,7 +670,10 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
       (rc =
            model_solver_value(cx, solver, "max_steps", "1", &max_steps, err)) ||
       (rc = model_solver_value(cx, solver, "max_wall_time", "s",
-                               &o->max_wall_time, err)))
+                               &o->max_wall_time, err)) ||
+      (rc = model_solver_value(cx, solver, "h", "s", &o->h, err)) ||
+      (rc =
+           model_solver_value(cx, solver, "max_newton", "1", &max_newton, err)))
     return rc;
     /* Range errors point at the value that is wrong (or the solver block /
      * the file when the value is a default). */
@@ -686,6 +701,17 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
                               ">= 1",
                               0, 0, err);
   o->max_steps = (long)max_steps;
+  if (!(o->h > 0 && o->h < 1e6))
+    return model_solver_error(cx, SOLVER_AT("h"),
+                              "solver: h (the fixed step) must be positive", 0,
+                              0, err);
+  if (!(max_newton >= 1 && max_newton <= 100) ||
+      max_newton != floor(max_newton))
+    return model_solver_error(cx, SOLVER_AT("max_newton"),
+                              "solver: max_newton must be a whole number "
+                              "in 1..100",
+                              0, 0, err);
+  o->max_newton = (long)max_newton;
   if (!(o->max_wall_time >= 0))
     return model_solver_error(cx, SOLVER_AT("max_wall_time"),
                               "solver: max_wall_time must be >= 0", 0, 0, err);
@@ -707,6 +733,19 @@ static int model_solver(model_ctx *cx, const dm_ynode *solver, dm_error *err) {
       return dm_yaml_error(err, ls,
                            "solver: linear_solver must be 'klu' or "
                            "'dense'");
+  }
+  const dm_ynode *me = model_override(cx, "solver", "method");
+  if (!me)
+    me = dm_yaml_get(solver, "method");
+  if (me) {
+    if (me->kind == DM_Y_SCALAR && strcmp(me->str, "variable") == 0)
+      o->method = DM_METHOD_VARIABLE;
+    else if (me->kind == DM_Y_SCALAR && strcmp(me->str, "fixed") == 0)
+      o->method = DM_METHOD_FIXED;
+    else
+      return dm_yaml_error(err, me,
+                           "solver: method must be 'variable' (IDA) or "
+                           "'fixed' (BDF2 at steps of h)");
   }
   return DM_OK;
 }

@@ -20,6 +20,11 @@
 #define DM_MODEL_MAX_EXTENDS 8
 
 typedef enum dm_linsol { DM_LINSOL_KLU = 0, DM_LINSOL_DENSE = 1 } dm_linsol;
+/* IDA's variable steps, or fixed steps of h for real time (dm_fixed.h). */
+typedef enum dm_method {
+  DM_METHOD_VARIABLE = 0,
+  DM_METHOD_FIXED = 1
+} dm_method;
 
 typedef struct dm_solver_opts {
   double t0, t_end, dt_out;
@@ -28,6 +33,9 @@ typedef struct dm_solver_opts {
   long max_steps;    /* internal steps between two output times */
   dm_linsol linsol;
   double max_wall_time; /* s of wall-clock time per run; 0: no limit */
+  dm_method method;
+  double h;        /* the fixed step [s] (method fixed) */
+  long max_newton; /* Newton iterations per fixed step */
 } dm_solver_opts;
 
 typedef struct dm_model_comp {

@@ -513,8 +513,12 @@ void dm_sim_get_info(const dm_sim *s, dm_sim_info *out, size_t size) {
       .n_nodes = s->m->n_nodes,
       .n_unknowns = s->net->n,
       .nnz = s->net->nnz,
-      .solver = "IDA",
-      .linsol = s->opts.linsol == DM_LINSOL_KLU ? "KLU" : "dense",
+      .solver = s->opts.method == DM_METHOD_FIXED ? "fixed-step BDF2" : "IDA",
+      /* the fixed steps factorize with KLU whatever linear_solver says */
+      .linsol =
+          s->opts.linsol == DM_LINSOL_KLU || s->opts.method == DM_METHOD_FIXED
+              ? "KLU"
+              : "dense",
       .t_start = s->opts.t0,
       .t_end = s->opts.t_end,
       .dt_out = s->opts.dt_out,

@@ -99,7 +99,7 @@ typedef struct dm_sim_info {
   const char *file;  /* the model file (or the name given to open_string) */
   size_t n_components, n_nodes;
   size_t n_unknowns, nnz;        /* equations, nonzeros of the Jacobian */
-  const char *solver;            /* "IDA" */
+  const char *solver;            /* "IDA" or "fixed-step BDF2" */
   const char *linsol;            /* the linear solver: "KLU" or "dense" */
   double t_start, t_end, dt_out; /* the span of dm_sim_run, s */
 } dm_sim_info;

@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "dm_dae.h"
+#include "dm_fixed.h"
 #include "dm_nvector.h"
 
 typedef struct solver_ctx {
@@ -36,6 +37,11 @@ typedef struct solver_ctx {
   struct timespec wall0; /* when the run started (max_wall_time) */
   int timed_out;         /* the residual or Jacobian saw the limit passed */
   int interrupted;       /* ... or the stop request: its signal */
+  /* method fixed: the stepper (IDA then only finds consistent points),
+   * and the root functions at the last step (events by sign change) */
+  dm_fixed *fx;
+  double *g_prev, *g_new;
+  int *found;
 } solver_ctx;
 
 static const volatile sig_atomic_t *solver_stop;
@@ -305,6 +311,10 @@ static void solver_free(solver_ctx *cx) {
   if (cx->ele)
     N_VDestroy(cx->ele);
   free(cx->jac_data);
+  dm_fixed_free(cx->fx);
+  free(cx->g_prev);
+  free(cx->g_new);
+  free(cx->found);
   if (cx->sun)
     SUNContext_Free(&cx->sun);
 }
@@ -533,6 +543,28 @@ static int solver_open(solver_ctx *cx, dm_netlist *net, const dm_solver_opts *o,
     f = IDARootInit(cx->ida, (int)net->n_roots, solver_roots);
   if (f != IDA_SUCCESS)
     return solver_fail(cx, f, "solver setup", o->t0, err);
+  if (o->method == DM_METHOD_FIXED) {
+    size_t nr = net->n_roots ? net->n_roots : 1;
+    cx->g_prev = malloc(nr * sizeof *cx->g_prev);
+    cx->g_new = malloc(nr * sizeof *cx->g_new);
+    cx->found = calloc(nr + 1, sizeof *cx->found);
+    if (!cx->g_prev || !cx->g_new || !cx->found)
+      return dm_error_set(err, DM_ENOMEM, "out of memory");
+    return dm_fixed_new(net, o, &cx->fx, err);
+  }
+  return DM_OK;
+}
+
+/* Method fixed: the root functions at the stepper's point into g. */
+static int solver_fixed_roots(solver_ctx *cx, double t, double *g,
+                              dm_error *err) {
+  if (!cx->net->n_roots)
+    return DM_OK;
+  if (dm_dae_roots(cx->net, t, N_VGetArrayPointer(cx->y),
+                   N_VGetArrayPointer(cx->yp), g))
+    return dm_error_set(err, DM_ESOLVER,
+                        "%s: a root function failed at t = %.9g s",
+                        cx->net->model->file, t);
   return DM_OK;
 }
 
@@ -546,8 +578,14 @@ static int solver_calc_ic(solver_ctx *cx, double t, dm_error *err) {
   if (f != IDA_SUCCESS)
     return solver_fail(cx, f, "consistent initialization (IDACalcIC)", t, err);
   f = IDAGetConsistentIC(cx->ida, cx->y, cx->yp);
-  return f == IDA_SUCCESS ? DM_OK
-                          : solver_fail(cx, f, "initialization", t, err);
+  if (f != IDA_SUCCESS)
+    return solver_fail(cx, f, "initialization", t, err);
+  if (cx->fx) {
+    dm_fixed_reset(cx->fx, t, N_VGetArrayPointer(cx->y),
+                   N_VGetArrayPointer(cx->yp));
+    return solver_fixed_roots(cx, t, cx->g_prev, err);
+  }
+  return DM_OK;
 }
 
 int dm_solver_initial(dm_netlist *net, const dm_solver_opts *o, double *y,
@@ -570,13 +608,9 @@ static void solver_stats(solver_ctx *cx, dm_solver_stats *st);
 
 /* Lets components react to roots; re-initializes when a discrete state
  * changed (after banking IDA's counters, which IDAReInit resets). */
-static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
-                         dm_error *err) {
+static int solver_events_found(solver_ctx *cx, double t, const int *found,
+                               dm_solver_stats *st, dm_error *err) {
   dm_netlist *net = cx->net;
-  int *found = calloc(net->n_roots + 1, sizeof *found); /* + profiling's */
-  if (!found)
-    return dm_error_set(err, DM_ENOMEM, "out of memory");
-  IDAGetRootInfo(cx->ida, found);
   int changed = 0, rc = DM_OK;
   const double *y = N_VGetArrayPointer(cx->y);
   const double *yp = N_VGetArrayPointer(cx->yp);
@@ -609,7 +643,6 @@ static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
     }
     changed |= r > 0;
   }
-  free(found);
   if (rc)
     return rc;
   if (changed) {
@@ -620,6 +653,69 @@ static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
     return solver_calc_ic(cx, t, err);
   }
   return DM_OK;
+}
+
+static int solver_events(solver_ctx *cx, double t, dm_solver_stats *st,
+                         dm_error *err) {
+  int *found = calloc(cx->net->n_roots + 1, sizeof *found); /* + profiling */
+  if (!found)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  IDAGetRootInfo(cx->ida, found);
+  int rc = solver_events_found(cx, t, found, st, err);
+  free(found);
+  return rc;
+}
+
+/* Method fixed: steps of at most h to tout (equal ones: (tout - t) / m),
+ * the events at the end of the step where a root function changed
+ * sign. */
+static int solver_fixed_to(solver_ctx *cx, double tout, dm_solver_stats *st,
+                           dm_error *err) {
+  dm_netlist *net = cx->net;
+  double t0 = dm_fixed_time(cx->fx), span = tout - t0;
+  if (!(span > 0))
+    return DM_OK;
+  double mm = ceil(span / cx->o->h - 1e-9);
+  long m = mm < 1 ? 1 : (long)mm;
+  double *y = N_VGetArrayPointer(cx->y), *yp = N_VGetArrayPointer(cx->yp);
+  for (long k = 1; k <= m; k++) {
+    double t = dm_fixed_time(cx->fx);
+    st->t_reached = t;
+    if (solver_out_of_time(cx))
+      return solver_fail(cx, IDA_TOO_MUCH_WORK, "integration", t, err);
+    double tk = k == m ? tout : t0 + span * (double)k / (double)m;
+    long bad;
+    int rc = dm_fixed_step(cx->fx, tk - t, y, yp, &bad, err);
+    if (rc)
+      return rc;
+    if (!net->n_roots)
+      continue;
+    if ((rc = solver_fixed_roots(cx, tk, cx->g_new, err)))
+      return rc;
+    int any = 0;
+    for (size_t r = 0; r < net->n_roots; r++) {
+      double a = cx->g_prev[r], b = cx->g_new[r];
+      cx->found[r] = a < 0 && b >= 0 ? 1 : a > 0 && b <= 0 ? -1 : 0;
+      any |= cx->found[r];
+    }
+    memcpy(cx->g_prev, cx->g_new, net->n_roots * sizeof *cx->g_new);
+    /* an event that changes a state re-initializes (g_prev anew) */
+    if (any && (rc = solver_events_found(cx, tk, cx->found, st, err)))
+      return rc;
+  }
+  st->t_reached = tout;
+  return DM_OK;
+}
+
+/* Adds the fixed stepper's counters to st (once, at the end). */
+static void solver_fixed_stats(const solver_ctx *cx, dm_solver_stats *st) {
+  dm_fixed_stats f;
+  dm_fixed_stats_get(cx->fx, &f);
+  st->steps += f.steps;
+  st->res_evals += f.res_evals;
+  st->jac_evals += f.jac_evals;
+  st->nonlin_iters += f.newton_iters;
+  st->nonlin_fails += f.newton_retries;
 }
 
 /* Adds IDA's counters since the last (re-)initialization to st. */
@@ -643,6 +739,8 @@ static void solver_stats(solver_ctx *cx, dm_solver_stats *st) {
  * y and yp then hold the solution at tout. */
 static int solver_to(solver_ctx *cx, double tout, dm_solver_stats *st,
                      dm_error *err) {
+  if (cx->fx)
+    return solver_fixed_to(cx, tout, st, err);
   dm_netlist *net = cx->net;
   /* A root this close to tout reaches it: IDA cannot step further. */
   double tol = 10.0 * DBL_EPSILON * fmax(1.0, fabs(tout));
@@ -723,6 +821,8 @@ int dm_solver_run(dm_netlist *net, const dm_solver_opts *o, dm_sample_fn fn,
   }
   if (cx.ida)
     solver_stats(&cx, st);
+  if (cx.fx)
+    solver_fixed_stats(&cx, st);
   solver_free(&cx);
   if (prof)
     prof->wall = solver_now() - wall0;
@@ -783,6 +883,10 @@ int dm_solver_advance(dm_solver_session *s, double t, dm_error *err) {
 
 int dm_solver_restart(dm_solver_session *s, dm_error *err) {
   solver_ctx *cx = &s->cx;
+  /* fixed steps carry their history over an input's new line (real
+   * time: no consistent initialization per communication step) */
+  if (cx->fx)
+    return DM_OK;
   double t = s->st.t_reached;
   solver_stats(cx, &s->st);
   int f = IDAReInit(cx->ida, t, cx->y, cx->yp);
@@ -806,6 +910,8 @@ void dm_solver_session_stats(const dm_solver_session *s, dm_solver_stats *st) {
   /* IDA's counters since the last re-initialization, added to a copy */
   solver_ctx *cx = (solver_ctx *)&s->cx;
   solver_stats(cx, st);
+  if (cx->fx)
+    solver_fixed_stats(cx, st);
 }
 
 void dm_solver_end(dm_solver_session *s) {

@@ -208,6 +208,47 @@ static int bench_realtime(const char *path, int reps) {
   return 0;
 }
 
+/* The real-time mode (solver.method fixed, issue 15): 1 s at 10 Hz at
+ * fixed steps of h, outputs every step, against the variable-step run,
+ * alternately in one process (ratios hold on a loaded machine). */
+static int bench_fixed(const char *path, int reps) {
+  static const char *const hs[] = {"2 ms", "1 ms", "0.5 ms", "0.25 ms"};
+  enum { NH = sizeof hs / sizeof hs[0] };
+  double w[NH + 1][16];
+  dm_solver_stats st[NH + 1];
+  static bench_acc acc;
+  if (reps > 16)
+    reps = 16;
+  for (int r = 0; r < reps; r++)
+    for (int i = 0; i <= NH; i++) {
+      char h[64], dt[64];
+      snprintf(h, sizeof h, "solver.h=%s", i < NH ? hs[i] : "1 ms");
+      snprintf(dt, sizeof dt, "solver.dt_out=%s", i < NH ? hs[i] : "0.5 ms");
+      const char *sets[] = {
+          "dyno.x={type: sine, amplitude: 10 mm, frequency: 10 Hz}",
+          "solver.t_end=1 s", dt, "solver.method=fixed", h};
+      memset(&acc, 0, sizeof acc);
+      if (bench_run(path, sets, i < NH ? 5 : 3, &st[i], &w[i][r], &acc))
+        return 1;
+    }
+  printf("real-time mode (fixed-step BDF2), 10 Hz, 10 mm, 1 s simulated, "
+         "%d rounds alternately, solve only:\n",
+         reps);
+  printf("  %-22s %7s %7s %7s %9s %9s %8s %9s\n", "method", "steps", "Jacs",
+         "res", "wall_min", "wall_med", "us/step", "RT factor");
+  for (int i = 0; i <= NH; i++) {
+    qsort(w[i], (size_t)reps, sizeof w[i][0], bench_cmp);
+    double med = w[i][reps / 2];
+    char name[64];
+    snprintf(name, sizeof name, i < NH ? "fixed h = %s" : "%s",
+             i < NH ? hs[i] : "variable (IDA, rtol 1e-6)");
+    printf("  %-22s %7ld %7ld %7ld %9.4f %9.4f %8.2f %8.0fx\n", name,
+           st[i].steps, st[i].jac_evals, st[i].res_evals, w[i][0], med,
+           1e6 * med / (double)st[i].steps, 1.0 / med);
+  }
+  return 0;
+}
+
 /* The stencil as damper sweep runs it, on this thread. */
 static int bench_stencil_pass(const char *path, double *wall,
                               dm_solver_stats *tot, long *smin, long *smax,
@@ -288,6 +329,9 @@ int main(int argc, char **argv) {
   if (reps < 1)
     reps = 1;
   if (bench_realtime(argv[1], reps))
+    return 1;
+  fflush(stdout);
+  if (bench_fixed(argv[1], reps))
     return 1;
   fflush(stdout);
   return bench_stencil(argv[1], reps < 5 ? reps : 5) ? 1 : 0;
