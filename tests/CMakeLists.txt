@@ -16,6 +16,7 @@ target_link_libraries(test_pool PRIVATE Threads::Threads)
 dm_test(test_sim unit/test_sim.c)
 target_link_libraries(test_sim PRIVATE Threads::Threads)
 dm_test(test_closed_form unit/test_closed_form.c)
+dm_test(test_fixed unit/test_fixed.c)
 dm_test(test_events unit/test_events.c)
 dm_test(test_hyst unit/test_hyst.c)
 dm_test(test_conformance components/test_conformance.c)
@@ -152,6 +153,11 @@ add_test(NAME bench_stencil
 set_tests_properties(bench_stencil PROPERTIES LABELS bench)
 add_test(NAME sweep_dyno_conventions
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dyno.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# The sweep's tolerances from its stated resolution, against a tight
+# reference on the monotube's stencil.
+add_test(NAME sweep_resolution
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resolution.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME measured_data
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_measured.sh
