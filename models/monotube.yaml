@@ -4,6 +4,8 @@
 # piston's annular leakage between them, a floating piston with its seal
 # friction over a 14 bar gas chamber, and the rod seal. The dyno drives the
 # rod (x > 0: extension, the rebound stroke); dyno.F is the damper force.
+# The atmosphere acts on the rod's outer end (p_ext on the two chambers
+# the rod moves): the gas force is (p - 1 atm) A_rod, 261.2 N at rest.
 #
 # Geometry the thesis does not give is assumed and marked "assumed":
 # bore 46 mm, rod 16 mm, clamp radius 8 mm, port area 4 x 5 mm holes.
@@ -15,10 +17,10 @@ components:
   body:   {type: fixed}
   # rebound chamber: between piston and rod guide, shrinks as the rod
   # extends; annulus bore - rod = 1.461e-3 m^2
-  rebound: {type: piston_chamber, A: 1.4608e-3 m^2, s: -1, V0: 150 cm^3, p0: 14 bar, <<: *oil}
+  rebound: {type: piston_chamber, A: 1.4608e-3 m^2, s: -1, V0: 150 cm^3, p0: 14 bar, p_ext: 1 atm, <<: *oil}
   # compression chamber: grows with the piston (full bore 1.662e-3 m^2) and
   # shrinks as the floating piston rises: two walls, one oil volume
-  comp_p:  {type: piston_chamber, A: 1.6619e-3 m^2, s: 1, V0: 120 cm^3, p0: 14 bar, <<: *oil}
+  comp_p:  {type: piston_chamber, A: 1.6619e-3 m^2, s: 1, V0: 120 cm^3, p0: 14 bar, p_ext: 1 atm, <<: *oil}
   comp_f:  {type: piston_chamber, A: 1.6619e-3 m^2, s: -1, V0: 30 cm^3, p0: 14 bar, <<: *oil}
   gas:     {type: gas_spring, A: 1.6619e-3 m^2, s: -1, V0: 120 cm^3, p0: 14 bar, n: 1.4}
   floating: {type: friction_mass, m: 0.15 kg, gravity: 0, model: 0, Fc: 30 N, Fs: 35 N, sigma2: 50 N*s/m}

@@ -180,10 +180,11 @@ expect "the hint" grep -qx "  hint: two volumes on a reservoir's node: a gas_res
 # run writes the same bytes as before it was on the prepared simulation
 # (references written by the damper of commit 3c1c352): the monotube's
 # first 50 ms, the model without outputs, and the partial file of the
-# failing run (its note names the model as given, hence the cd)
+# failing run (its note names the model as given, hence the cd); the
+# monotube as it was then, without the atmosphere on the rod
 ref=$src/tests/cli/run_ref
 "$damper" run "$src/models/monotube.yaml" --set solver.t_end=50ms \
-  -o "$tmp/mono50.csv" -q
+  --set rebound.p_ext=0 --set comp_p.p_ext=0 -o "$tmp/mono50.csv" -q
 expect "monotube CSV byte-identical" cmp -s "$tmp/mono50.csv" "$ref/monotube_50ms.csv"
 expect "all-unknowns CSV byte-identical" cmp -s "$tmp/all.csv" "$ref/all.csv"
 (cd "$tmp" && "$damper" run fail.yaml -o fail_rel.csv -q 2>/dev/null)

@@ -110,11 +110,12 @@ expect "--p-min: a threshold above p_min flags it" [ "$(cut -d, -f19 "$tmp/cav2/
 "$damper" sweep "$src/models/monotube.yaml" --velocities "50,300 mm/s" -o "$tmp/mono" -j 2 >"$tmp/mono.out" 2>&1
 expect "monotube: no cavitation" [ "$(cut -d, -f19 "$tmp/mono/sweep.csv" | tail -n +2 | tr '\n' ' ')" = "0 0 " ]
 expect "monotube: p_min above 10 bar" awk -F, 'NR > 1 { if (!($18 > 10e5)) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
-# the monotube's gas force at rest at mid-stroke: 14 bar on the rod, the
-# model's annulus difference 1.6619e-3 - 1.4608e-3 m^2 (281.54 N); the
-# cycle's own force at v = 0 within 1 % of it (seal and floating piston)
-expect "monotube: F_gas = -p0 A_rod" awk -F, 'NR > 1 { e = $8 + 14e5 * (1.6619e-3 - 1.4608e-3); if (e < 0) e = -e; if (e > 0.01) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
-expect "monotube: F_v0 within 1 % of it" awk -F, 'NR > 1 { e = $17 - $8; if (e < 0) e = -e; if (e > 2.8) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+# the monotube's gas force at rest at mid-stroke: 14 bar less the
+# atmosphere on the rod's outer end (p_ext), the model's annulus
+# difference 1.6619e-3 - 1.4608e-3 m^2 (261.16 N); the cycle's own force
+# at v = 0 within 1 % of it (seal and floating piston)
+expect "monotube: F_gas = -(p0 - 1 atm) A_rod" awk -F, 'NR > 1 { e = $8 + (14e5 - 101325) * (1.6619e-3 - 1.4608e-3); if (e < 0) e = -e; if (e > 0.01) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
+expect "monotube: F_v0 within 1 % of it" awk -F, 'NR > 1 { e = $17 - $8; if (e < 0) e = -e; if (e > 2.6) bad = 1 } END { exit bad }' "$tmp/mono/sweep.csv"
 # the twin-tube: 3 bar on a 12.5 mm rod, 36.8 N, at rest; its cycle's
 # force at v = 0 is far from it (the valves' and the oil's lag at the
 # stroke's reversal), which is why the static run corrects

@@ -173,10 +173,22 @@ static void test_values_and_errors(void) {
 
 /* The stroke given as samples of the same sine equals the sine within
  * what the interpolation allows; linear samples differentiate into a
- * staircase velocity, the spline does not. */
+ * staircase velocity, the spline does not.
+ *
+ * On the floating piston's Stribeck seal as shipped (Fs 35 N over Fc
+ * 30 N, vs 10 mm/s) the comparison measures something else: the
+ * seal's negative slope (up to (Fs - Fc) sqrt(2/e) / vs = 429 N s/m,
+ * against its 50 N s/m viscous part) undamps the floating piston on its
+ * oil column each time it passes vs / sqrt(2) after a reversal, and
+ * that mode grows a thousandfold in 20 ms from whatever seeds it: two
+ * runs whose inputs differ by 1e-9 m/s then differ by 0.3-1.6 N for a
+ * few ms, at any rtol from 1e-6 to 1e-8, depending on the steps taken
+ * (the atmosphere on the rod, a constant 20 N, changes the force's
+ * error weight and so the steps). With Fs = Fc the runs agree to
+ * 2.4e-3 N, so the interpolation is compared there. */
 static void test_input_arrays(void) {
-  const char *sets[] = {"solver.t_end=1.0"};
-  dm_sim *s = sim_open(MONO, sets, 1);
+  const char *sets[] = {"solver.t_end=1.0", "floating.Fs=30 N"};
+  dm_sim *s = sim_open(MONO, sets, 2);
   dm_error err = {0};
   int hf, hi;
   CHECK(dm_sim_output(s, "dyno.F", &hf, &err) == DM_OK, "%s", err.msg);
@@ -212,7 +224,7 @@ static void test_input_arrays(void) {
         err.msg);
   double range = series_range(&ref, 0);
   double e_sp = series_diff(&ref, &sp, 0), e_sm = series_diff(&ref, &sm, 0);
-  CHECK(e_sp < 1e-3 * range, "spline of samples: %g N of %g N", e_sp, range);
+  CHECK(e_sp < 1e-4 * range, "spline of samples: %g N of %g N", e_sp, range);
   CHECK(e_sm < 2e-2 * range, "smoothed noisy samples: %g N of %g N", e_sm,
         range);
   printf("samples as input: spline %.3g N, smoothed noisy %.3g N (range %.4g "
@@ -259,10 +271,11 @@ static void sim_cosim(dm_sim *s, int hi, const int *outs, int m, int ahead,
 
 /* Co-simulation: stepping at 1 ms communication points, with the stroke
  * set at each point as value and rate (as an FMU's master would), follows
- * the run with the sine itself. */
+ * the run with the sine itself. Fs = Fc on the floating piston for the
+ * reason test_input_arrays gives (the shipped seal: 0.3-0.6 N apart). */
 static void test_steps(void) {
-  const char *sets[] = {"solver.t_end=0.8"};
-  dm_sim *s = sim_open(MONO, sets, 1);
+  const char *sets[] = {"solver.t_end=0.8", "floating.Fs=30 N"};
+  dm_sim *s = sim_open(MONO, sets, 2);
   dm_error err = {0};
   int hf, hi, hx;
   double w = 2 * M_PI * 1.91;
@@ -293,7 +306,7 @@ static void test_steps(void) {
         "%s", err.msg);
   double range = series_range(&ref, 0);
   double e_st = series_diff(&ref, &st, 0);
-  CHECK(e_st < 1e-3 * range, "stepped: %g N of %g N", e_st, range);
+  CHECK(e_st < 1e-4 * range, "stepped: %g N of %g N", e_st, range);
   /* the master's stroke at each communication point: a master that
    * knows the next value draws the line through both (the stroke exact at
    * every point), one that does not holds the rate it has; the force's
