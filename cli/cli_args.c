@@ -89,6 +89,29 @@ static void args_free_split(char *copy, char **toks) {
   free(toks);
 }
 
+void cli_display_unit(const char *text, const char *si_unit, const char *dflt,
+                      char *unit, size_t size, double *scale) {
+  const char *u = NULL;
+  for (const char *p = text ? text : ""; *p; p++)
+    if ((isalpha((unsigned char)*p) || *p == '%') &&
+        (p == text || isspace((unsigned char)p[-1]) ||
+         isdigit((unsigned char)p[-1]) || p[-1] == '.'))
+      u = p; /* the last word that starts after a number or a space */
+  char buf[64] = "";
+  if (u) {
+    size_t n = strcspn(u, ", \t");
+    if (n < sizeof buf)
+      memcpy(buf, u, n), buf[n] = '\0';
+  }
+  double off;
+  dm_error err;
+  if (!buf[0] || dm_units_factor(buf, si_unit, scale, &off, &err) || off != 0)
+    snprintf(buf, sizeof buf, "%s", dflt);
+  if (dm_units_factor(buf, si_unit, scale, &off, &err))
+    *scale = 1.0;
+  snprintf(unit, size, "%s", buf);
+}
+
 int cli_numbers_parse(const char *opt, const char *text, const char *unit,
                       double bare_max, const char *example, double **out,
                       size_t *n, dm_error *err) {

@@ -36,6 +36,13 @@ int cli_numbers_parse(const char *opt, const char *text, const char *unit,
                       double bare_max, const char *example, double **out,
                       size_t *n, dm_error *err);
 
+/* The unit a list or quantity was written in, to display it back: the
+ * word after its last number ("50,100 mm/s" -> "mm/s") if it is a unit of
+ * si_unit's dimension, else dflt (a bare list, or none given). *scale is
+ * the SI value of one display unit (mm/s: 1e-3). */
+void cli_display_unit(const char *text, const char *si_unit, const char *dflt,
+                      char *unit, size_t size, double *scale);
+
 /* One quantity ("25 mm"), by the rules of cli_numbers_parse (a bare
  * number in `unit` up to bare_max); a list is refused. */
 int cli_quantity_parse(const char *opt, const char *text, const char *unit,

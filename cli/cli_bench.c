@@ -38,7 +38,10 @@ static const char bench_usage[] =
     "default 1 % of the run's largest lift), p_max and the loop area.\n"
     "Writes DIR/bench.csv (one row per run), DIR/loop_K.csv (time, Q, dp,\n"
     "lift, branch: +1 rising, -1 falling) per run, DIR/dpq.svg, DIR/h.svg\n"
-    "(H against the --over value) and DIR/report.html. Runs in parallel on\n"
+    "(H against the --over value), each with its data as .csv beside it\n"
+    "(flows in the unit --qmax was given in, else l/min; pressures in\n"
+    "bar), and DIR/report.html (with the model file, its SHA-256, the --set\n"
+    "parameters, the version and the date). Runs in parallel on\n"
     "-j threads (default: all cores); a failing run is reported and the\n"
     "others go on; Ctrl-C keeps the runs that finished. --set changes the\n"
     "model for every run, as for damper run. DIR is created if missing;\n"
@@ -72,6 +75,10 @@ typedef struct bench_ctx {
   double t_ramp, open_lift; /* open_lift 0: 1 % of the largest lift */
   int ramps;
   const char *user_sets[BENCH_MAX_SETS]; /* --set */
+  /* the flow unit of the plots and the page: the one --qmax was given in
+   * (l/min if none), flow = SI / q_scale */
+  char q_unit[16];
+  double q_scale;
   size_t n_user_sets;
   bench_run *runs;
   size_t n_runs, n_q;
@@ -270,9 +277,9 @@ static int bench_ok(const bench_run *r) { return r->done && !r->rc; }
 /* A label for run r: the --over value and the peak flow. */
 static void bench_label(const bench_ctx *cx, const bench_run *r, char *buf,
                         size_t size) {
-  snprintf(buf, size, "%s%s%s%sQmax %g l/min", cx->over_key ? cx->over_key : "",
+  snprintf(buf, size, "%s%s%s%sQmax %.4g %s", cx->over_key ? cx->over_key : "",
            cx->over_key ? " = " : "", cx->over_key ? r->over_text : "",
-           cx->over_key ? ", " : "", r->qmax * 60000.0);
+           cx->over_key ? ", " : "", r->qmax / cx->q_scale, cx->q_unit);
 }
 
 /* dpq.svg: every finished run's loop in l/min and bar, the rising branch
@@ -293,7 +300,7 @@ static int bench_plot_loops(const bench_ctx *cx) {
     if (!bench_ok(r))
       continue;
     for (size_t i = 0; i < r->n; i++) {
-      x[at + i] = r->q[i] * 60000.0;
+      x[at + i] = r->q[i] / cx->q_scale;
       y[at + i] = r->dp[i] * 1e-5;
     }
     bench_label(cx, r, labels[k], sizeof labels[k]);
@@ -310,7 +317,7 @@ static int bench_plot_loops(const bench_ctx *cx) {
     const dm_measured *d = &cx->data[j];
     size_t m = 0, step = d->n / 400 + 1; /* at most ~400 dots */
     for (size_t i = 0; i < d->n; i += step, m++) {
-      x[at + m] = d->a[i] * 60000.0;
+      x[at + m] = d->a[i] / cx->q_scale;
       y[at + m] = d->b[i] * 1e-5;
     }
     size_t near = 0;
@@ -320,17 +327,18 @@ static int bench_plot_loops(const bench_ctx *cx) {
         near = b;
     const char *base = strrchr(d->path, '/');
     snprintf(labels[cx->n_runs + j], sizeof labels[0],
-             "measured %s (Qmax %.3g l/min)", base ? base + 1 : d->path,
-             cx->data_h[j].q_max * 60000.0);
+             "measured %s (Qmax %.3g %s)", base ? base + 1 : d->path,
+             cx->data_h[j].q_max / cx->q_scale, cx->q_unit);
     sr[ns++] = (svg_series){x + at, y + at,       m, labels[cx->n_runs + j], 2,
                             0,      (int)near + 1};
     at += m;
   }
-  char path[4096];
+  char path[4096], ql[48];
   snprintf(path, sizeof path, "%s/dpq.svg", cx->dir);
+  snprintf(ql, sizeof ql, "flow [%s]", cx->q_unit);
   if (!rc)
     rc = svg_plot_file(path, "dp-Q loops (solid: rising flow, dashed: falling)",
-                       "flow [l/min]", "pressure drop [bar]", sr, ns, 720, 480);
+                       ql, "pressure drop [bar]", sr, ns, 720, 480);
   free(x);
   free(y);
   free(sr);
@@ -359,9 +367,11 @@ static int bench_plot_h(const bench_ctx *cx, size_t n_over, size_t n_q) {
     }
     if (!m)
       continue;
-    snprintf(labels[b], sizeof labels[b], "Qmax %g l/min",
-             cx->runs[b].qmax * 60000.0);
-    sr[ns++] = (svg_series){xs, ys, m, labels[b], 1, 0, 0};
+    snprintf(labels[b], sizeof labels[b], "Qmax %.4g %s",
+             cx->runs[b].qmax / cx->q_scale, cx->q_unit);
+    /* colours after the runs' on dpq.svg: none means two things */
+    sr[ns++] =
+        (svg_series){xs, ys, m, labels[b], 1, 0, (int)(cx->n_runs + b) + 1};
   }
   char path[4096], xl[CLI_MAX_PATH + 32];
   snprintf(path, sizeof path, "%s/h.svg", cx->dir);
@@ -459,6 +469,7 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
                             cx->over_key ? 2 : 1, &h);
   if (!f)
     return DM_EIO;
+  svg_report_meta(f, cx->model, cx->user_sets, cx->n_user_sets, cx->over_key);
   fprintf(f,
           "<p>H = max(p_up - p_down) / p_max &times; 100 %% at equal flow "
           "(5..95 %% of Qmax), last of %d ramp(s) of %g s each way; opening "
@@ -469,18 +480,18 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
           cx->ramps, cx->t_ramp,
           cx->open_lift > 0 ? "--open-lift" : "1 % of its largest value");
   cli_xml_escape(f, cx->over_key ? cx->over_key : "");
-  fputs("</th><th>Qmax [l/min]</th><th>H [%]</th><th>opening pressure "
-        "[bar]</th><th>knee [bar]</th><th>p_max [bar]</th><th>loop area "
-        "[W]</th><th>steps</th>"
-        "</tr>\n",
-        f);
+  fprintf(f,
+          "</th><th>Qmax [%s]</th><th>H [%%]</th><th>opening pressure "
+          "[bar]</th><th>knee [bar]</th><th>p_max [bar]</th><th>loop area "
+          "[W]</th><th>steps</th></tr>\n",
+          cx->q_unit);
   for (size_t k = 0; k < cx->n_runs; k++) {
     const bench_run *r = &cx->runs[k];
     if (!r->done)
       continue;
     fprintf(f, "<tr><td>%zu</td><td>", k + 1);
     cli_xml_escape(f, r->over_text);
-    fprintf(f, "</td><td>%g</td>", r->qmax * 60000.0);
+    fprintf(f, "</td><td>%.4g</td>", r->qmax / cx->q_scale);
     if (r->rc) {
       fputs("<td colspan=\"6\">failed: ", f);
       cli_xml_escape(f, r->msg);
@@ -496,20 +507,21 @@ static int bench_report(const bench_ctx *cx, size_t n_over, size_t n_q) {
   }
   fputs("</table>\n", f);
   if (cx->n_data) {
-    fputs("<h2>Measured (--data)</h2>\n<p>Each file's peak pressure drop and "
-          "H against the model's at the same peak flow (interpolated between "
-          "the peak flows run); deviation = model - measured.</p>\n"
-          "<table border=\"1\" cellpadding=\"3\"><tr><th>file</th><th>Qmax "
-          "[l/min]</th><th>p_max measured [bar]</th><th>p_max model "
-          "[bar]</th><th>deviation [bar]</th><th>deviation [%]</th><th>H "
-          "measured [%]</th><th>H model [%]</th></tr>\n",
-          f);
+    fprintf(f,
+            "<h2>Measured (--data)</h2>\n<p>Each file's peak pressure drop and "
+            "H against the model's at the same peak flow (interpolated between "
+            "the peak flows run); deviation = model - measured.</p>\n"
+            "<table border=\"1\" cellpadding=\"3\"><tr><th>file</th><th>Qmax "
+            "[%s]</th><th>p_max measured [bar]</th><th>p_max model "
+            "[bar]</th><th>deviation [bar]</th><th>deviation [%%]</th><th>H "
+            "measured [%%]</th><th>H model [%%]</th></tr>\n",
+            cx->q_unit);
     for (size_t j = 0; j < cx->n_data; j++) {
       const dm_hyst *dh = &cx->data_h[j];
       double mp = cx->data_model[j][0], mh = cx->data_model[j][1];
       fputs("<tr><td>", f);
       cli_xml_escape(f, cx->data[j].path);
-      fprintf(f, "</td><td>%g</td><td>%.2f</td>", dh->q_max * 60000.0,
+      fprintf(f, "</td><td>%.4g</td><td>%.2f</td>", dh->q_max / cx->q_scale,
               dh->p_max * 1e-5);
       if (isfinite(mp) && isfinite(mh))
         fprintf(f,
@@ -703,6 +715,8 @@ int cli_bench(int argc, char **argv) {
    * with --data and no --qmax, the files' peak flows. */
   double *qs;
   size_t n_q;
+  cli_display_unit(qmax_given ? qlist : NULL, "m^3/s", "l/min", cx.q_unit,
+                   sizeof cx.q_unit, &cx.q_scale);
   if (cx.n_data && !qmax_given) {
     n_q = cx.n_data;
     if (!(qs = malloc(n_q * sizeof *qs))) {
@@ -804,9 +818,9 @@ int cli_bench(int argc, char **argv) {
   }
   /* DIR (created if missing) and its files checked before any run: the
    * model and the data files must not be among the outputs */
-  static const char *const set[] = {"loop_*.csv", "bench.csv",   "dpq.svg",
-                                    "h.svg",      "report.html", "data.csv",
-                                    NULL};
+  static const char *const set[] = {"loop_*.csv",  "bench.csv", "dpq.svg",
+                                    "dpq.csv",     "h.svg",     "h.csv",
+                                    "report.html", "data.csv",  NULL};
   const char *extra[1 + BENCH_MAX_DATA] = {cx.model};
   for (size_t j = 0; j < cx.n_data; j++)
     extra[1 + j] = data_paths[j];

@@ -1,14 +1,47 @@
 #include "cli_svg.h"
 
 #include "cli.h"
+#include "cli_sha256.h"
+#include "dm_version.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
-static const char *const svg_colors[] = {"#1f77b4", "#d62728", "#2ca02c",
-                                         "#ff7f0e", "#9467bd", "#8c564b",
-                                         "#e377c2", "#17becf"};
+/* Ten colours (Tableau 10); past them the same colours in another line
+ * style, so that no two series of a plot look alike up to 40. */
+static const char *const svg_colors[] = {
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+    "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+enum { SVG_NCOLORS = sizeof svg_colors / sizeof *svg_colors };
+/* the line style of each round of the palette: solid, dotted, dash-dot,
+ * long dashes */
+static const char *const svg_styles[] = {NULL, "1.5 3", "9 3 2 3", "14 5"};
+enum { SVG_NSTYLES = sizeof svg_styles / sizeof *svg_styles };
+
+/* The colour and dash pattern of series s at position k: a dashed series
+ * (a falling branch, a measured loop) is dashed "6 4" in the first round,
+ * and in the later rounds keeps the round's pattern, paler. */
+static void svg_look(const svg_series *s, size_t k, const char **color,
+                     const char **dash, double *opacity) {
+  size_t ci = s->color > 0 ? (size_t)s->color - 1 : k;
+  const char *st = svg_styles[(ci / SVG_NCOLORS) % SVG_NSTYLES];
+  *color = s->color < 0 ? "#000000" : svg_colors[ci % SVG_NCOLORS];
+  *dash = st ? st : s->dashed ? "6 4" : NULL;
+  *opacity = st && s->dashed ? 0.55 : 1.0;
+}
+
+/* The legend's width for these labels: about 6.5 px a character at 12 px
+ * sans-serif, the line sample and the gaps, at most 300 px. */
+static double svg_legend_width(const svg_series *s, size_t n) {
+  size_t w = 0;
+  for (size_t k = 0; k < n; k++)
+    if (s[k].label && strlen(s[k].label) > w)
+      w = strlen(s[k].label);
+  return w ? fmin(44.0 + 6.5 * (double)w, 300.0) : 0.0;
+}
 
 /* A "nice" tick step for a span: 1, 2 or 5 times a power of ten. */
 static double svg_step(double span) {
@@ -65,8 +98,17 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
     }
   svg_range(&x0, &x1);
   svg_range(&y0, &y1);
-  const double L = 70, R = 20, T = 40, B = 50;
-  const double pw = width - L - R, ph = height - T - B;
+  /* the legend in a column right of the plot, never over a curve; the
+   * page grows downwards if it is longer than the plot is high */
+  const double lw = svg_legend_width(s, n_series);
+  size_t n_labels = 0;
+  for (size_t k = 0; k < n_series; k++)
+    n_labels += s[k].label != NULL;
+  const double L = 70, R = 20 + lw, T = 40, B = 50;
+  const double pw = fmax(width - L - R, 100.0), ph = height - T - B;
+  width = (int)(L + pw + R);
+  if (T + 16.0 * (double)n_labels + 8 > height)
+    height = (int)(T + 16.0 * (double)n_labels + 8);
 #define SX(v) svg_px(L + ((v)-x0) / (x1 - x0) * pw)
 #define SY(v) svg_px(T + (y1 - (v)) / (y1 - y0) * ph)
   fprintf(f,
@@ -106,9 +148,9 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   }
   fprintf(f,
           "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
-          "stroke=\"black\"/>\n<text x=\"%g\" y=\"%d\" "
+          "stroke=\"black\"/>\n<text x=\"%g\" y=\"%g\" "
           "text-anchor=\"middle\">",
-          L, T, pw, ph, L + pw / 2, height - 12);
+          L, T, pw, ph, L + pw / 2, T + ph + B - 12);
   cli_xml_escape(f, xlabel);
   fprintf(f,
           "</text>\n<text transform=\"translate(16 %g) rotate(-90)\" "
@@ -118,16 +160,20 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   fputs("</text>\n", f);
   size_t n_legend = 0; /* unlabelled series take no legend line */
   for (size_t k = 0; k < n_series; k++) {
-    size_t ci = s[k].color > 0 ? (size_t)s[k].color - 1 : k;
-    const char *c =
-        s[k].color < 0
-            ? "#000000"
-            : svg_colors[ci % (sizeof svg_colors / sizeof *svg_colors)];
+    const char *c, *dash;
+    double op;
+    svg_look(&s[k], k, &c, &dash, &op);
+    char style[64] = "";
+    if (dash)
+      snprintf(style, sizeof style, " stroke-dasharray=\"%s\"", dash);
+    if (op < 1.0)
+      snprintf(style + strlen(style), sizeof style - strlen(style),
+               " stroke-opacity=\"%g\"", op);
     if (s[k].markers != 2)
       fprintf(f,
               "<polyline class=\"series\" fill=\"none\" stroke=\"%s\" "
               "stroke-width=\"1.5\"%s points=\"",
-              c, s[k].dashed ? " stroke-dasharray=\"6 4\"" : "");
+              c, style);
     for (size_t i = 0, first = 1; s[k].markers != 2 && i < s[k].n; i++)
       if (isfinite(s[k].x[i]) && isfinite(s[k].y[i])) {
         fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(s[k].x[i]),
@@ -141,10 +187,20 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
         fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                 SX(s[k].x[i]), SY(s[k].y[i]), c);
     if (s[k].label) {
-      fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"%s\">", L + 12,
-              T + 16 + 15.0 * (double)n_legend++, c);
+      /* the entry: a sample of the line (or the dot) and the label */
+      double ly = T + 8 + 16.0 * (double)n_legend++, lx = L + pw + 12;
+      fputs("<g class=\"legend\">", f);
+      if (s[k].markers != 2)
+        fprintf(f,
+                "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" "
+                "stroke=\"%s\" stroke-width=\"1.5\"%s/>",
+                lx, ly, lx + 24, ly, c, style);
+      if (s[k].markers)
+        fprintf(f, "<circle cx=\"%g\" cy=\"%g\" r=\"3\" fill=\"%s\"/>", lx + 12,
+                ly, c);
+      fprintf(f, "<text x=\"%g\" y=\"%g\">", lx + 30, ly + 4);
       cli_xml_escape(f, s[k].label);
-      fputs("</text>\n", f);
+      fputs("</text></g>\n", f);
     }
   }
 #undef SX
@@ -153,19 +209,117 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   return ferror(f) ? -1 : 0;
 }
 
-int svg_plot_file(const char *path, const char *title, const char *xlabel,
-                  const char *ylabel, const svg_series *s, size_t n_series,
-                  int width, int height) {
+/* A CSV field: quoted if it holds a comma, a quote or a line break. */
+static void svg_csv_field(FILE *f, const char *t) {
+  if (!strpbrk(t, ",\"\r\n")) {
+    fputs(t, f);
+    return;
+  }
+  fputc('"', f);
+  for (; *t; t++) {
+    if (*t == '"')
+      fputc('"', f);
+    fputc(*t, f);
+  }
+  fputc('"', f);
+}
+
+int svg_plot_csv(FILE *f, const char *xlabel, const char *ylabel,
+                 const svg_series *s, size_t n_series) {
+  fputs("series,line,", f);
+  svg_csv_field(f, xlabel);
+  fputc(',', f);
+  svg_csv_field(f, ylabel);
+  fputc('\n', f);
+  const char *name = "";
+  for (size_t k = 0; k < n_series; k++) {
+    if (s[k].label)
+      name = s[k].label; /* an unlabelled line continues the one before */
+    for (size_t i = 0; i < s[k].n; i++) {
+      svg_csv_field(f, name);
+      fprintf(f, ",%zu,%.10g,%.10g\n", k + 1, s[k].x[i], s[k].y[i]);
+    }
+  }
+  return ferror(f) ? -1 : 0;
+}
+
+/* One file written atomically by fn: 0 or DM_EIO. */
+static int svg_write(const char *path, const char *title, const char *xlabel,
+                     const char *ylabel, const svg_series *s, size_t n_series,
+                     int width, int height, int csv) {
   dm_file *h;
   FILE *f;
   dm_error err;
   if (dm_file_open(&h, &f, path, &err))
     return DM_EIO;
-  if (svg_plot(f, title, xlabel, ylabel, s, n_series, width, height)) {
+  if (csv ? svg_plot_csv(f, xlabel, ylabel, s, n_series)
+          : svg_plot(f, title, xlabel, ylabel, s, n_series, width, height)) {
     dm_file_abort(h);
     return DM_EIO;
   }
   return dm_file_commit(h, &err) ? DM_EIO : 0;
+}
+
+int svg_plot_file(const char *path, const char *title, const char *xlabel,
+                  const char *ylabel, const svg_series *s, size_t n_series,
+                  int width, int height) {
+  char csv[4096];
+  size_t n = strlen(path);
+  if (n < 4 || n >= sizeof csv || strcmp(path + n - 4, ".svg") != 0)
+    return DM_EIO;
+  memcpy(csv, path, n - 4);
+  strcpy(csv + n - 4, ".csv");
+  int rc =
+      svg_write(path, title, xlabel, ylabel, s, n_series, width, height, 0);
+  return rc ? rc
+            : svg_write(csv, title, xlabel, ylabel, s, n_series, width, height,
+                        1);
+}
+
+/* The report's date: SOURCE_DATE_EPOCH if set (reproducible outputs, as
+ * reproducible builds use it), else now; UTC, ISO 8601. */
+static void svg_date(char *buf, size_t size) {
+  const char *e = getenv("SOURCE_DATE_EPOCH");
+  char *end;
+  long long sec = e ? strtoll(e, &end, 10) : 0;
+  time_t t = e && *e && !*end && sec >= 0 ? (time_t)sec : time(NULL);
+  struct tm tm;
+  if (gmtime_r(&t, &tm))
+    strftime(buf, size, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  else
+    snprintf(buf, size, "unknown");
+}
+
+void svg_report_meta(FILE *f, const char *model, const char *const *sets,
+                     size_t n_sets, const char *over_key) {
+  char hex[65], date[64];
+  svg_date(date, sizeof date);
+  fputs("<table id=\"provenance\" border=\"1\" cellpadding=\"3\">\n"
+        "<tr><th align=\"left\">model file</th><td>",
+        f);
+  cli_xml_escape(f, model);
+  fputs("</td></tr>\n<tr><th align=\"left\">SHA-256</th><td><code>", f);
+  fputs(cli_sha256_file(model, hex) ? "(cannot be read)" : hex, f);
+  fputs("</code></td></tr>\n<tr><th align=\"left\">parameters set "
+        "(--set)</th><td>",
+        f);
+  for (size_t k = 0; k < n_sets; k++) {
+    fputs(k ? "<br>" : "", f);
+    fputs("<code>", f);
+    cli_xml_escape(f, sets[k]);
+    fputs("</code>", f);
+  }
+  fputs(n_sets ? "" : "none: the model as written", f);
+  if (over_key) {
+    fputs("</td></tr>\n<tr><th align=\"left\">varied (--over)</th><td><code>",
+          f);
+    cli_xml_escape(f, over_key);
+    fputs("</code>", f);
+  }
+  fprintf(f,
+          "</td></tr>\n<tr><th align=\"left\">damperlab</th><td>%s</td></tr>"
+          "\n<tr><th align=\"left\">date</th><td>%s</td></tr>\n</table>\n",
+          dm_version(), date);
 }
 
 FILE *svg_report_open(const char *dir, const char *command, const char *subject,

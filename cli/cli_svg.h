@@ -24,7 +24,14 @@ typedef struct svg_series {
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height);
 
-/* svg_plot into a file of its own, written atomically: 0 or DM_EIO. */
+/* The plot's data as CSV, to re-plot it: one row per point, "series"
+ * (the label; an unlabelled line continues the one before), "line" (the
+ * series' position, 1-based), then x and y headed by the axis labels. */
+int svg_plot_csv(FILE *f, const char *xlabel, const char *ylabel,
+                 const svg_series *s, size_t n_series);
+
+/* svg_plot into a file of its own (PATH.svg) and its data beside it
+ * (PATH.csv, svg_plot_csv), each written atomically: 0 or DM_EIO. */
 int svg_plot_file(const char *path, const char *title, const char *xlabel,
                   const char *ylabel, const svg_series *s, size_t n_series,
                   int width, int height);
@@ -37,6 +44,12 @@ int svg_plot_file(const char *path, const char *title, const char *xlabel,
  * be written. */
 FILE *svg_report_open(const char *dir, const char *command, const char *subject,
                       const char *const *svgs, size_t n, dm_file **h);
+/* The page's provenance (table id="provenance"): the model file, its
+ * SHA-256, the parameters set on the command line (sets[0..n_sets-1] as
+ * given) and the --over key if any, the damperlab version and the date
+ * (SOURCE_DATE_EPOCH if set, else now; UTC). */
+void svg_report_meta(FILE *f, const char *model, const char *const *sets,
+                     size_t n_sets, const char *over_key);
 /* Ends the page and renames it into place: 0, or DM_EIO. */
 int svg_report_close(dm_file *h, FILE *f);
 

@@ -37,8 +37,12 @@ static const char sweep_usage[] =
     "force at peak velocity raw and corrected, the cycle's own force at\n"
     "v = 0, the lowest chamber pressure and a cavitation flag) and\n"
     "DIR/loop_K.csv (the last cycle: time, x, v, F)\n"
-    "per run, the plots DIR/fv.svg, DIR/fv_loops.svg, DIR/loops.svg and\n"
-    "DIR/report.html. --velocities takes a list with units or a preset\n"
+    "per run, the plots DIR/fv.svg, DIR/fv_loops.svg, DIR/loops.svg (each\n"
+    "with its data beside it as .csv; velocities and displacements in the\n"
+    "units --velocities and --stroke were given in, else mm/s and mm) and\n"
+    "DIR/report.html (the model file, its SHA-256, the --set parameters,\n"
+    "the version and the date on the page). --velocities takes a list\n"
+    "with units or a preset\n"
     "(preset:NAME or NAME: thesis = 20,50,75,100,150,200,250,300 mm/s, the\n"
     "default; octave = 0.131,0.262,0.524,1.047 m/s; 3step = 0.1,0.3,0.6\n"
     "m/s). --window W (e.g. '10 %' of --stroke, or '2 mm') takes the peak\n"
@@ -125,6 +129,10 @@ typedef struct sweep_ctx {
   size_t n_user_sets;
   int h_drive, h_out[3 + SWEEP_MAX_CH];
   int partial; /* interrupted before every run was done */
+  /* display units of the plots and the page: those --velocities and
+   * --stroke were given in (mm/s and mm if none), value = SI / scale */
+  char v_unit[16], x_unit[16];
+  double v_scale, x_scale;
   /* --data: the measured runs, their rows (t, x, v, F) and their cycle by
    * the same conventions; the model's force at their peak velocities
    * (NaN outside the velocities run) */
@@ -437,7 +445,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       const sweep_run *r = &cx->runs[a * n_vel + b];
       double fr = sw_corr(cx, r, r->cyc.f_at_vmax);
       if (r->done && !r->rc && isfinite(fr)) {
-        xs[mr] = cx->sign * r->v;
+        xs[mr] = cx->sign * r->v / cx->v_scale;
         ys[mr++] = fr;
       }
     }
@@ -445,7 +453,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       const sweep_run *r = &cx->runs[a * n_vel + b];
       double fc = sw_corr(cx, r, r->cyc.f_at_vmin);
       if (r->done && !r->rc && isfinite(fc)) {
-        xs[n_vel + mc] = -cx->sign * r->v;
+        xs[n_vel + mc] = -cx->sign * r->v / cx->v_scale;
         ys[n_vel + mc++] = fc;
       }
     }
@@ -466,18 +474,21 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     double *xs = x + n_over * n, *ys = y + n_over * n;
     for (size_t j = 0; j < cx->n_data; j++) {
       const dm_dyno_cycle *c = &cx->data_cyc[j];
-      xs[2 * j] = cx->sign * c->v_max;
+      xs[2 * j] = cx->sign * c->v_max / cx->v_scale;
       ys[2 * j] = cx->sign * (c->f_at_vmax - f_gas0);
-      xs[2 * j + 1] = cx->sign * c->v_min;
+      xs[2 * j + 1] = cx->sign * c->v_min / cx->v_scale;
       ys[2 * j + 1] = cx->sign * (c->f_at_vmin - f_gas0);
     }
     sr[ns++] =
         (svg_series){xs, ys, 2 * cx->n_data, "measured (--data)", 2, 0, -1};
   }
   snprintf(path, sizeof path, "%s/fv.svg", cx->dir);
-  const char *vlabel = cx->sign > 0
-                           ? "velocity [m/s] (compression < 0 < rebound)"
-                           : "velocity [m/s] (rebound < 0 < compression)";
+  char vlabel[96], xlabel[96];
+  snprintf(vlabel, sizeof vlabel, "velocity [%s] (%s)", cx->v_unit,
+           cx->sign > 0 ? "compression < 0 < rebound"
+                        : "rebound < 0 < compression");
+  snprintf(xlabel, sizeof xlabel, "displacement [%s] (extension %s 0)",
+           cx->x_unit, cx->sign > 0 ? ">" : "<");
   int rc = svg_plot_file(
       path, "Force-velocity (force at peak velocity, less the gas force)",
       vlabel, "force [N]", sr, ns, 720, 440);
@@ -492,10 +503,15 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       double *lx, *lf;
       if (sweep_loop_series(cx, r, plot ? 1 : 2, !plot, &lx, &lf))
         continue;
-      snprintf(labels[n_over + nl], sizeof labels[0], "v = %g m/s", r->v);
+      for (size_t i = 0; i < r->loop_n; i++)
+        lx[i] /= plot ? cx->x_scale : cx->v_scale;
+      snprintf(labels[n_over + nl], sizeof labels[0], "v = %.4g %s",
+               r->v / cx->v_scale, cx->v_unit);
       loop_v[nl] = r->v;
-      sr[nl] = (svg_series){lx, lf, r->loop_n,  labels[n_over + nl],
-                            0,  0,  (int)nl + 1};
+      /* a velocity's colour is the same on both loop plots and is none
+       * of the --over values' on the F-v curve */
+      sr[nl] = (svg_series){
+          lx, lf, r->loop_n, labels[n_over + nl], 0, 0, (int)(n_over + nl) + 1};
       nl++;
     }
     /* each measured loop dashed, in the colour of the model's loop
@@ -511,17 +527,19 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
         continue;
       }
       for (size_t i = 0; i < d->n; i++) {
-        lx[i] = cx->sign * (plot ? d->a[i] : d->rate[i]);
+        lx[i] = cx->sign *
+                (plot ? d->a[i] / cx->x_scale : d->rate[i] / cx->v_scale);
         lf[i] = cx->sign * (plot ? d->b[i] : d->b[i] - f_gas0);
       }
       size_t near = 0;
       for (size_t q = 1; q < nl; q++)
         if (fabs(loop_v[q] - vj) < fabs(loop_v[near] - vj))
           near = q;
-      loop_col[j] = nl ? (int)near + 1 : -1;
+      loop_col[j] = nl ? (int)(n_over + near) + 1 : -1;
       const char *base = strrchr(d->path, '/');
       snprintf(labels[n_over + n_vel + j], sizeof labels[0],
-               "measured %s (v = %.3g m/s)", base ? base + 1 : d->path, vj);
+               "measured %s (v = %.3g %s)", base ? base + 1 : d->path,
+               vj / cx->v_scale, cx->v_unit);
       sr[nm++] = (svg_series){lx, lf, d->n,       labels[n_over + n_vel + j],
                               0,  1,  loop_col[j]};
     }
@@ -530,9 +548,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     else
       snprintf(path, sizeof path, "%s/fv_loops.svg", cx->dir);
     rc = plot ? svg_plot_file(path, "Force-displacement loops (last cycle)",
-                              cx->sign > 0 ? "displacement [m] (extension > 0)"
-                                           : "displacement [m] (extension < 0)",
-                              "force [N]", sr, nm, 720, 440)
+                              xlabel, "force [N]", sr, nm, 720, 440)
               : svg_plot_file(path,
                               "Force-velocity loops (last cycle, less the gas "
                               "force)",
@@ -554,6 +570,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 3, &h);
   if (!f)
     return DM_EIO;
+  svg_report_meta(f, cx->model, cx->user_sets, cx->n_user_sets, cx->over_key);
   if (cx->partial)
     fprintf(f,
             "<p><b>Partial</b>: interrupted by %s; only the runs that "
@@ -567,33 +584,33 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
                                     : "the last cycle");
   fprintf(f,
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th>"
-          "<th>%s</th><th>v [m/s]</th><th>F rebound [N]</th>"
+          "<th>%s</th><th>v [%s]</th><th>F rebound [N]</th>"
           "<th>F compression [N]</th><th>F gas [N]</th>"
           "<th>F rebound corr. [N]</th><th>F compression corr. [N]</th>"
           "<th>F at v peak rebound corr. [N]</th>"
           "<th>F at v peak compression corr. [N]</th>"
           "<th>p min [bar]</th><th>cavitation</th><th>steps</th></tr>\n",
-          cx->over_key ? cx->over_key : "");
+          cx->over_key ? cx->over_key : "", cx->v_unit);
   for (size_t k = 0; k < cx->n_runs; k++) {
     const sweep_run *r = &cx->runs[k];
     if (!r->done)
       continue;
     if (r->rc)
       fprintf(f,
-              "<tr><td>%zu</td><td>%s</td><td>%g</td><td colspan=\"11\">"
+              "<tr><td>%zu</td><td>%s</td><td>%.4g</td><td colspan=\"11\">"
               "failed</td></tr>\n",
-              k + 1, r->over_text, r->v);
+              k + 1, r->over_text, r->v / cx->v_scale);
     else {
       char pm[32] = "-";
       if (cx->n_ch)
         snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
       fprintf(f,
-              "<tr><td>%zu</td><td>%s</td><td>%g</td><td>%.1f</td>"
+              "<tr><td>%zu</td><td>%s</td><td>%.4g</td><td>%.1f</td>"
               "<td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td>"
               "<td>%.1f</td><td>%.1f</td><td>%s</td><td>",
-              k + 1, r->over_text, r->v, sw_t(sw_f(cx, r->cyc.f_max)),
-              sw_t(sw_f(cx, r->cyc.f_min)), sw_t(sw_f(cx, r->f_gas)),
-              sw_t(sw_corr(cx, r, r->cyc.f_max)),
+              k + 1, r->over_text, r->v / cx->v_scale,
+              sw_t(sw_f(cx, r->cyc.f_max)), sw_t(sw_f(cx, r->cyc.f_min)),
+              sw_t(sw_f(cx, r->f_gas)), sw_t(sw_corr(cx, r, r->cyc.f_max)),
               sw_t(sw_corr(cx, r, r->cyc.f_min)),
               sw_t(sw_corr(cx, r, r->cyc.f_at_vmax)),
               sw_t(sw_corr(cx, r, r->cyc.f_at_vmin)), pm);
@@ -616,7 +633,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
           "plots the measured points and loops are shifted by the model's "
           "gas force, like the model's.</p>\n<table border=\"1\" "
           "cellpadding=\"3\"><tr><th>file</th><th>direction</th><th>v peak "
-          "[m/s]</th><th>measured [N]</th><th>model [N]</th><th>deviation "
+          "</th><th>measured [N]</th><th>model [N]</th><th>deviation "
           "[N]</th><th>deviation [%]</th></tr>\n",
           f);
     for (size_t j = 0; j < cx->n_data; j++)
@@ -627,9 +644,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
         double mo = cx->data_model[j][br];
         fputs("<tr><td>", f);
         cli_xml_escape(f, cx->data[j].path);
-        fprintf(f, "</td><td>%s</td><td>%.4g</td><td>%.1f</td>",
-                br ? "compression" : "rebound", cx->sign * vm,
-                sw_t(cx->sign * fm));
+        fprintf(f, "</td><td>%s</td><td>%.4g %s</td><td>%.1f</td>",
+                br ? "compression" : "rebound", cx->sign * vm / cx->v_scale,
+                cx->v_unit, sw_t(cx->sign * fm));
         if (isfinite(mo))
           fprintf(f, "<td>%.1f</td><td>%.1f</td><td>%.1f</td></tr>\n",
                   sw_t(cx->sign * mo), sw_t(cx->sign * (mo - fm)),
@@ -659,6 +676,7 @@ int cli_sweep(int argc, char **argv) {
   const char *window = NULL;
   const char *data_paths[SWEEP_MAX_DATA];
   int vel_given = 0, stroke_given = 0;
+  const char *stroke_text = NULL;
   double p_min_thr = NAN;
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
@@ -725,6 +743,7 @@ int cli_sweep(int argc, char **argv) {
       cx.cycles = (int)c;
     } else if (v && strcmp(a, "--stroke") == 0) {
       stroke_given = 1;
+      stroke_text = argv[i + 1];
       /* a bare number is m, refused above SWEEP_BARE_MAX_X (25 is mm) */
       if (cli_quantity_parse(a, argv[++i], "m", SWEEP_BARE_MAX_X, "25 mm",
                              &cx.stroke, &aerr))
@@ -782,6 +801,10 @@ int cli_sweep(int argc, char **argv) {
     }
     cx.half_window = w;
   }
+  cli_display_unit(vel_given ? vel : NULL, "m/s", "mm/s", cx.v_unit,
+                   sizeof cx.v_unit, &cx.v_scale);
+  cli_display_unit(stroke_text, "m", "mm", cx.x_unit, sizeof cx.x_unit,
+                   &cx.x_scale);
   if (strncmp(vel, "preset:", 7) == 0 || dm_dyno_preset(vel)) {
     const char *name = strncmp(vel, "preset:", 7) == 0 ? vel + 7 : vel;
     const char *list = dm_dyno_preset(name);
@@ -796,9 +819,10 @@ int cli_sweep(int argc, char **argv) {
   }
   /* DIR and its files checked before any run: the model's own files
    * (read once here) must not be among the outputs */
-  static const char *const set[] = {"loop_*.csv",   "sweep.csv", "fv.svg",
-                                    "fv_loops.svg", "loops.svg", "report.html",
-                                    "data.csv",     NULL};
+  static const char *const set[] = {
+      "loop_*.csv",   "sweep.csv",    "fv.svg",    "fv.csv",
+      "fv_loops.svg", "fv_loops.csv", "loops.svg", "loops.csv",
+      "report.html",  "data.csv",     NULL};
   const char *extra[1 + SWEEP_MAX_DATA] = {cx.model};
   for (size_t j = 0; j < cx.n_data; j++)
     extra[1 + j] = data_paths[j];

@@ -128,6 +128,7 @@ add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
                ${DM_REPLAY_CLI}/cli_signal.c)
 add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
 add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
+               ${DM_REPLAY_CLI}/cli_sha256.c
                ${DM_REPLAY_CLI}/cli_common.c)
 add_executable(replay_fuzz_data fuzz/fuzz_data.c)
 foreach(target args plugin svg data)
@@ -315,7 +316,8 @@ add_test(NAME indep_generator_selfcheck
 set_tests_properties(indep_generator_selfcheck PROPERTIES TIMEOUT 300)
 # The SVG plots end and stay small whatever the data (issue 11, item 1).
 dm_test(test_file unit/test_file.c)
-dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_common.c)
+dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_sha256.c
+        ../cli/cli_common.c)
 target_link_libraries(test_svg_ticks PRIVATE damperlab_analysis)
 target_include_directories(test_svg_ticks PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 set_tests_properties(test_svg_ticks PROPERTIES TIMEOUT 20)

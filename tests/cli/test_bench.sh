@@ -64,7 +64,7 @@ expect "loop_3.csv: rising to 30 l/min, then falling" awk -F, 'NR > 1 { if ($2 >
 expect "dpq.svg: 6 branches" [ "$(grep -c '<polyline class="series"' "$tmp/p/dpq.svg")" -eq 6 ]
 expect "dpq.svg: 3 dashed (falling)" [ "$(grep -c 'stroke-dasharray' "$tmp/p/dpq.svg")" -eq 3 ]
 expect "dpq.svg: the runs are labelled" grep -q "valve.h_pre = 0.2mm, Qmax 30 l/min" "$tmp/p/dpq.svg"
-expect "h.svg: one series of 3 points" [ "$(grep -c '<circle' "$tmp/p/h.svg")" -eq 3 ]
+expect "h.svg: one series of 3 points" [ "$(grep -v 'class="legend"' "$tmp/p/h.svg" | grep -c '<circle')" -eq 3 ]
 expect "report: both plots inline" [ "$(grep -c '<svg' "$tmp/p/report.html")" -eq 2 ]
 expect "report: 3 rows" [ "$(grep -c '^<tr><td>' "$tmp/p/report.html")" -eq 3 ]
 expect "report: no external files" [ "$(grep -c 'src=\|href=' "$tmp/p/report.html")" -eq 0 ]

@@ -8,6 +8,10 @@ src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/../lib/expect.sh"
+# the reports' date is the only thing that may differ: fixed as
+# reproducible builds fix it
+SOURCE_DATE_EPOCH=1700000000
+export SOURCE_DATE_EPOCH
 
 for m in monotube twin_tube valve_bench; do
   "$damper" run "$src/models/$m.yaml" -q -o "$tmp/$m.1.csv" >/dev/null 2>&1

@@ -74,7 +74,7 @@ expect "the dyno export's v is 2 pi 0.8 Hz 20 mm" near 2 '2 * 3.14159265358979 *
 expect "the runs' amplitudes are the files' (F-x loop of run 2 reaches 20 mm)" awk -F, 'NR > 1 && $2 > m { m = $2 } END { e = m - 0.02; exit !(e < 1e-6 && e > -1e-6) }' "$tmp/sw/loop_2.csv"
 expect "the printed deviation" grep -q "^m1.csv  *0.3142  *391.2  *328.3  *-62.8  *-16.1$" "$tmp/sw.out"
 expect "fv.svg: the measured points" grep -q "measured (--data)" "$tmp/sw/fv.svg"
-expect "loops.svg: the measured loops" grep -q "measured m2.csv (v = 0.101 m/s)" "$tmp/sw/loops.svg"
+expect "loops.svg: the measured loops, in mm/s (no --velocities: the default unit)" grep -q "measured m2.csv (v = 101 mm/s)" "$tmp/sw/loops.svg"
 expect "report: the deviation table" grep -q "<h2>Measured (--data)</h2>" "$tmp/sw/report.html"
 
 # --velocities given: the model's curve interpolated (linear in v: exact)

@@ -19,7 +19,7 @@ add_executable(fuzz_args fuzz_args.c ${DM_FUZZ_CLI}/cli_args.c
                ${DM_FUZZ_CLI}/cli_fit.c ${DM_FUZZ_CLI}/cli_common.c
                ${DM_FUZZ_CLI}/cli_signal.c)
 add_executable(fuzz_plugin fuzz_plugin.c)
-add_executable(fuzz_svg fuzz_svg.c ${DM_FUZZ_CLI}/cli_svg.c
+add_executable(fuzz_svg fuzz_svg.c ${DM_FUZZ_CLI}/cli_svg.c ${DM_FUZZ_CLI}/cli_sha256.c
                ${DM_FUZZ_CLI}/cli_common.c)
 add_executable(fuzz_data fuzz_data.c)
 foreach(target args plugin svg data)

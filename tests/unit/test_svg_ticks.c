@@ -2,8 +2,12 @@
  * end, stay small and hold no NaN for degenerate and extreme data: a
  * constant 1e20 (once an endless tick loop filling the disk), values equal
  * to 15 digits, a zero range at 0, +-1e308 (the span overflows), denormals,
- * non-finite points, no points at all. */
+ * non-finite points, no points at all. And the look of many series: no
+ * two of 24 alike (ten colours, then line styles), the legend right of the
+ * plot's frame and within the page, the data as CSV. */
 #include <float.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -35,7 +39,84 @@ static void svg_case(const char *name, const double *x, const double *y,
   free(buf);
 }
 
+/* The value of attribute `name="` in the element starting at p, or NAN. */
+static double svg_attr(const char *p, const char *name) {
+  const char *end = strchr(p, '>'), *a = strstr(p, name);
+  return a && a < end ? atof(a + strlen(name)) : NAN;
+}
+
+static void test_looks(void) {
+  enum { N = 24 };
+  double x[2] = {0, 1}, y[N][2];
+  svg_series s[N];
+  char labels[N][16];
+  for (int k = 0; k < N; k++) {
+    y[k][0] = k;
+    y[k][1] = k + 0.5;
+    snprintf(labels[k], sizeof labels[k], "series %d", k + 1);
+    s[k] = (svg_series){x, y[k], 2, k == 1 ? NULL : labels[k], 0, 0, 0};
+  }
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  CHECK(svg_plot(f, "looks", "x [m]", "y, raw [N]", s, N, 720, 300) == 0,
+        "svg_plot");
+  fclose(f);
+  /* every polyline's colour and dash pattern: distinct */
+  char looks[N][64];
+  int n = 0;
+  for (const char *p = buf; (p = strstr(p, "<polyline")) && n < N; p++, n++) {
+    const char *c = strstr(p, "stroke=\""), *d = strstr(p, "dasharray=\"");
+    const char *e = strchr(p, '>');
+    snprintf(looks[n], sizeof looks[n], "%.7s %.12s", c + 8,
+             d && d < e ? d + 11 : "solid");
+    char *q = strchr(looks[n] + 8, '"');
+    if (q)
+      *q = '\0';
+  }
+  CHECK(n == N, "%d polylines", n);
+  int same = 0;
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      same += strcmp(looks[a], looks[b]) == 0;
+  CHECK(same == 0, "%d pairs of series look alike (series 1: %s, 11: %s)", same,
+        looks[0], looks[10]);
+  CHECK(strncmp(looks[0], looks[10], 7) == 0 && strcmp(looks[0], looks[10]),
+        "series 11 takes series 1's colour in another style: %s, %s", looks[0],
+        looks[10]);
+  /* the frame, then the legend: 23 entries, right of it, on the page */
+  const char *fr = strstr(buf, "<rect x=");
+  double right = svg_attr(fr, "x=\"") + svg_attr(fr, "width=\"");
+  double height = svg_attr(buf, "height=\""), worst_x = INFINITY, low_y = 0;
+  size_t entries = 0;
+  for (const char *p = buf; (p = strstr(p, "<g class=\"legend\">")); p++) {
+    const char *t = strstr(p, "<text");
+    worst_x = fmin(worst_x, svg_attr(p, "x1=\""));
+    low_y = fmax(low_y, svg_attr(t, "y=\""));
+    entries++;
+  }
+  CHECK(entries == N - 1, "%zu legend entries", entries);
+  CHECK(worst_x > right, "a legend entry at x = %g, inside the frame (to %g)",
+        worst_x, right);
+  CHECK(low_y < height, "the legend reaches y = %g, the page is %g high", low_y,
+        height);
+  free(buf);
+  /* the CSV: a header, one row per point; the unlabelled line continues
+   * the one before; a label with a comma quoted */
+  buf = NULL;
+  f = open_memstream(&buf, &len);
+  CHECK(svg_plot_csv(f, "x [m]", "y, raw [N]", s, N) == 0, "svg_plot_csv");
+  fclose(f);
+  CHECK(svg_count(buf, "\n") == 2 * N + 1, "%zu lines", svg_count(buf, "\n"));
+  CHECK(strncmp(buf, "series,line,x [m],\"y, raw [N]\"\n", 31) == 0, "%.40s",
+        buf);
+  CHECK(strstr(buf, "\nseries 1,2,0,1\nseries 1,2,1,1.5\n") != NULL,
+        "the second line: %s", buf);
+  free(buf);
+}
+
 int main(void) {
+  test_looks();
   double x[4] = {-0.3, -0.1, 0.1, 0.3};
   double y[4];
   for (int i = 0; i < 4; i++)
