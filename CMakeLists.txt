@@ -146,6 +146,7 @@ endif()
 add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_check.c cli/cli_list.c cli/cli_stack.c
                cli/cli_regress.c cli/cli_sweep.c cli/cli_svg.c cli/cli_sha256.c
+               cli/cli_frf.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c cli/cli_out.c cli/cli_mat.c

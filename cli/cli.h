@@ -18,6 +18,7 @@ int cli_list(int argc, char **argv);
 int cli_regress(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
 int cli_bench(int argc, char **argv);
+int cli_frf(int argc, char **argv);
 int cli_stack(int argc, char **argv);
 int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);

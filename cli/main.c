@@ -32,6 +32,10 @@ static const struct main_cmd {
      "MODEL.yaml [--qmax LIST] [--over C.P=V1,...] [--data FILE ...]",
      "the valve flow stand: dp-Q loops, hysteresis width H, opening "
      "pressure"},
+    {"frf", cli_frf,
+     "MODEL.yaml [--amplitude A] [--frequencies F0..F1] [-o DIR]",
+     "the frequency response by stepped sines: dynamic stiffness and loss "
+     "angle"},
     {"regress", cli_regress, "SUITE_DIR [--update] [--junit FILE]",
      "run a suite of models against reference CSVs"},
     {"stack", cli_stack, "--discs LIST --clamp R --port-radius R [--dp P]",

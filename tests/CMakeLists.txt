@@ -157,6 +157,10 @@ add_test(NAME sweep_dyno_conventions
 add_test(NAME measured_data
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_measured.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# damper frf: the dynamic stiffness against a spring-damper's closed form.
+add_test(NAME frf_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_frf.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
@@ -303,6 +307,8 @@ dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
 dm_test(test_dyno analysis/test_dyno.c)
 target_link_libraries(test_dyno PRIVATE damperlab_analysis)
+dm_test(test_frf analysis/test_frf.c)
+target_link_libraries(test_frf PRIVATE damperlab_analysis)
 dm_test(test_measured analysis/test_measured.c)
 target_link_libraries(test_measured PRIVATE damperlab_analysis)
 dm_test(test_data analysis/test_data.c)
