@@ -33,14 +33,14 @@ static void svg_look(const svg_series *s, size_t k, const char **color,
   *opacity = st && s->dashed ? 0.55 : 1.0;
 }
 
-/* The legend's width for these labels: about 6.5 px a character at 12 px
- * sans-serif, the line sample and the gaps, at most 300 px. */
+/* The legend's width for these labels: about 7 px a character at 12 px
+ * sans-serif, the line sample and the gaps, at most 420 px. */
 static double svg_legend_width(const svg_series *s, size_t n) {
   size_t w = 0;
   for (size_t k = 0; k < n; k++)
     if (s[k].label && strlen(s[k].label) > w)
       w = strlen(s[k].label);
-  return w ? fmin(44.0 + 6.5 * (double)w, 300.0) : 0.0;
+  return w ? fmin(44.0 + 7.0 * (double)w, 420.0) : 0.0;
 }
 
 /* A "nice" tick step for a span: 1, 2 or 5 times a power of ten. */
@@ -105,8 +105,8 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   for (size_t k = 0; k < n_series; k++)
     n_labels += s[k].label != NULL;
   const double L = 70, R = 20 + lw, T = 40, B = 50;
-  const double pw = fmax(width - L - R, 100.0), ph = height - T - B;
-  width = (int)(L + pw + R);
+  const double pw = fmax(width - L - 20, 100.0), ph = height - T - B;
+  width = (int)(L + pw + R); /* the plot keeps its size, the page widens */
   if (T + 16.0 * (double)n_labels + 8 > height)
     height = (int)(T + 16.0 * (double)n_labels + 8);
 #define SX(v) svg_px(L + ((v)-x0) / (x1 - x0) * pw)

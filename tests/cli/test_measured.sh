@@ -93,4 +93,12 @@ printf 'time,x,F\n0,0,0\n1,1,1\n2,2,2\n3,3,3\n' >"$tmp/b2.csv"
 out=$("$damper" sweep "$m/dyno_preload.yaml" --data "$tmp/b2.csv" -o "$tmp/b" 2>&1)
 expect "--data that is not a cycle" [ "$out" = "damper: --data $tmp/b2.csv: the velocity (from column 'x') does not change sign: not a dyno cycle" ]
 expect "nothing written for a refused --data" [ ! -e "$tmp/b" ]
+# docs/tutorial.md and the README: the command they show prints the
+# deviations they show (the stand-in files of examples/tutorial)
+"$damper" sweep "$src/models/monotube.yaml" \
+  --data "$src/examples/tutorial/measured_100mms.csv" \
+  --data "$src/examples/tutorial/measured_300mms.csv" \
+  --velocities "50,100,150,200,250,300,350 mm/s" -o "$tmp/tut" -j 2 >"$tmp/tut.out" 2>&1
+expect "tutorial: the sweep exits 0" [ $? -eq 0 ]
+expect "tutorial: the deviations docs/tutorial.md shows" [ "$(grep '^measured_' "$tmp/tut.out")" = "$(grep '^measured_' "$src/docs/tutorial.md")" ]
 expect_summary
