@@ -801,8 +801,6 @@ int cli_sweep(int argc, char **argv) {
     }
     cx.half_window = w;
   }
-  cli_display_unit(vel_given ? vel : NULL, "m/s", "mm/s", cx.v_unit,
-                   sizeof cx.v_unit, &cx.v_scale);
   cli_display_unit(stroke_text, "m", "mm", cx.x_unit, sizeof cx.x_unit,
                    &cx.x_scale);
   if (strncmp(vel, "preset:", 7) == 0 || dm_dyno_preset(vel)) {
@@ -817,6 +815,10 @@ int cli_sweep(int argc, char **argv) {
     }
     vel = list;
   }
+  /* the plots in the unit of the list (a preset's own, the default's
+   * mm/s) */
+  cli_display_unit(vel, "m/s", "mm/s", cx.v_unit, sizeof cx.v_unit,
+                   &cx.v_scale);
   /* DIR and its files checked before any run: the model's own files
    * (read once here) must not be among the outputs */
   static const char *const set[] = {

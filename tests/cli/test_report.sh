@@ -31,6 +31,9 @@ expect "sweep: fv.csv's 300 mm/s rebound point is the table's" awk -F, -v t="$(a
 expect "sweep: loops.csv in mm, within the 25 mm stroke" awk -F, 'NR > 1 { if ($3 > 25.001 || $3 < -25.001) bad = 1; if ($3 > 24.9) top = 1 } END { exit bad || !top }' "$tmp/loops.csv"
 expect "sweep: the velocities' colours are not the --over values'" [ "$(grep -o 'series" fill="none" stroke="#[0-9a-f]*"' "$tmp/fv.svg" | sed 's/.*stroke=/stroke=/' | sort -u | tr '\n' ' ')" = 'stroke="#1f77b4" stroke="#d62728" ' ] && [ "$(grep -o 'polyline class="series" fill="none" stroke="#[0-9a-f]*"' "$tmp/loops.svg" | sort -u | wc -l)" -eq 3 ] && ! grep -q 'polyline class="series" fill="none" stroke="#1f77b4"' "$tmp/loops.svg"
 expect "sweep: the same velocity, the same colour on both loop plots" [ "$(grep -o 'polyline class="series" fill="none" stroke="#[0-9a-f]*"' "$tmp/loops.svg")" = "$(grep -o 'polyline class="series" fill="none" stroke="#[0-9a-f]*"' "$tmp/fv_loops.svg")" ]
+"$damper" sweep "$src/tests/models/dyno_damper.yaml" --velocities preset:3step \
+  --stroke 1in -o "$tmp/m_s" >/dev/null 2>&1
+expect "sweep: a preset's own unit (3step: m/s) and --stroke's (in) on the plots" [ "$(head -n 1 "$tmp/m_s/fv.csv")" = "series,line,velocity [m/s] (compression < 0 < rebound),force [N]" ] && grep -q ">displacement \[in\] (extension &gt; 0)<" "$tmp/m_s/loops.svg" && grep -q "<th>v \[m/s\]</th>" "$tmp/m_s/report.html"
 SOURCE_DATE_EPOCH=1700000000 "$damper" sweep "$src/models/monotube.yaml" \
   --velocities "50,150,300 mm/s" --over bleed.clicks=0,40 \
   --set rod_seal.Fc=50N -o "$tmp/again" >/dev/null
