@@ -129,6 +129,7 @@ add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
                ${DM_REPLAY_CLI}/cli_signal.c)
 add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
 add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
+               ${DM_REPLAY_CLI}/cli_sha256.c
                ${DM_REPLAY_CLI}/cli_common.c)
 add_executable(replay_fuzz_data fuzz/fuzz_data.c)
 foreach(target args plugin svg data)
@@ -161,6 +162,10 @@ add_test(NAME sweep_resolution
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME measured_data
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_measured.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# damper frf: the dynamic stiffness against a spring-damper's closed form.
+add_test(NAME frf_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_frf.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 add_test(NAME report_in_chromium
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_report.sh
@@ -308,6 +313,8 @@ dm_test(test_analysis analysis/test_analysis.c)
 target_link_libraries(test_analysis PRIVATE damperlab_analysis)
 dm_test(test_dyno analysis/test_dyno.c)
 target_link_libraries(test_dyno PRIVATE damperlab_analysis)
+dm_test(test_frf analysis/test_frf.c)
+target_link_libraries(test_frf PRIVATE damperlab_analysis)
 dm_test(test_measured analysis/test_measured.c)
 target_link_libraries(test_measured PRIVATE damperlab_analysis)
 dm_test(test_data analysis/test_data.c)
@@ -321,7 +328,8 @@ add_test(NAME indep_generator_selfcheck
 set_tests_properties(indep_generator_selfcheck PROPERTIES TIMEOUT 300)
 # The SVG plots end and stay small whatever the data (issue 11, item 1).
 dm_test(test_file unit/test_file.c)
-dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_common.c)
+dm_test(test_svg_ticks unit/test_svg_ticks.c ../cli/cli_svg.c ../cli/cli_sha256.c
+        ../cli/cli_common.c)
 target_link_libraries(test_svg_ticks PRIVATE damperlab_analysis)
 target_include_directories(test_svg_ticks PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 set_tests_properties(test_svg_ticks PROPERTIES TIMEOUT 20)

@@ -74,7 +74,7 @@ expect "the dyno export's v is 2 pi 0.8 Hz 20 mm" near 2 '2 * 3.14159265358979 *
 expect "the runs' amplitudes are the files' (F-x loop of run 2 reaches 20 mm)" awk -F, 'NR > 1 && $2 > m { m = $2 } END { e = m - 0.02; exit !(e < 1e-6 && e > -1e-6) }' "$tmp/sw/loop_2.csv"
 expect "the printed deviation" grep -q "^m1.csv  *0.3142  *391.2  *328.3  *-62.8  *-16.1$" "$tmp/sw.out"
 expect "fv.svg: the measured points" grep -q "measured (--data)" "$tmp/sw/fv.svg"
-expect "loops.svg: the measured loops" grep -q "measured m2.csv (v = 0.101 m/s)" "$tmp/sw/loops.svg"
+expect "loops.svg: the measured loops, in mm/s (no --velocities: the default unit)" grep -q "measured m2.csv (v = 101 mm/s)" "$tmp/sw/loops.svg"
 expect "report: the deviation table" grep -q "<h2>Measured (--data)</h2>" "$tmp/sw/report.html"
 
 # --velocities given: the model's curve interpolated (linear in v: exact)
@@ -93,4 +93,12 @@ printf 'time,x,F\n0,0,0\n1,1,1\n2,2,2\n3,3,3\n' >"$tmp/b2.csv"
 out=$("$damper" sweep "$m/dyno_preload.yaml" --data "$tmp/b2.csv" -o "$tmp/b" 2>&1)
 expect "--data that is not a cycle" [ "$out" = "damper: --data $tmp/b2.csv: the velocity (from column 'x') does not change sign: not a dyno cycle" ]
 expect "nothing written for a refused --data" [ ! -e "$tmp/b" ]
+# docs/tutorial.md and the README: the command they show prints the
+# deviations they show (the stand-in files of examples/tutorial)
+"$damper" sweep "$src/models/monotube.yaml" \
+  --data "$src/examples/tutorial/measured_100mms.csv" \
+  --data "$src/examples/tutorial/measured_300mms.csv" \
+  --velocities "50,100,150,200,250,300,350 mm/s" -o "$tmp/tut" -j 2 >"$tmp/tut.out" 2>&1
+expect "tutorial: the sweep exits 0" [ $? -eq 0 ]
+expect "tutorial: the deviations docs/tutorial.md shows" [ "$(grep '^measured_' "$tmp/tut.out")" = "$(grep '^measured_' "$src/docs/tutorial.md")" ]
 expect_summary
