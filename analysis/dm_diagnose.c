@@ -56,6 +56,9 @@ typedef struct diag_ctx {
   double rtol;
   double h_ref;      /* the held-out RMS the screening must beat (0: none) */
   const char *round; /* its name, for the progress */
+  /* "solver.max_wall_time=X s": a candidate's simulation may take this
+   * many times the baseline's (NULL: no bound, the user set one) */
+  const char *cap;
   size_t n_todo, n_done;
   pthread_mutex_t lock; /* the count and the progress calls */
 } diag_ctx;
@@ -172,14 +175,27 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
     for (size_t i = 0; i < s.e.n_free && i < 64; i++)
       scan[i] = !isfinite(h1) &&
                 dm_diagnose_is_effect_param(c->effect_params, s.e.free[i].name);
+    /* the cost is bounded: a simulation far slower than the baseline's
+     * fails (a trial point is then rejected, a start ends the candidate) */
+    const char **sets = calloc(cx->o->n_sets + 1, sizeof *sets);
+    size_t ns = 0;
+    if (!sets) {
+      dm_study_free(&s);
+      snprintf(c->reason, sizeof c->reason, "out of memory");
+      return;
+    }
+    if (cx->cap)
+      sets[ns++] = cx->cap;
+    for (size_t i = 0; i < cx->o->n_sets; i++)
+      sets[ns++] = cx->o->sets[i];
     dm_fit_problem pb = {.model = s.model,
                          .scan = isfinite(h1) ? NULL : scan,
                          .e = &s.e,
                          .data = s.data,
                          .n_data = s.n_data,
                          .train = s.train,
-                         .sets = cx->o->sets,
-                         .n_sets = cx->o->n_sets,
+                         .sets = sets,
+                         .n_sets = ns,
                          .threads = 1,
                          .max_iter = cx->o->max_iter,
                          .rtol = cx->rtol};
@@ -188,6 +204,7 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
     if (!cx->o->max_iter)
       pb.max_iter = DM_DIAG_CANDIDATE_ITER;
     rc = dm_fit_run(&pb, &c->fit, &err);
+    free(sets);
     if (!rc) {
       c->e = s.e; /* keep the experiment: the fit's names point into it */
       memset(&s.e, 0, sizeof s.e);
@@ -205,8 +222,16 @@ static void diag_pool_task(void *arg, size_t k) {
     diag_fit_one(cx, &cx->cand[k]);
     pthread_mutex_lock(&cx->lock);
     cx->n_done++;
-    diag_say(cx->o, "%s: %zu of %zu candidates fitted (%s done)", cx->round,
-             cx->n_done, cx->n_todo, dm_effects[k].id);
+    const dm_candidate *c = &cx->cand[k];
+    if (c->fitted)
+      diag_say(cx->o,
+               "%s: %zu of %zu candidates fitted (%s: held-out RMS %.4g)",
+               cx->round, cx->n_done, cx->n_todo, dm_effects[k].id,
+               c->fit.rms_holdout);
+    else
+      diag_say(cx->o, "%s: %zu of %zu candidates fitted (%s: %s)", cx->round,
+               cx->n_done, cx->n_todo, dm_effects[k].id,
+               c->screened ? "screened out" : "not fitted");
     pthread_mutex_unlock(&cx->lock);
   }
 }
@@ -214,14 +239,15 @@ static void diag_pool_task(void *arg, size_t k) {
 /* Fits the applicable candidates of a round, in parallel (dm_pool). */
 static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
                            const char *const *data, size_t n_data, double rtol,
-                           double h_ref, const char *round) {
+                           double h_ref, const char *round, const char *cap) {
   diag_ctx cx = {.cand = cand,
                  .o = o,
                  .data = data,
                  .n_data = n_data,
                  .rtol = rtol,
                  .h_ref = h_ref,
-                 .round = round};
+                 .round = round,
+                 .cap = cap};
   for (size_t k = 1; k < DM_EFFECT_COUNT; k++)
     cx.n_todo += cand[k].applicable != 0;
   diag_say(o, "%s: fitting %zu candidates", round, cx.n_todo);
@@ -229,6 +255,33 @@ static void diag_fit_round(dm_candidate *cand, const dm_diagnose_opts *o,
   int nt = o->threads < 1 ? 1 : (o->threads > 8 ? 8 : o->threads);
   dm_pool_run(DM_EFFECT_COUNT, nt, diag_pool_task, &cx, NULL, NULL);
   pthread_mutex_destroy(&cx.lock);
+}
+
+/* Does the 95 % interval of the candidate's first own parameter hold the
+ * value at which the candidate is the baseline? Then its gain came from
+ * refitting the baseline's parameters, not from the effect. A value on a
+ * bound has no interval: it holds the null only if that bound is the
+ * null's side (a stiffness on its upper bound: as stiff as the fit
+ * allows). */
+static int diag_null_inside(const dm_candidate *c) {
+  if (!isfinite(c->null_value) && !isinf(c->null_value))
+    return 0;
+  char first[128];
+  size_t n = strcspn(c->effect_params, ",");
+  snprintf(first, sizeof first, "%.*s", (int)n, c->effect_params);
+  for (size_t k = 0; k < c->fit.n_par; k++) {
+    if (strcmp(c->fit.names[k], first))
+      continue;
+    double v = c->fit.value[k], u = 1.96 * c->fit.stderr_[k];
+    if (isinf(c->null_value))
+      return c->fit.at_bound[k] > 0 ||
+             (!c->fit.at_bound[k] && isfinite(u) && v + u >= c->fit.hi[k]);
+    if (c->fit.at_bound[k])
+      return (c->fit.at_bound[k] < 0 && c->null_value <= c->fit.lo[k]) ||
+             (c->fit.at_bound[k] > 0 && c->null_value >= c->fit.hi[k]);
+    return isfinite(u) && fabs(v - c->null_value) <= u;
+  }
+  return 0;
 }
 
 /* The rule of dm_diagnose.h for the candidates of a round against the
@@ -248,8 +301,9 @@ static size_t diag_judge(dm_candidate *cand, const dm_fit_result *ref,
     double h = c->fit.rms_holdout;
     c->gain = (h0 - h) / h0;
     double d = h0 * h0 - h * h;
+    c->null_inside = diag_null_inside(c);
     c->wins = misfits && isfinite(h) && c->fit.bic < ref->bic - 10.0 &&
-              d > 0.25 * (h0 * h0 - s2) && d > scatter * s2;
+              d > 0.25 * (h0 * h0 - s2) && d > scatter * s2 && !c->null_inside;
     if (c->wins && h < best) {
       best = h;
       pick = k;
@@ -322,7 +376,8 @@ static int diag_write_round(dm_candidate *cand, const dm_study *s,
              dm_effects[k].id);
     rc = dm_effect_write(k, reg, m, s, o->sets, o->n_sets, base, c->path,
                          &c->applicable, c->reason, sizeof c->reason,
-                         c->effect_params, sizeof c->effect_params, err);
+                         c->effect_params, sizeof c->effect_params,
+                         &c->null_value, err);
   }
   dm_simexp_unload(reg, m, net);
   return rc;
@@ -352,7 +407,7 @@ static void diag_second_round(dm_diagnosis *dg, const char *cdir,
                  "did not lower the held-out error on its own");
       }
     diag_fit_round(dg->second, o, data, n_data, dg->rtol, c1->fit.rms_holdout,
-                   "round 2 (a second effect)");
+                   "round 2 (a second effect)", dg->cap[0] ? dg->cap : NULL);
     int misfits = diag_misfits(&c1->fit, dg->noise_rms);
     dg->cause2 = diag_judge(dg->second, &c1->fit, dg->noise_rms, misfits);
   }
@@ -475,6 +530,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                                      : dm_fit_default_starts(s->e.n_free)};
   diag_say(o, "fitting the baseline (%zu parameters, %zu files)", s->e.n_free,
            s->n_data);
+  struct timespec tb;
+  clock_gettime(CLOCK_MONOTONIC, &tb);
   if ((rc = dm_fit_run(&pb, &dg->base, err))) {
     dm_error_prefix(err, "the baseline: ");
     dm_study_free(s);
@@ -486,6 +543,24 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
                         "%s: the baseline's error on the data is not finite "
                         "(values beyond what the computation holds?)",
                         model);
+  }
+  /* a candidate's simulation may take DM_DIAG_SIM_COST times the
+   * baseline's mean (wall time per simulation on one thread), at least
+   * DM_DIAG_SIM_MIN s, unless the user bounds it (solver.max_wall_time) */
+  {
+    struct timespec te;
+    clock_gettime(CLOCK_MONOTONIC, &te);
+    double wall = (double)(te.tv_sec - tb.tv_sec) +
+                  1e-9 * (double)(te.tv_nsec - tb.tv_nsec);
+    double per = wall * (o->threads > 1 ? o->threads : 1) /
+                 (double)(dg->base.simulations > 0 ? dg->base.simulations : 1);
+    int user = 0;
+    for (size_t i = 0; i < o->n_sets; i++)
+      user |= strncmp(o->sets[i], "solver.max_wall_time=", 21) == 0;
+    dg->sim_cap = fmax(DM_DIAG_SIM_MIN, DM_DIAG_SIM_COST * per);
+    if (!user)
+      snprintf(dg->cap, sizeof dg->cap, "solver.max_wall_time=%.3g s",
+               dg->sim_cap);
   }
   /* the noise, in the unit of the RMS errors */
   if (s->e.n_compare == 1)
@@ -508,7 +583,8 @@ int dm_diagnose_run(const char *model, const char *const *data, size_t n_data,
    * for a device it was not built for absorbs part of an effect (valve
    * preloads stand in for a seal's friction), so the effect alone on top
    * of it may not help while the full refit does */
-  diag_fit_round(dg->cand, o, data, n_data, dg->rtol, 0.0, "round 1");
+  diag_fit_round(dg->cand, o, data, n_data, dg->rtol, 0.0, "round 1",
+                 dg->cap[0] ? dg->cap : NULL);
   dg->baseline_misfits = diag_misfits(&dg->base, dg->noise_rms);
   dg->cause =
       diag_judge(dg->cand, &dg->base, dg->noise_rms, dg->baseline_misfits);

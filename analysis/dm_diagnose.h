@@ -29,6 +29,11 @@
  * screened effect, stops after this many iterations (unless --max-iter
  * says). */
 #define DM_DIAG_CANDIDATE_ITER 15
+/* A candidate's simulation may take this many times the baseline's mean
+ * (at least DM_DIAG_SIM_MIN seconds): a candidate that makes the model
+ * far stiffer or slower is stopped rather than waited for. */
+#define DM_DIAG_SIM_COST 30.0
+#define DM_DIAG_SIM_MIN 1.0
 
 #include "dm_effects.h"
 #include "dm_group.h"
@@ -46,6 +51,12 @@ typedef struct dm_candidate {
    * did not beat the model it extends, so no full fit (reason says so) */
   double screen_rms;
   int screened;
+  /* the first own parameter's value at which the candidate is the
+   * baseline (dm_effect_write); a candidate wins only if its fitted value
+   * differs from it beyond the 95 % interval (else the gain came from
+   * refitting the baseline's parameters, not from the effect) */
+  double null_value;
+  int null_inside; /* 1: the null lies within the interval (reason says) */
 } dm_candidate;
 
 typedef struct dm_diagnosis {
@@ -88,6 +99,10 @@ typedef struct dm_diagnosis {
   dm_candidate second[DM_EFFECT_COUNT];
   size_t cause2;
   double seconds;
+  /* the bound on a candidate's simulation [s] and its --set form ("":
+   * the user's solver.max_wall_time holds) */
+  double sim_cap;
+  char cap[64];
 } dm_diagnosis;
 
 typedef struct dm_diagnose_opts {

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "dm_file.h"
+#include "dm_fit.h"
 #include "dm_simexp.h"
 
 /* Restrictions and their variants with a heat port (viscosity at the
@@ -30,6 +31,9 @@ typedef struct effects_out {
   size_t n_sets;
   char *why, *ep; /* why it does not apply; its own parameters */
   size_t wl, el;
+  /* the value of the first own parameter at which the candidate is the
+   * baseline (INFINITY: as it grows without bound; NAN: none) */
+  double null;
   dm_error *err;
 } effects_out;
 
@@ -155,6 +159,7 @@ static int effect_disc_friction(effects_out *o) {
     return 0;
   }
   snprintf(ep, el, "disc_friction.mu_f");
+  o->null = effects_value(m, "shim_stack", "mu_f", 0.0);
   return 1;
 }
 
@@ -168,6 +173,7 @@ static int effect_compressibility(effects_out *o) {
   if (effects_free_tied(o, m, s, types, 1, "x_air", "compressibility.x_air",
                         fmax(2.0 * x0, 0.005), 0.0, 0.3)) {
     snprintf(ep, el, "compressibility.x_air");
+    o->null = x0;
     return 1;
   }
   /* a flow bench: the oil volume on the node the flow is fed into (the
@@ -187,6 +193,7 @@ static int effect_compressibility(effects_out *o) {
                 "1e6, max: 1e11}\n",
                 key, fmin(fmax(0.5 * c->p[pk], 2e6), 5e10));
     snprintf(ep, el, "compressibility.K");
+    o->null = c->p[pk];
     return 1;
   }
   /* no oil volume at all: a compliant volume on that node */
@@ -216,6 +223,7 @@ static int effect_compressibility(effects_out *o) {
               "  compressibility.K: {targets: [effect_volume.K], initial: "
               "1e11, min: 1e6, max: 1e12}\n");
   snprintf(ep, el, "compressibility.K");
+  o->null = INFINITY;
   return 1;
 }
 
@@ -234,6 +242,7 @@ static int effect_cavitation(effects_out *o) {
     return 0;
   }
   snprintf(ep, el, "cavitation.p_vap");
+  o->null = effects_value(m, "piston_chamber", "p_vap", 0.0);
   return 1;
 }
 
@@ -300,6 +309,7 @@ static int effect_thermal(effects_out *o) {
               "  thermal.C: {targets: [effect_oil.C], initial: 300, min: 5, "
               "max: 1e5}\n");
   snprintf(ep, el, "thermal.C");
+  o->null = INFINITY;
   return 1;
 }
 
@@ -320,16 +330,25 @@ static int effect_seal_friction(effects_out *o) {
     snprintf(why, wl, "the name 'effect_seal' is taken");
     return 0;
   }
+  /* a real seal presses elastically before it slides (its lip, the
+   * band's elastomer: tens of um), so the friction is LuGre with its
+   * pre-sliding stiffness free (the distance Fc / sigma0 from 0.1 um to
+   * 50 mm); a force that flips at each reversal would miss the shape of
+   * every reversal a dyno records */
   effects_add(o->comps, sizeof o->comps, &o->nc,
-              "  # Coulomb friction between the rod and the body\n"
-              "  effect_seal: {type: seal_friction, model: 0, Fc: 20, Fs: "
-              "20, sigma2: 0}\n");
+              "  # Coulomb friction between the rod and the body, with its "
+              "pre-sliding\n"
+              "  effect_seal: {type: seal_friction, model: 1, Fc: 20, Fs: "
+              "20, sigma0: 1e6, sigma2: 0}\n");
   effects_node(o, m, rod, "effect_seal.a");
   effects_node(o, m, body, "effect_seal.b");
   effects_add(o->fit, sizeof o->fit, &o->nf,
               "  seal_friction.Fc: {targets: [effect_seal.Fc, "
-              "effect_seal.Fs], initial: 20, min: 1, max: 5000}\n");
-  snprintf(ep, el, "seal_friction.Fc");
+              "effect_seal.Fs], initial: 20, min: 1, max: 5000}\n"
+              "  seal_friction.sigma0: {targets: [effect_seal.sigma0], "
+              "initial: 1e6, min: 1e4, max: 1e8}\n");
+  snprintf(ep, el, "seal_friction.Fc,seal_friction.sigma0");
+  o->null = 0.0;
   return 1;
 }
 
@@ -405,6 +424,7 @@ static int effect_compliance(effects_out *o) {
               "  compliance.k: {targets: [effect_rig.k], initial: 2e5, min: "
               "1e4, max: 1e8}\n");
   snprintf(o->ep, o->el, "compliance.k");
+  o->null = INFINITY;
   return 1;
 }
 
@@ -433,20 +453,23 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
                     const dm_study *s, const char *const *sets, size_t n_sets,
                     const dm_fit_result *base, const char *path,
                     int *applicable, char *reason, size_t reason_len,
-                    char *effect_params, size_t ep_len, dm_error *err) {
+                    char *effect_params, size_t ep_len, double *null_value,
+                    dm_error *err) {
   effects_out *o = calloc(1, sizeof *o);
   if (!o)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
+  o->null = NAN;
   reason[0] = effect_params[0] = '\0';
-  /* the baseline's parameters start where the baseline fit ended, unless
-   * it ended on a bound: a baseline that lacks the effect may push its
-   * parameters there to make up for it, and from a bound the fit could
-   * not come back */
+  /* the baseline's parameters start where the baseline fit ended; one
+   * on a bound (a baseline that lacks the effect may push it there to make
+   * up for it) starts 2 % of its range inside, from where the fit can
+   * come back. Restarting it from its initial value instead left the
+   * candidate far from the baseline's optimum (on the independent dyno
+   * data a port area on its bound: every candidate ended above the
+   * baseline) */
   for (size_t i = 0; base && i < s->e.n_free; i++) {
     const dm_fit_param *f = &s->e.free[i];
-    if (base->at_bound[i])
-      continue;
-    double v = fmin(fmax(base->value[i], f->min), f->max);
+    double v = dm_fit_inside(f, base->value[i], base->at_bound[i] ? 0.02 : 0);
     effects_add(o->fit, sizeof o->fit, &o->nf, "  %s: {initial: %.17g}\n",
                 f->name, v);
   }
@@ -467,6 +490,7 @@ int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
     return -ok;
   }
   *applicable = ok;
+  *null_value = o->null;
   int rc = DM_OK;
   if (ok) {
     dm_file *h;

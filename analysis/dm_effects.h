@@ -33,11 +33,15 @@ extern const dm_effect dm_effects[DM_EFFECT_COUNT];
  * loaded baseline model m, its registry and its fit base) to path. When the
  * effect cannot apply to this model (no component it acts on), writes nothing,
  * sets *applicable = 0 and says why in reason. The names of the effect's
- * own fitted parameters go to effect_params (comma-separated). */
+ * own fitted parameters go to effect_params (comma-separated), and to
+ * null_value the value of the first of them at which the candidate is the
+ * baseline (INFINITY: as it grows without bound, a heat capacity or a
+ * stiffness; NAN: the effect has no parameter). */
 int dm_effect_write(size_t k, const dm_registry *reg, const dm_model *m,
                     const dm_study *s, const char *const *sets, size_t n_sets,
                     const dm_fit_result *base, const char *path,
                     int *applicable, char *reason, size_t reason_len,
-                    char *effect_params, size_t ep_len, dm_error *err);
+                    char *effect_params, size_t ep_len, double *null_value,
+                    dm_error *err);
 
 #endif

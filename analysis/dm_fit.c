@@ -68,6 +68,18 @@ typedef struct fit_ctx {
 
 static double fit_sigmoid(double u) { return 1.0 / (1.0 + exp(-u)); }
 
+int dm_fit_logscale(const dm_fit_param *f) {
+  return f->min > 0 && f->max >= 100 * f->min;
+}
+
+double dm_fit_inside(const dm_fit_param *f, double v, double margin) {
+  int lg = dm_fit_logscale(f);
+  double a = lg ? log(f->min) : f->min, b = lg ? log(f->max) : f->max;
+  double z = ((lg ? log(fmax(v, f->min)) : v) - a) / (b - a);
+  z = fmin(fmax(z, margin), 1.0 - margin);
+  return lg ? exp(a + z * (b - a)) : a + z * (b - a);
+}
+
 static double fit_theta(const fit_ctx *cx, size_t k, double z) {
   const dm_fit_param *f = &cx->pb->e->free[k];
   if (cx->logscale[k])
@@ -323,8 +335,7 @@ static int fit_alloc(fit_ctx *cx, const dm_fit_problem *pb, dm_error *err) {
   for (size_t c = 0; c < cx->nc; c++)
     cx->off_of[c] = e->compare[c].offset ? o++ : -1;
   for (size_t k = 0; k < cx->n_free; k++)
-    cx->logscale[k] =
-        e->free[k].min > 0 && e->free[k].max >= 100 * e->free[k].min;
+    cx->logscale[k] = dm_fit_logscale(&e->free[k]);
   size_t n_res = 0;
   for (size_t f = 0; f < pb->n_data; f++)
     for (size_t i = 0; i < pb->data[f].n; i++)

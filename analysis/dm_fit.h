@@ -85,6 +85,13 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err);
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred);
 /* Does sets hold the user's solver.rtol (which wins over pb->rtol)? */
 int dm_fit_user_rtol(const char *const *sets, size_t n_sets);
+/* Does the fit move parameter f in its logarithm (positive bounds two
+ * decades or more apart)? */
+int dm_fit_logscale(const dm_fit_param *f);
+/* v kept at least `margin` (a fraction of the range, in the fit's
+ * coordinate) inside f's bounds: a start on a bound cannot move (the
+ * logistic's slope vanishes there), one just inside can. */
+double dm_fit_inside(const dm_fit_param *f, double v, double margin);
 /* The global look's size for n free parameters: 4 n + 4, at most 40. */
 int dm_fit_default_starts(size_t n_free);
 

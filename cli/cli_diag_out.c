@@ -182,9 +182,11 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     const dm_candidate *c = &dg->second[k];
     if (!c->fitted)
       continue;
-    fprintf(f, "%s\n    {\"id\": \"%s+%s\", \"wins\": %s, \"gain\": ",
+    fprintf(f,
+            "%s\n    {\"id\": \"%s+%s\", \"wins\": %s, \"null_inside\": %s, "
+            "\"gain\": ",
             first ? "" : ",", dm_effects[dg->cause].id, dm_effects[k].id,
-            c->wins ? "true" : "false");
+            c->wins ? "true" : "false", c->null_inside ? "true" : "false");
     cli_json_num(f, c->gain);
     fputs(", \"holdout_rms\": ", f);
     cli_json_num(f, c->fit.rms_holdout);
@@ -202,8 +204,10 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
     fprintf(f, "%s\n    {\n      \"id\": \"%s\",\n      \"fitted\": %s,\n",
             first ? "" : ",", dm_effects[k].id, c->fitted ? "true" : "false");
     first = 0;
-    fprintf(f, "      \"wins\": %s,\n      \"gain\": ",
-            k && c->wins ? "true" : "false");
+    fprintf(f,
+            "      \"wins\": %s,\n      \"null_inside\": %s,\n      \"gain\": ",
+            k && c->wins ? "true" : "false",
+            k && c->null_inside ? "true" : "false");
     cli_json_num(f, k ? c->gain : 0.0);
     fputs(",\n      \"effect_params\": ", f);
     cli_json_str(f, c->effect_params);

@@ -58,7 +58,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     }
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", dm_effects[k].id,
            r->rms_train, r->rms_holdout, r->bic, k ? 100.0 * c->gain : 0.0,
-           k && c->wins ? "  wins" : "");
+           k && c->wins          ? "  wins"
+           : k && c->null_inside ? "  (its effect is within the interval of "
+                                   "none: the gain is the refit's)"
+                                 : "");
   }
   for (size_t k = 1; dg->cause && k < DM_EFFECT_COUNT; k++) {
     const dm_candidate *c = &dg->second[k];
@@ -68,7 +71,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     snprintf(nm, sizeof nm, "+ %s", dm_effects[k].id);
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", nm, c->fit.rms_train,
            c->fit.rms_holdout, c->fit.bic, 100.0 * c->gain,
-           c->wins ? "  wins" : "");
+           c->wins          ? "  wins"
+           : c->null_inside ? "  (its effect is within the interval of none: "
+                              "the gain is the refit's)"
+                            : "");
   }
   if (!dg->base.converged)
     printf("the baseline fit did NOT converge in %d iterations: the verdict "
