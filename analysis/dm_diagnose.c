@@ -302,8 +302,14 @@ static size_t diag_judge(dm_candidate *cand, const dm_fit_result *ref,
     c->gain = (h0 - h) / h0;
     double d = h0 * h0 - h * h;
     c->null_inside = diag_null_inside(c);
+    c->effect_at_bound = 0;
+    for (size_t j = 0; j < c->fit.n_par; j++)
+      c->effect_at_bound |=
+          c->fit.at_bound[j] &&
+          dm_diagnose_is_effect_param(c->effect_params, c->fit.names[j]);
     c->wins = misfits && isfinite(h) && c->fit.bic < ref->bic - 10.0 &&
-              d > 0.25 * (h0 * h0 - s2) && d > scatter * s2 && !c->null_inside;
+              d > 0.25 * (h0 * h0 - s2) && d > scatter * s2 &&
+              !c->null_inside && !c->effect_at_bound;
     if (c->wins && h < best) {
       best = h;
       pick = k;

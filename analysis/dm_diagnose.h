@@ -57,6 +57,10 @@ typedef struct dm_candidate {
    * refitting the baseline's parameters, not from the effect) */
   double null_value;
   int null_inside; /* 1: the null lies within the interval (reason says) */
+  /* 1: one of the effect's own parameters sits on a bound of its range:
+   * the effect stands in for something it is not (a seal "friction" as a
+   * soft spring on its lowest stiffness), so it does not win */
+  int effect_at_bound;
 } dm_candidate;
 
 typedef struct dm_diagnosis {

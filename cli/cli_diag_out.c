@@ -184,9 +184,10 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
       continue;
     fprintf(f,
             "%s\n    {\"id\": \"%s+%s\", \"wins\": %s, \"null_inside\": %s, "
-            "\"gain\": ",
+            "\"effect_at_bound\": %s, \"gain\": ",
             first ? "" : ",", dm_effects[dg->cause].id, dm_effects[k].id,
-            c->wins ? "true" : "false", c->null_inside ? "true" : "false");
+            c->wins ? "true" : "false", c->null_inside ? "true" : "false",
+            c->effect_at_bound ? "true" : "false");
     cli_json_num(f, c->gain);
     fputs(", \"holdout_rms\": ", f);
     cli_json_num(f, c->fit.rms_holdout);
@@ -205,9 +206,11 @@ int cli_diag_json(const char *path, const dm_diagnosis *dg,
             first ? "" : ",", dm_effects[k].id, c->fitted ? "true" : "false");
     first = 0;
     fprintf(f,
-            "      \"wins\": %s,\n      \"null_inside\": %s,\n      \"gain\": ",
+            "      \"wins\": %s,\n      \"null_inside\": %s,\n      "
+            "\"effect_at_bound\": %s,\n      \"gain\": ",
             k && c->wins ? "true" : "false",
-            k && c->null_inside ? "true" : "false");
+            k && c->null_inside ? "true" : "false",
+            k && c->effect_at_bound ? "true" : "false");
     cli_json_num(f, k ? c->gain : 0.0);
     fputs(",\n      \"effect_params\": ", f);
     cli_json_str(f, c->effect_params);

@@ -58,7 +58,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     }
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", dm_effects[k].id,
            r->rms_train, r->rms_holdout, r->bic, k ? 100.0 * c->gain : 0.0,
-           k && c->wins          ? "  wins"
+           k && c->wins ? "  wins"
+           : k && c->effect_at_bound
+               ? "  (an effect parameter on its bound: it stands in for "
+                 "something else)"
            : k && c->null_inside ? "  (its effect is within the interval of "
                                    "none: the gain is the refit's)"
                                  : "");
@@ -71,7 +74,10 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     snprintf(nm, sizeof nm, "+ %s", dm_effects[k].id);
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", nm, c->fit.rms_train,
            c->fit.rms_holdout, c->fit.bic, 100.0 * c->gain,
-           c->wins          ? "  wins"
+           c->wins ? "  wins"
+           : c->effect_at_bound
+               ? "  (an effect parameter on its bound: it stands in for "
+                 "something else)"
            : c->null_inside ? "  (its effect is within the interval of none: "
                               "the gain is the refit's)"
                             : "");
