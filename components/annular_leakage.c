@@ -23,6 +23,7 @@
 #include <math.h>
 
 #include "dm_component.h"
+#include "flow_law.h"
 #include "thermal_visc.h"
 
 enum {
@@ -113,7 +114,14 @@ _Static_assert(sizeof annular_leakage_params /
     "P_diss", "W", "power dissipated in the gap, G dp^2 + C v^2"               \
   }
 
-static const dm_output_def annular_leakage_outputs[] = {ANNULAR_OUTPUTS};
+static const dm_output_def annular_leakage_outputs[] = {ANNULAR_OUTPUTS,
+                                                        DM_FLOW_QV_OUTPUT};
+/* The rows of ANNULAR_OUTPUTS, before the thermal and Qv rows. */
+enum { ANNULAR_NOUT = 7 };
+_Static_assert(sizeof annular_leakage_outputs /
+                       sizeof annular_leakage_outputs[0] ==
+                   ANNULAR_NOUT + 1,
+               "annular_leakage output table out of step with ANNULAR_NOUT");
 
 typedef struct annular_leakage_coef {
   double G, B, C, s;
@@ -212,6 +220,7 @@ static int annular_leakage_output(dm_instance *inst, const dm_eval *ev,
                                   double *out) {
   annular_leakage_output_k(annular_leakage_coefs(inst->p, inst->p[ANNULAR_MU]),
                            ev, out);
+  out[ANNULAR_NOUT] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -262,7 +271,7 @@ _Static_assert(sizeof annular_leakage_thermal_params /
                "enum");
 
 static const dm_output_def annular_leakage_thermal_outputs[] = {
-    ANNULAR_OUTPUTS, DM_THERMAL_VISC_OUTPUTS};
+    ANNULAR_OUTPUTS, DM_THERMAL_VISC_OUTPUTS, DM_FLOW_QV_OUTPUT};
 
 static int annular_leakage_thermal_setup(dm_instance *inst, dm_builder *b,
                                          dm_error *err) {
@@ -329,11 +338,11 @@ static int annular_leakage_thermal_output(dm_instance *inst, const dm_eval *ev,
   const annular_leakage_coef k =
       annular_leakage_thermal_coefs(inst->p, ev->y[ANNULAR_HEAT], &mu, &dmu);
   annular_leakage_output_k(k, ev, out);
-  const size_t nb =
-      sizeof annular_leakage_outputs / sizeof annular_leakage_outputs[0];
+  const size_t nb = ANNULAR_NOUT;
   out[nb] = ev->y[ANNULAR_HEAT];
   out[nb + 1] = mu;
   out[nb + 2] = out[6]; /* P_diss */
+  out[nb + 3] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 

@@ -91,6 +91,7 @@ static const dm_output_def bleed_outputs[] = {
     {"Q", "m^3/s", "volume flow from a to b"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
+    DM_FLOW_QV_OUTPUT,
 };
 
 /* The effective area; computed on every call from the parameters (a few
@@ -172,6 +173,7 @@ static void bleed_output_mu(const double *p, double mu, double dp,
 
 static int bleed_output(dm_instance *inst, const dm_eval *ev, double *out) {
   bleed_output_mu(inst->p, inst->p[BLEED_MU], ev->y[0] - ev->y[1], out);
+  out[3] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -222,6 +224,7 @@ static const dm_output_def bleed_thermal_outputs[] = {
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
     DM_THERMAL_VISC_OUTPUTS,
+    DM_FLOW_QV_OUTPUT,
 };
 
 static int bleed_thermal_setup(dm_instance *inst, dm_builder *b,
@@ -267,6 +270,7 @@ static int bleed_thermal_output(dm_instance *inst, const dm_eval *ev,
   out[3] = ev->y[2];
   out[4] = mu;
   out[5] = dp * Q;
+  out[6] = dm_flow_volume(Q, ev->y[0], ev->y[1]);
   return 0;
 }
 

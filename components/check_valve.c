@@ -89,7 +89,8 @@ _Static_assert(sizeof check_valve_params / sizeof check_valve_params[0] ==
     "A", "m^2", "flow area A_leak + (A_max - A_leak) opening"                  \
   }
 
-static const dm_output_def check_valve_outputs[] = {CHECK_VALVE_OUTPUTS};
+static const dm_output_def check_valve_outputs[] = {CHECK_VALVE_OUTPUTS,
+                                                    DM_FLOW_QV_OUTPUT};
 
 /* Opening s(dp), area, flow and the total dQ/ddp at viscosity mu;
  * optional dQ/dmu. */
@@ -168,6 +169,7 @@ static int check_valve_output(dm_instance *inst, const dm_eval *ev,
   out[0] = check_valve_law(inst->p, inst->p[CHECK_VALVE_MU], dp, &out[2],
                            &out[3], NULL, NULL);
   out[1] = dp;
+  out[4] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -219,7 +221,7 @@ _Static_assert(sizeof check_valve_thermal_params /
                "enum");
 
 static const dm_output_def check_valve_thermal_outputs[] = {
-    CHECK_VALVE_OUTPUTS, DM_THERMAL_VISC_OUTPUTS};
+    CHECK_VALVE_OUTPUTS, DM_THERMAL_VISC_OUTPUTS, DM_FLOW_QV_OUTPUT};
 
 static int check_valve_thermal_setup(dm_instance *inst, dm_builder *b,
                                      dm_error *err) {
@@ -268,6 +270,7 @@ static int check_valve_thermal_output(dm_instance *inst, const dm_eval *ev,
   out[4] = ev->y[2];
   out[5] = mu;
   out[6] = dp * out[0];
+  out[7] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 

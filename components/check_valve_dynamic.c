@@ -106,6 +106,7 @@ static const dm_output_def check_valve_dynamic_outputs[] = {
     {"opening", "1", "opening fraction of the area, 0 closed to 1 open"},
     {"A", "m^2", "flow area"},
     {"F_contact", "N", "net contact force on the poppet, seat minus stop"},
+    DM_FLOW_QV_OUTPUT,
 };
 
 typedef struct cvd_contact {
@@ -277,6 +278,7 @@ static int check_valve_dynamic_output(dm_instance *inst, const dm_eval *ev,
   out[1] = dp;
   out[2] = x;
   out[5] = cvd_contacts(p, x, ev->y[3]).F;
+  out[6] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "flow_law.h"
 
+#include "oil.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -51,4 +53,10 @@ double dm_orifice_flow_mu(const dm_orifice_law *law, double A, double dp,
   if (dQ_dmu)
     *dQ_dmu = -c * a * b * b * sr / law->mu;
   return Q;
+}
+
+double dm_flow_volume(double Q, double p_a, double p_b) {
+  dm_oil o;
+  dm_oil_defaults(&o);
+  return Q / dm_oil_density_ratio(&o, Q >= 0.0 ? p_a : p_b, NULL, NULL);
 }

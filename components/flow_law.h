@@ -31,4 +31,23 @@ double dm_orifice_flow(const dm_orifice_law *law, double A, double dp,
 double dm_orifice_flow_mu(const dm_orifice_law *law, double A, double dp,
                           double *dQ_ddp, double *dQ_dA, double *dQ_dmu);
 
+/* Volume flow at the upstream pressure for a restriction's Q. The
+ * hydraulic through variable is mass flow / rho_ref (piston_chamber: the
+ * oil mass changes by rho_ref Q), so the volume the flow occupies at the
+ * upstream pressure p_up (p_a for Q >= 0, else p_b) is
+ *   Qv = Q rho_ref / rho(p_up) = Q v(p_up),
+ * v the mixture volume of oil.h with its defaults (pure oil, K_liq
+ * 1.5 GPa, p_ref 101325 Pa, vapour below 2 kPa): the law of a default
+ * piston_chamber. Continuous at Q = 0. Restrictions hold no oil of their
+ * own; for another oil take v from the chamber (V rho / m). */
+double dm_flow_volume(double Q, double p_a, double p_b);
+
+/* The output row of it, appended at the end of each restriction's table. */
+#define DM_FLOW_QV_OUTPUT                                                      \
+  {                                                                            \
+    "Qv", "m^3/s",                                                             \
+        "volume flow at the upstream pressure, Q rho_ref / rho(p_up) (pure "   \
+        "oil, K 1.5 GPa): Qv dp is the dissipated power"                       \
+  }
+
 #endif

@@ -11,6 +11,7 @@
 #include <math.h>
 
 #include "dm_component.h"
+#include "flow_law.h"
 #include "thermal_visc.h"
 
 enum { LAMINAR_D, LAMINAR_L, LAMINAR_MU, LAMINAR_NPARAMS };
@@ -47,6 +48,7 @@ static const dm_output_def laminar_restriction_outputs[] = {
     {"Q", "m^3/s", "volume flow from a to b"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"G", "m^3/s/Pa", "hydraulic conductance pi d^4 / (128 mu L)"},
+    DM_FLOW_QV_OUTPUT,
 };
 
 /* At viscosity mu; computed on every call so that a changed parameter
@@ -102,6 +104,7 @@ static int laminar_restriction_output(dm_instance *inst, const dm_eval *ev,
   out[0] = G * dp;
   out[1] = dp;
   out[2] = G;
+  out[3] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -155,6 +158,7 @@ static const dm_output_def laminar_restriction_thermal_outputs[] = {
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"G", "m^3/s/Pa", "hydraulic conductance pi d^4 / (128 mu(T) L)"},
     DM_THERMAL_VISC_OUTPUTS,
+    DM_FLOW_QV_OUTPUT,
 };
 
 static int laminar_restriction_thermal_setup(dm_instance *inst, dm_builder *b,
@@ -204,6 +208,7 @@ static int laminar_restriction_thermal_output(dm_instance *inst,
   out[3] = ev->y[2];
   out[4] = mu;
   out[5] = G * dp * dp;
+  out[6] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 

@@ -60,6 +60,7 @@ _Static_assert(sizeof orifice_params / sizeof orifice_params[0] ==
 static const dm_output_def orifice_outputs[] = {
     {"Q", "m^3/s", "volume flow from a to b"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
+    DM_FLOW_QV_OUTPUT,
 };
 
 static dm_orifice_law orifice_params_law(const double *p, double mu) {
@@ -124,6 +125,7 @@ static int orifice_output(dm_instance *inst, const dm_eval *ev, double *out) {
   const double dp = ev->y[0] - ev->y[1];
   out[0] = orifice_law(inst->p, inst->p[ORIFICE_MU], dp, NULL, NULL);
   out[1] = dp;
+  out[2] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -173,6 +175,7 @@ static const dm_output_def orifice_thermal_outputs[] = {
     {"Q", "m^3/s", "volume flow from a to b"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     DM_THERMAL_VISC_OUTPUTS,
+    DM_FLOW_QV_OUTPUT,
 };
 
 static int orifice_thermal_setup(dm_instance *inst, dm_builder *b,
@@ -218,6 +221,7 @@ static int orifice_thermal_output(dm_instance *inst, const dm_eval *ev,
   out[2] = ev->y[2];
   out[3] = mu;
   out[4] = dp * Q;
+  out[5] = dm_flow_volume(Q, ev->y[0], ev->y[1]);
   return 0;
 }
 

@@ -260,7 +260,11 @@ static const dm_var_def shim_vars[] = {
         "pressure (friction work is the integral of p_friction dV_swept)"      \
   }
 
-static const dm_output_def shim_outputs[] = {SHIM_OUTPUTS};
+static const dm_output_def shim_outputs[] = {SHIM_OUTPUTS, DM_FLOW_QV_OUTPUT};
+/* The rows of SHIM_OUTPUTS (shim_output_mu), before the thermal and Qv. */
+enum { SHIM_NOUT = 10 };
+_Static_assert(sizeof shim_outputs / sizeof shim_outputs[0] == SHIM_NOUT + 1,
+               "shim_stack output table out of step with SHIM_NOUT");
 
 /* A smoothed piecewise-linear function: the piece left of x[0] is
  * f0 + s0 (x - x[0]); at each x[k] the value jumps by jump[k] and the
@@ -884,6 +888,7 @@ static void shim_output_mu(dm_instance *inst, const dm_eval *ev, double mu,
 
 static int shim_output(dm_instance *inst, const dm_eval *ev, double *out) {
   shim_output_mu(inst, ev, inst->p[SHIM_MU], out);
+  out[SHIM_NOUT] = dm_flow_volume(out[0], ev->y[SHIM_PA], ev->y[SHIM_PB]);
   return 0;
 }
 
@@ -970,8 +975,8 @@ _Static_assert(sizeof shim_thermal_params / sizeof shim_thermal_params[0] ==
                    SHIM_NPARAMS + DM_TV_NPARAMS,
                "shim_stack_thermal parameter table out of step with its enum");
 
-static const dm_output_def shim_thermal_outputs[] = {SHIM_OUTPUTS,
-                                                     DM_THERMAL_VISC_OUTPUTS};
+static const dm_output_def shim_thermal_outputs[] = {
+    SHIM_OUTPUTS, DM_THERMAL_VISC_OUTPUTS, DM_FLOW_QV_OUTPUT};
 
 /* The base's view of the thermal type's local unknowns (the heat port
  * taken out), in caller-owned arrays. */
@@ -1097,10 +1102,11 @@ static int shim_thermal_output(dm_instance *inst, const dm_eval *ev,
   shim_thermal_view(ev, y, yp, &be);
   const double mu = shim_thermal_mu(inst, ev->y[SHIM_HEAT], NULL);
   shim_output_mu(inst, &be, mu, out);
-  const size_t nb = sizeof shim_outputs / sizeof shim_outputs[0];
+  const size_t nb = SHIM_NOUT;
   out[nb] = ev->y[SHIM_HEAT];
   out[nb + 1] = mu;
   out[nb + 2] = out[1] * out[0]; /* dp Q */
+  out[nb + 3] = dm_flow_volume(out[0], be.y[SHIM_PA], be.y[SHIM_PB]);
   return 0;
 }
 

@@ -883,6 +883,53 @@ static void test_bleed_annular_jacobians(void) {
          worst);
 }
 
+/* ---- Qv closes the power balance, Q does not --------------------------- */
+
+/* A piston pushes pure oil through an orifice (models/power_balance.yaml).
+ * Per unit time, with the chamber's volume balance -V' = V c p' + Qv
+ * (c = 1/K_eff, Qv the volume flow at the chamber's pressure), the work
+ * on the oil is the stored energy plus the dissipation:
+ *   -(p - p_ext) V' = (p - p_ext) V c p' + dp Qv,   p_ext = p_b.
+ * Q is mass flow / rho_ref, larger by rho(p)/rho_ref = 1 + p/K. The work
+ * and storage terms are integrated from the chamber's outputs alone. */
+static void test_power_balance(void) {
+  const char *paths[] = {"cyl.p",  "cyl.V",   "cyl.K_eff",
+                         "hole.Q", "hole.Qv", "hole.dp"};
+  dm_runsim s;
+  const int rc =
+      dm_runsim_run(&s, MODELS "power_balance.yaml", NULL, 0, paths, 6);
+  CHECK(rc == 0, "%s", s.err.msg);
+  const double p_ext = 1e5, K = 1.5e9;
+  double W = 0, S = 0, Dv = 0, Dq = 0, p_max = 0;
+  for (size_t k = 0; k + 1 < s.n; k++) {
+    const double *a = s.v + k * 6, *b = a + 6, dt = s.t[k + 1] - s.t[k];
+    const double pm = 0.5 * (a[0] + b[0]) - p_ext;
+    W -= pm * (b[1] - a[1]);
+    S += pm * 0.5 * (a[1] / a[2] + b[1] / b[2]) * (b[0] - a[0]);
+    Dv += 0.5 * dt * (a[5] * a[4] + b[5] * b[4]);
+    Dq += 0.5 * dt * (a[5] * a[3] + b[5] * b[3]);
+    p_max = fmax(p_max, b[0]);
+  }
+  const double ev = (W - S - Dv) / W, eq = (W - S - Dq) / W;
+  printf("power balance, piston through an orifice up to %.1f bar: work "
+         "%.4g J, stored %.3g J, dissipation dp Qv %.6g J (balance %.2e), "
+         "dp Q %.6g J (balance %.2e)\n",
+         p_max / 1e5, W, S, Dv, ev, Dq, eq);
+  CHECK(p_max > 150e5, "the test is too gentle: p_max %g Pa", p_max);
+  /* trapezoids at 0.05 ms on a 10 ms time constant, rtol 1e-9 */
+  CHECK(fabs(ev) < 1e-5, "work - storage - dp Qv: %.3e of the work", ev);
+  /* dp Q overstates the dissipation by about (p - p_ref)/K, weighted by
+   * the dissipation: between a third and all of p_max/K */
+  CHECK(eq < -p_max / K / 3 && eq > -p_max / K,
+        "work - storage - dp Q: %.3e of the work (p_max/K %.3e)", eq,
+        p_max / K);
+  CHECK(fabs(ev) < 1e-3 * fabs(eq),
+        "Qv balance %.3e not far better than Q's "
+        "%.3e",
+        ev, eq);
+  dm_runsim_free(&s);
+}
+
 int main(void) {
   test_flow_law_dA();
   test_bleed_area();
@@ -896,5 +943,6 @@ int main(void) {
   test_check_valve_step();
   test_check_valve_jacobians();
   test_bleed_annular_jacobians();
+  test_power_balance();
   return dm_test_end();
 }

@@ -213,12 +213,20 @@ static void th_compare(const char *base, const char *params, int close) {
         n_bad += !th_same(Jb[r * nb + c], Jt[rt * nt + ct]);
       }
     }
-    for (size_t k = 0; k < tb->n_outputs; k++) {
+    /* Qv, the last row of both tables, after the thermal rows */
+    const size_t nq = strcmp(tb->outputs[tb->n_outputs - 1].name, "Qv") == 0;
+    CHECK(nq == (strcmp(tt->outputs[tt->n_outputs - 1].name, "Qv") == 0),
+          "%s: Qv the last output of both tables or of neither", thermal);
+    for (size_t k = 0; k < tb->n_outputs - nq; k++) {
       n_cmp++;
       n_bad += !th_same(ob[k], ot[k]);
     }
+    if (nq) {
+      n_cmp++;
+      n_bad += !th_same(ob[tb->n_outputs - 1], ot[tt->n_outputs - 1]);
+    }
     /* the extra outputs: T, mu at T_ref, and the heat the port receives */
-    const size_t no = tb->n_outputs;
+    const size_t no = tb->n_outputs - nq;
     CHECK(ot[no] == T_ref && ot[no + 1] == ib->p[i_mu],
           "%s: outputs T %.17g and mu %.17g", thermal, ot[no], ot[no + 1]);
     CHECK(th_same(-Ft[heat], ot[no + 2]), "%s: P_heat %.17g = -F[heat] %.17g",
