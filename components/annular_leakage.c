@@ -102,7 +102,8 @@ _Static_assert(sizeof annular_leakage_params /
                "annular_leakage parameter table out of step with its enum");
 
 #define ANNULAR_OUTPUTS                                                        \
-  {"Q", "m^3/s", "leakage flow from a to b, Q_pressure + Q_couette"},          \
+  {"Q", "m^3/s",                                                               \
+   "leakage from a to b, Q_pressure + Q_couette (mass flow / rho_ref)"},       \
       {"Q_pressure", "m^3/s", "pressure-driven (Poiseuille) part"},            \
       {"Q_couette", "m^3/s", "part dragged by the sliding piston (Couette)"},  \
       {"dp", "Pa", "pressure difference p_a - p_b"},                           \

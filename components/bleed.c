@@ -88,7 +88,7 @@ _Static_assert(sizeof bleed_params / sizeof bleed_params[0] == BLEED_NPARAMS,
                "bleed parameter table out of step with its enum");
 
 static const dm_output_def bleed_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
     DM_FLOW_QV_OUTPUT,
@@ -220,7 +220,7 @@ _Static_assert(sizeof bleed_thermal_params / sizeof bleed_thermal_params[0] ==
                "bleed_thermal parameter table out of step with its enum");
 
 static const dm_output_def bleed_thermal_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
     DM_THERMAL_VISC_OUTPUTS,

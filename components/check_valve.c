@@ -83,7 +83,7 @@ _Static_assert(sizeof check_valve_params / sizeof check_valve_params[0] ==
                "check_valve parameter table out of step with its enum");
 
 #define CHECK_VALVE_OUTPUTS                                                    \
-  {"Q", "m^3/s", "volume flow from a to b"},                                   \
+  {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},                     \
       {"dp", "Pa", "pressure drop p_a - p_b"},                                 \
       {"opening", "1", "opening fraction, 0 closed to 1 fully open"}, {        \
     "A", "m^2", "flow area A_leak + (A_max - A_leak) opening"                  \

@@ -100,7 +100,7 @@ static const dm_var_def check_valve_dynamic_vars[] = {
 };
 
 static const dm_output_def check_valve_dynamic_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"lift", "m", "lift x of the poppet"},
     {"opening", "1", "opening fraction of the area, 0 closed to 1 open"},

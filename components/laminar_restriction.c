@@ -45,7 +45,7 @@ _Static_assert(sizeof laminar_restriction_params /
                "enum");
 
 static const dm_output_def laminar_restriction_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"G", "m^3/s/Pa", "hydraulic conductance pi d^4 / (128 mu L)"},
     DM_FLOW_QV_OUTPUT,
@@ -154,7 +154,7 @@ _Static_assert(sizeof laminar_restriction_thermal_params /
                "with its enum");
 
 static const dm_output_def laminar_restriction_thermal_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"G", "m^3/s/Pa", "hydraulic conductance pi d^4 / (128 mu(T) L)"},
     DM_THERMAL_VISC_OUTPUTS,

@@ -58,7 +58,7 @@ _Static_assert(sizeof orifice_params / sizeof orifice_params[0] ==
                "orifice parameter table out of step with its enum");
 
 static const dm_output_def orifice_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     DM_FLOW_QV_OUTPUT,
 };
@@ -172,7 +172,7 @@ _Static_assert(sizeof orifice_thermal_params /
                "orifice_thermal parameter table out of step with its enum");
 
 static const dm_output_def orifice_thermal_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     DM_THERMAL_VISC_OUTPUTS,
     DM_FLOW_QV_OUTPUT,

@@ -244,7 +244,7 @@ static const dm_var_def shim_vars[] = {
 };
 
 #define SHIM_OUTPUTS                                                           \
-  {"Q", "m^3/s", "volume flow from a to b"},                                   \
+  {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},                     \
       {"dp", "Pa", "pressure drop p_a - p_b"},                                 \
       {"lift", "m", "lift of the front disc at the seat"},                     \
       {"p_surf", "Pa", "pressure at the valve surface"},                       \

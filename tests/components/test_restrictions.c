@@ -849,6 +849,13 @@ static void test_check_valve_jacobians(void) {
         rt_one_set(&o, 2, xs[i], vs[j]);
         rt_one_set(&o, 3, vs[j], 10.0);
         worst_d = fmax(worst_d, rt_one_jac(&o, where));
+        /* Qv (last) = Q v(p_up), pure oil: exp(-(p_up - p_ref)/K) */
+        double out[8];
+        rt_one_output(&o, out);
+        const double p_up = out[0] >= 0.0 ? 2e5 + dps[l] : 2e5;
+        const double qv = out[0] * exp(-(p_up - 101325.0) / 1.5e9);
+        CHECK(fabs(out[6] - qv) <= 1e-14 * fabs(qv),
+              "%s: Qv %.17g, Q v(p_up) %.17g", where, out[6], qv);
       }
   rt_one_free(&o);
   printf("Jacobians against central differences: check_valve at cracking, "

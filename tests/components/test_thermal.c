@@ -224,6 +224,13 @@ static void th_compare(const char *base, const char *params, int close) {
     if (nq) {
       n_cmp++;
       n_bad += !th_same(ob[tb->n_outputs - 1], ot[tt->n_outputs - 1]);
+      /* Qv = Q v(p_up), v = exp(-(p - p_ref)/K) for pure oil well above
+       * the vapour pressure (oil.h defaults) */
+      const double p_up = ob[0] >= 0.0 ? yb[0] : yb[1];
+      const double qv = ob[0] * exp(-(p_up - 101325.0) / 1.5e9);
+      CHECK(th_same(ob[tb->n_outputs - 1], qv),
+            "%s: Qv %.17g = Q exp(-(p_up - p_ref)/K) %.17g", base,
+            ob[tb->n_outputs - 1], qv);
     }
     /* the extra outputs: T, mu at T_ref, and the heat the port receives */
     const size_t no = tb->n_outputs - nq;
