@@ -417,7 +417,7 @@ static void test_annular_profile(void) {
       rt_one_set(&o, 1, 40e5, 0);
       rt_one_set(&o, 2, 0.01, vs[i] + 0.2); /* the wall moves too */
       rt_one_set(&o, 3, -0.02, 0.2);
-      double out[7];
+      double out[8];
       rt_one_output(&o, out);
       const an_profile pr = an_profile_of(dps[i], vs[i]);
       const double Qx = bore ? pr.Q_rel : pr.Q_wall;
