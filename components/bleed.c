@@ -88,9 +88,10 @@ _Static_assert(sizeof bleed_params / sizeof bleed_params[0] == BLEED_NPARAMS,
                "bleed parameter table out of step with its enum");
 
 static const dm_output_def bleed_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
+    DM_FLOW_QV_OUTPUT,
 };
 
 /* The effective area; computed on every call from the parameters (a few
@@ -172,6 +173,7 @@ static void bleed_output_mu(const double *p, double mu, double dp,
 
 static int bleed_output(dm_instance *inst, const dm_eval *ev, double *out) {
   bleed_output_mu(inst->p, inst->p[BLEED_MU], ev->y[0] - ev->y[1], out);
+  out[3] = dm_flow_volume(out[0], ev->y[0], ev->y[1]);
   return 0;
 }
 
@@ -218,10 +220,11 @@ _Static_assert(sizeof bleed_thermal_params / sizeof bleed_thermal_params[0] ==
                "bleed_thermal parameter table out of step with its enum");
 
 static const dm_output_def bleed_thermal_outputs[] = {
-    {"Q", "m^3/s", "volume flow from a to b"},
+    {"Q", "m^3/s", "flow from a to b, mass flow / rho_ref"},
     {"dp", "Pa", "pressure drop p_a - p_b"},
     {"A", "m^2", "effective flow area (needle + leak, bore in series)"},
     DM_THERMAL_VISC_OUTPUTS,
+    DM_FLOW_QV_OUTPUT,
 };
 
 static int bleed_thermal_setup(dm_instance *inst, dm_builder *b,
@@ -267,6 +270,7 @@ static int bleed_thermal_output(dm_instance *inst, const dm_eval *ev,
   out[3] = ev->y[2];
   out[4] = mu;
   out[5] = dp * Q;
+  out[6] = dm_flow_volume(Q, ev->y[0], ev->y[1]);
   return 0;
 }
 
