@@ -270,6 +270,28 @@ int cli_count_parse(const char *opt, const char *text, long min, long max,
   return DM_OK;
 }
 
+int cli_jobs_parse(int argc, char *const *argv, int *i, long *jobs,
+                   dm_error *err) {
+  const char *a = argv[*i], *opt, *text;
+  if (strcmp(a, "--jobs") == 0 || strcmp(a, "-j") == 0) {
+    opt = a;
+    if (*i + 1 >= argc) {
+      dm_error_set(err, DM_EUSAGE,
+                   "%s: missing its value, a whole number in [1, %d]", opt,
+                   CLI_MAX_JOBS);
+      return -1;
+    }
+    text = argv[++*i];
+  } else if (strncmp(a, "-j", 2) == 0) {
+    opt = "-j";
+    text = a + 2;
+  } else
+    return 0;
+  if (cli_count_parse(opt, text, 1, CLI_MAX_JOBS, jobs, err))
+    return -1;
+  return 1;
+}
+
 int cli_path_parse(const char *opt, const char *text, dm_error *err) {
   const char *dot = strchr(text, '.');
   if (strlen(text) > CLI_MAX_PATH)

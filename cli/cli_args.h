@@ -62,6 +62,17 @@ int cli_over_parse(const char *opt, const char *text, char **key, char ***vals,
 int cli_count_parse(const char *opt, const char *text, long min, long max,
                     long *out, dm_error *err);
 
+/* Simulations in parallel (-j): at most this many threads. */
+#define CLI_MAX_JOBS 1024
+
+/* The jobs option at argv[*i]: "-j N", "-jN" or "--jobs N", a whole
+ * number in [1, CLI_MAX_JOBS]. Returns 0 when argv[*i] is not it; 1 with
+ * *jobs set and *i on the option's last word; -1 with err set (value
+ * missing or refused, named as the option was written: "-j" or
+ * "--jobs"). */
+int cli_jobs_parse(int argc, char *const *argv, int *i, long *jobs,
+                   dm_error *err);
+
 /* COMP.NAME for options like --drive and --force (COMP may be a path
  * into a composite, a.b.NAME): a '.', neither first nor last, at most
  * CLI_MAX_PATH characters. */

@@ -620,6 +620,7 @@ int cli_bench(int argc, char **argv) {
   int qmax_given = 0, ramp_given = 0;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   dm_error aerr = {0};
+  int jr;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (v &&
@@ -659,8 +660,8 @@ int cli_bench(int argc, char **argv) {
       over = argv[++i];
     } else if (v && strcmp(a, "-o") == 0) {
       cx.dir = argv[++i];
-    } else if (v && strcmp(a, "-j") == 0) {
-      if (cli_count_parse(a, argv[++i], 1, 1024, &jobs, &aerr))
+    } else if ((jr = cli_jobs_parse(argc, argv, &i, &jobs, &aerr)) != 0) {
+      if (jr < 0)
         return cli_usage_error("bench", &aerr);
     } else if (v && strcmp(a, "--ramps") == 0) {
       long r;

@@ -28,15 +28,16 @@ static const char fit_usage[] =
     "RMS error before and after; writes DIR/fit.json and DIR/fitted.yaml\n"
     "(the model with the fitted values; DIR defaults to 'fit').\n"
     "--holdout auto keeps some data out of the fit and reports the error\n"
-    "on it (see docs/diagnose.md); -j: simulations in parallel (default:\n"
-    "all cores). --starts N: a global look at N points of a Latin\n"
-    "hypercube over the free parameters before the local search (default:\n"
-    "4 per free parameter plus 4, at most 40; 0: from the initial values\n"
-    "only). --max-iter 0 fits nothing but the sensor offsets: the model as\n"
-    "it is, applied to other data (a prediction). --group NAME puts the\n"
-    "--data files after it in a group; --per-group P fits the `fit:`\n"
-    "parameter P once per group (shared parameters once over all), and\n"
-    "the fit says whether that explains the groups' difference.\n";
+    "on it (see docs/diagnose.md); -j N (-jN, --jobs N): simulations in\n"
+    "parallel (default: all cores). --starts N: a global look at N\n"
+    "points of a Latin hypercube over the free parameters before the local\n"
+    "search (default: 4 per free parameter plus 4, at most 40; 0: from the\n"
+    "initial values only). --max-iter 0 fits nothing but the sensor\n"
+    "offsets: the model as it is, applied to other data (a prediction).\n"
+    "--group NAME puts the --data files after it in a group; --per-group\n"
+    "P fits the `fit:` parameter P once per group (shared parameters once\n"
+    "over all), and the fit says whether that explains the groups' "
+    "difference.\n";
 
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
   memset(a, 0, sizeof *a);
@@ -54,6 +55,9 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
     fputs("damper: out of memory\n", stderr);
     return DM_ENOMEM;
   }
+  long jobs;
+  dm_error jerr = {0};
+  int jr;
   for (int i = 1; i < argc; i++) {
     const char *s = argv[i];
     int more = i + 1 < argc;
@@ -89,14 +93,10 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
       a->sets[a->n_sets++] = argv[++i];
     else if (strcmp(s, "-o") == 0 && more)
       a->dir = argv[++i];
-    else if (strcmp(s, "-j") == 0 && more) {
-      char *end;
-      long j = strtol(argv[++i], &end, 10);
-      if (*end || j < 1 || j > 64) {
-        fprintf(stderr, "damper: -j '%s': expected 1 to 64\n", argv[i]);
-        return DM_EUSAGE;
-      }
-      a->threads = (int)j;
+    else if ((jr = cli_jobs_parse(argc, argv, &i, &jobs, &jerr)) != 0) {
+      if (jr < 0)
+        return cli_usage_error(argv[0], &jerr);
+      a->threads = (int)jobs;
     } else if (strcmp(s, "--max-iter") == 0 && more) {
       char *end;
       long j = strtol(argv[++i], &end, 10);

@@ -708,6 +708,7 @@ int cli_sweep(int argc, char **argv) {
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   char timeout[256];
   dm_error aerr = {0};
+  int jr;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (cli_is_help(a)) {
@@ -765,8 +766,8 @@ int cli_sweep(int argc, char **argv) {
       cx.user_sets[cx.n_user_sets++] = argv[++i];
     } else if (v && strcmp(a, "-o") == 0) {
       cx.dir = argv[++i];
-    } else if (v && strcmp(a, "-j") == 0) {
-      if (cli_count_parse(a, argv[++i], 1, 1024, &jobs, &aerr))
+    } else if ((jr = cli_jobs_parse(argc, argv, &i, &jobs, &aerr)) != 0) {
+      if (jr < 0)
         return cli_usage_error("sweep", &aerr);
     } else if (v && strcmp(a, "--timeout") == 0) {
       snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);

@@ -76,6 +76,29 @@ refused "damper sweep: 1001 velocities x 101 --over values = 101101 runs, at mos
   sweep "$model" --velocities "$vs" --over "a.b=$ov"
 # counts and paths
 refused "damper sweep: -j: 'x' is not a whole number in [1, 1024]" sweep "$model" -j x
+# the jobs option, one parser for every command: -j N, -jN, --jobs N
+refused "damper sweep: -j: '0' is not a whole number in [1, 1024]" sweep "$model" -j0
+refused "damper bench: --jobs: '1025' is not a whole number in [1, 1024]" bench "$bench" --jobs 1025
+refused "damper fit: -j: 'x' is not a whole number in [1, 1024]" fit "$model" -jx --data a.csv
+refused "damper diagnose: -j: '65x' is not a whole number in [1, 1024]" diagnose "$model" -j 65x
+refused "damper diagnose: -j: '65x' is not a whole number in [1, 1024]" diagnose "$model" -j65x
+# the option last, with no value
+"$damper" fit "$model" --data a.csv --jobs >"$tmp/out" 2>"$tmp/err"
+expect "--jobs last: exit 1" [ $? -eq 1 ]
+expect "--jobs last: message" [ "$(cat "$tmp/err")" = "damper fit: --jobs: missing its value, a whole number in [1, 1024]" ] || cat "$tmp/err"
+# accepted: fit and diagnose go on to the next check, sweep and bench run
+refused "damper: no data: give --data FILE.csv" fit "$model" -j2
+refused "damper: no data: give --data FILE.csv" diagnose "$model" --jobs 2
+for j in "-j1" "-j 1" "--jobs 1"; do
+  rm -rf "$tmp/j"
+  # shellcheck disable=SC2086
+  "$damper" sweep "$model" --velocities 0.1 $j -o "$tmp/j" >"$tmp/j.out" 2>&1
+  expect "sweep $j: exit 0, one run" [ $? -eq 0 ] && [ "$(wc -l <"$tmp/j/sweep.csv")" -eq 2 ] || cat "$tmp/j.out"
+  rm -rf "$tmp/j"
+  # shellcheck disable=SC2086
+  "$damper" bench "$bench" $j -o "$tmp/j" >"$tmp/j.out" 2>&1
+  expect "bench $j: exit 0" [ $? -eq 0 ] && [ -s "$tmp/j/bench.csv" ] || cat "$tmp/j.out"
+done
 refused "damper sweep: --cycles: '1e9' is not a whole number in [2, 10000]" sweep "$model" --cycles 1e9
 refused "damper bench: --ramps: '99999999999999999999' is not a whole number in [1, 50]" \
   bench "$bench" --ramps 99999999999999999999
