@@ -73,11 +73,17 @@ typedef struct cli_fit_args {
   int starts;  /* -1: the command's default */
   int predict; /* --max-iter 0 */
 } cli_fit_args;
+/* Creates dir and its missing parents (mkdir -p). A component that exists
+ * and is not a directory is refused by name:
+ *   a/b/c: cannot create the directory: a/b is not a directory */
+int cli_mkdirs(const char *dir, dm_error *err);
+
 /* Returns 0, a DM_E* code (message printed), or -1 after --help. */
 int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a);
 void cli_fit_args_free(cli_fit_args *a);
 struct dm_groups;
 void cli_fit_groups(const cli_fit_args *a, struct dm_groups *g);
+/* -o DIR of fit: not empty, not "-"; created as cli_mkdirs does. */
 int cli_mkdir(const char *dir, dm_error *err);
 struct dm_fit_result;
 void cli_fit_print(FILE *o, const struct dm_fit_result *r);

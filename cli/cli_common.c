@@ -1,6 +1,8 @@
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "dm_builtin.h"
@@ -151,4 +153,34 @@ void cli_json_num(FILE *f, double v) {
 int cli_usage_error(const char *cmd, const dm_error *err) {
   fprintf(stderr, "damper %s: %s\n", cmd, err->msg);
   return err->code ? err->code : DM_EUSAGE;
+}
+
+int cli_mkdirs(const char *dir, dm_error *err) {
+  char p[4096];
+  size_t len = strlen(dir);
+  if (len >= sizeof p)
+    return dm_error_set(err, DM_EIO, "%.64s...: path too long", dir);
+  memcpy(p, dir, len + 1);
+  /* each prefix ending before a '/' (not the root's), then the whole */
+  for (size_t k = 1; k <= len; k++) {
+    if ((p[k] != '/' && p[k] != '\0') || p[k - 1] == '/')
+      continue;
+    char c = p[k];
+    p[k] = '\0';
+    if (mkdir(p, 0777) != 0) {
+      int e = errno;
+      struct stat st;
+      if (stat(p, &st) != 0)
+        return dm_error_set(err, DM_EIO,
+                            "%s: cannot create the directory %s: %s", dir, p,
+                            strerror(e));
+      if (!S_ISDIR(st.st_mode))
+        return dm_error_set(err, DM_EIO,
+                            "%s: cannot create the directory: %s is not a "
+                            "directory",
+                            dir, p);
+    }
+    p[k] = c;
+  }
+  return DM_OK;
 }

@@ -183,12 +183,7 @@ int cli_mkdir(const char *dir, dm_error *err) {
     return dm_error_set(err, DM_EUSAGE,
                         "-o -: the command writes a directory of files, "
                         "which standard output cannot hold");
-  if (mkdir(dir, 0777) != 0) {
-    struct stat st;
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
-      return dm_error_set(err, DM_EIO, "%s: cannot create the directory", dir);
-  }
-  return DM_OK;
+  return cli_mkdirs(dir, err);
 }
 
 void cli_fit_print(FILE *o, const dm_fit_result *r) {

@@ -20,6 +20,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "cli_resdir.h"
 #include "dm_file.h"
 
@@ -152,16 +153,14 @@ int cli_resdir_begin(cli_resdir *rd, const char *dir, const char *cmd,
   if (strlen(dir) > sizeof rd->dir - 64)
     return dm_error_set(err, DM_EIO, "%s: path too long", dir);
   snprintf(rd->dir, sizeof rd->dir, "%s", dir);
-  struct stat st;
-  if (mkdir(dir, 0777) != 0 &&
-      (errno != EEXIST || stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
-    return dm_error_set(err, DM_EIO, "%s: cannot create the directory: %s", dir,
-                        errno == EEXIST ? "not a directory" : strerror(errno));
+  int rc = cli_mkdirs(dir, err);
+  if (rc)
+    return rc;
   if (access(dir, W_OK | X_OK) != 0)
     return dm_error_set(err, DM_EIO, "%s: cannot write into it: %s", dir,
                         strerror(errno));
   resdir_clean_stale(dir);
-  int rc = cli_resdir_check(rd, err);
+  rc = cli_resdir_check(rd, err);
   if (rc)
     return rc;
   if (stage) {

@@ -269,6 +269,10 @@ set_tests_properties(bench_instructions PROPERTIES LABELS bench)
 add_test(NAME cli_number_lists
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_lists.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+# -o DIR: missing parents created, a file on the path refused by name.
+add_test(NAME cli_outdir
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outdir.sh
+                 $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 
 add_test(NAME timeout_cli
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_timeout.sh
