@@ -6,6 +6,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "dm_signal.h"
 #include "dm_smooth.h"
 
 /* The names a dyno or flow-stand export gives its columns (after the unit
@@ -190,18 +191,9 @@ int dm_measured_drive(dm_sim *s, const char *input, const char *path,
     goto done;
   double t0, t1;
   dm_sim_get_time(s, &t0, &t1, NULL);
-  /* 1 ns of slack: a file written with %.10g may end a rounding short */
-  double slack = 1e-9 * fmax(1.0, fabs(t1));
-  if (t[0] > t0 + slack || t[c.n_rows - 1] < t1 - slack) {
-    rc = dm_error_set(err, DM_EINPUT,
-                      "%s: column '%s' covers t = %.9g .. %.9g s, but the run "
-                      "is t = %.9g .. %.9g s (solver.t_start .. t_end); "
-                      "shorten the run (--set solver.t_end=%.9g s) or give "
-                      "a file that covers it",
-                      path, column, t[0], t[c.n_rows - 1], t0, t1,
-                      t[c.n_rows - 1]);
+  if ((rc = dm_signal_check_span(path, column, t[0], t[c.n_rows - 1], t0, t1,
+                                 err)))
     goto done;
-  }
   rc = dm_sim_set_input(s, h, t, v, c.n_rows, interp, 0.0, err);
 done:
   free(t);

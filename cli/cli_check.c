@@ -62,6 +62,8 @@ int cli_check(int argc, char **argv) {
   dm_netlist *net;
   int rc = cli_load(model, sets, n_sets, &reg, &m, &net, &err);
   free(sets);
+  if (!rc)
+    rc = dm_model_check_covers(m, m->opts.t0, m->opts.t_end, &err);
   if (!rc) {
     char **paths;
     dm_probe *probes;

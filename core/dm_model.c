@@ -1015,6 +1015,21 @@ int dm_model_check_output(const dm_model *m, size_t n_cols, dm_error *err) {
                              n_cols, err);
 }
 
+int dm_model_check_covers(const dm_model *m, double t0, double t1,
+                          dm_error *err) {
+  for (size_t i = 0; i < m->n_comps; i++) {
+    const dm_model_comp *c = &m->comps[i];
+    for (size_t k = 0; c->sig && k < c->type->n_params; k++) {
+      char name[2 * DM_MODEL_MAX_NAME + 2];
+      snprintf(name, sizeof name, "%s.%s", c->name, c->type->params[k].name);
+      int rc = dm_signal_check_covers(c->sig[k], name, t0, t1, err);
+      if (rc)
+        return rc;
+    }
+  }
+  return DM_OK;
+}
+
 int dm_model_check_span(const char *file, double t0, double t_end,
                         double dt_out, size_t n_cols, dm_error *err) {
   /* t_start, every dt_out, and t_end itself */

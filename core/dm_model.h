@@ -86,6 +86,13 @@ typedef struct dm_model {
   dm_registry *reg;
 } dm_model;
 
+/* Every {type: csv} input of the model covers the run t = t0 .. t1
+ * (dm_signal_check_covers): one held constant past its data would drive
+ * the run with a made-up motion. Checked at each run (the run's span may
+ * differ from the file's solver section) and by damper check. */
+int dm_model_check_covers(const dm_model *m, double t0, double t1,
+                          dm_error *err);
+
 /* Loads path; `sets` are n_sets command-line overrides "comp.param=VALUE"
  * or "solver.key=VALUE", applied as if written in the file. The plugins
  * the model lists are loaded into reg. */

@@ -26,6 +26,9 @@ struct dm_signal {
   size_t n;                        /* table */
   double *t, *v;
   double *m2; /* spline: second derivative at each point; NULL: linear */
+  /* a {type: csv} input: its file, column and where the model names the
+   * file ("model.yaml:12:11"), for dm_signal_check_covers; else NULL */
+  char *src_path, *src_column, *src_where;
 };
 
 double dm_signal_eval(const dm_signal *s, double t, double *dvdt) {
@@ -112,6 +115,9 @@ void dm_signal_free(dm_signal *s) {
   free(s->t);
   free(s->v);
   free(s->m2);
+  free(s->src_path);
+  free(s->src_column);
+  free(s->src_where);
   free(s);
 }
 
@@ -313,6 +319,22 @@ static int signal_parse_table(const dm_ynode *map, const char *unit,
   return rc;
 }
 
+static char *signal_strdup(const char *t) {
+  size_t n = strlen(t) + 1;
+  char *c = malloc(n);
+  return c ? memcpy(c, t, n) : NULL;
+}
+
+static int signal_set_source(dm_signal *s, const char *path, const char *column,
+                             const char *where, dm_error *err) {
+  s->src_path = signal_strdup(path);
+  s->src_column = signal_strdup(column);
+  s->src_where = signal_strdup(where);
+  if (!s->src_path || !s->src_column || !s->src_where)
+    return dm_error_set(err, DM_ENOMEM, "out of memory");
+  return DM_OK;
+}
+
 static int signal_parse_csv(const dm_ynode *map, const char *unit,
                             const char *base_dir, dm_signal **out,
                             dm_error *err) {
@@ -367,8 +389,11 @@ static int signal_parse_csv(const dm_ynode *map, const char *unit,
     dm_error_prefix(err, "%s:%d:%d: ", col->file, col->line, col->col);
     goto done;
   }
+  char where[4200];
+  snprintf(where, sizeof where, "%s:%d:%d", file->file, file->line, file->col);
   rc = dm_signal_new_table(t, v, csv.n_rows, out, err);
-  if (!rc && (rc = signal_interp(map, unit, *out, err))) {
+  if (!rc && ((rc = signal_interp(map, unit, *out, err)) ||
+              (rc = signal_set_source(*out, path, col->str, where, err)))) {
     dm_signal_free(*out);
     *out = NULL;
   }
@@ -511,12 +536,20 @@ int dm_signal_set_linear(dm_signal *s, double t_ref, double value,
 }
 
 int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err) {
+  int rc;
   *out = malloc(sizeof **out);
   if (!*out)
     return dm_error_set(err, DM_ENOMEM, "out of memory");
   dm_signal *c = *out;
   *c = *s;
   c->t = c->v = c->m2 = NULL;
+  c->src_path = c->src_column = c->src_where = NULL;
+  if (s->src_path && (rc = signal_set_source(c, s->src_path, s->src_column,
+                                             s->src_where, err))) {
+    dm_signal_free(c);
+    *out = NULL;
+    return rc;
+  }
   if (s->n) {
     c->t = malloc(s->n * sizeof *c->t);
     c->v = malloc(s->n * sizeof *c->v);
@@ -543,5 +576,30 @@ int dm_signal_new_sine(double amplitude, double frequency, double phase,
     (*out)->phase = phase;
     (*out)->offset = offset;
   }
+  return rc;
+}
+
+int dm_signal_check_span(const char *path, const char *column, double first,
+                         double last, double t0, double t1, dm_error *err) {
+  /* 1 ns of slack: a file written with %.10g may end a rounding short */
+  double slack = 1e-9 * fmax(1.0, fabs(t1));
+  if (first > t0 + slack || last < t1 - slack)
+    return dm_error_set(err, DM_EINPUT,
+                        "%s: column '%s' covers t = %.9g .. %.9g s, but the "
+                        "run is t = %.9g .. %.9g s (solver.t_start .. t_end); "
+                        "shorten the run (--set solver.t_end=%.9g s) or give "
+                        "a file that covers it",
+                        path, column, first, last, t0, t1, last);
+  return DM_OK;
+}
+
+int dm_signal_check_covers(const dm_signal *s, const char *name, double t0,
+                           double t1, dm_error *err) {
+  if (!s || !s->src_path || s->kind != SIG_TABLE || !s->n)
+    return DM_OK;
+  int rc = dm_signal_check_span(s->src_path, s->src_column, s->t[0],
+                                s->t[s->n - 1], t0, t1, err);
+  if (rc)
+    dm_error_prefix(err, "%s: input %s: ", s->src_where, name);
   return rc;
 }

@@ -36,6 +36,17 @@ int dm_signal_set_linear(dm_signal *s, double t_ref, double value, double rate);
 /* offset + amplitude sin(2 pi frequency t + phase), as {type: sine}. */
 int dm_signal_new_sine(double amplitude, double frequency, double phase,
                        double offset, dm_signal **out, dm_error *err);
+/* Measured samples that drive a run must cover it, t = t0 .. t1 (to
+ * 1 ns): else DM_EINPUT naming the file, the column, both spans and the
+ * t_end that would fit. The one rule of {type: csv} inputs and of
+ * damper run --drive (dm_measured_drive). */
+int dm_signal_check_span(const char *path, const char *column, double first,
+                         double last, double t0, double t1, dm_error *err);
+/* That rule for a {type: csv} input driving parameter `name` (COMP.PARAM),
+ * the message prefixed by where the model names its file and the name;
+ * DM_OK for any other signal. */
+int dm_signal_check_covers(const dm_signal *s, const char *name, double t0,
+                           double t1, dm_error *err);
 int dm_signal_clone(const dm_signal *s, dm_signal **out, dm_error *err);
 void dm_signal_free(dm_signal *s);
 

@@ -796,6 +796,8 @@ int dm_sim_run(dm_sim *s, const int *outputs, size_t n_out, dm_sim_sample_fn fn,
   }
   int rc = sim_check_outputs(s, outputs, n_out, err);
   if (!rc)
+    rc = dm_model_check_covers(s->m, s->opts.t0, s->opts.t_end, err);
+  if (!rc)
     rc = sim_ready(s, err);
   dm_probe *pr = calloc(n_out ? n_out : 1, sizeof *pr);
   double *vals = calloc(n_out ? n_out : 1, sizeof *vals);

@@ -101,4 +101,31 @@ expect "nothing written for a refused --data" [ ! -e "$tmp/b" ]
   --velocities "50,100,150,200,250,300,350 mm/s" -o "$tmp/tut" -j 2 >"$tmp/tut.out" 2>&1
 expect "tutorial: the sweep exits 0" [ $? -eq 0 ]
 expect "tutorial: the deviations docs/tutorial.md shows" [ "$(grep '^measured_' "$tmp/tut.out")" = "$(grep '^measured_' "$src/docs/tutorial.md")" ]
+
+# a {type: csv} input in the model follows the same rule as --drive: a
+# file that ends before t_end (or starts after t_start) is refused at the
+# run, naming the input, the file, its span and t_end
+mkdir "$tmp/csv"
+printf 'time,flow [l/min]\n0,0\n1,30\n' >"$tmp/csv/flow.csv"
+printf 'time,flow [l/min]\n0.5,0\n2,30\n' >"$tmp/csv/late.csv"
+printf 'time,flow [l/min]\n0,0\n1,30\n2,30\n' >"$tmp/csv/long.csv"
+cat >"$tmp/csv/m.yaml" <<'YAML'
+components:
+  ch:   {type: chamber, V: 1 l}
+  pump: {type: flow_source, Q: {type: csv, file: flow.csv, column: flow}}
+connections:
+  n: [ch.a, pump.a]
+solver: {t_end: 2 s}
+YAML
+sed 's/flow.csv/late.csv/' "$tmp/csv/m.yaml" >"$tmp/csv/late.yaml"
+(cd "$tmp/csv" && "$damper" run m.yaml -o o.csv >/dev/null 2>"$tmp/csv/err")
+expect "csv input past its data: exit 2" [ $? -eq 2 ]
+expect "csv input past its data: the message" [ "$(cat "$tmp/csv/err")" = "damper: m.yaml:3:50: input pump.Q: flow.csv: column 'flow' covers t = 0 .. 1 s, but the run is t = 0 .. 2 s (solver.t_start .. t_end); shorten the run (--set solver.t_end=1 s) or give a file that covers it" ] || cat "$tmp/csv/err"
+(cd "$tmp/csv" && "$damper" run late.yaml -o o.csv >/dev/null 2>"$tmp/csv/err")
+expect "csv input starting after t_start: exit 2" [ $? -eq 2 ]
+expect "csv input starting after t_start: the message" [ "$(cat "$tmp/csv/err")" = "damper: late.yaml:3:50: input pump.Q: late.csv: column 'flow' covers t = 0.5 .. 2 s, but the run is t = 0 .. 2 s (solver.t_start .. t_end); shorten the run (--set solver.t_end=2 s) or give a file that covers it" ] || cat "$tmp/csv/err"
+(cd "$tmp/csv" && "$damper" run m.yaml --set solver.t_end=1s -o o.csv >/dev/null 2>&1)
+expect "csv input: a run that ends with its data exits 0" [ $? -eq 0 ]
+(cd "$tmp/csv" && "$damper" run m.yaml --drive pump.Q=long.csv:flow -o o.csv >/dev/null 2>&1)
+expect "csv input replaced by a --drive that covers the run: exit 0" [ $? -eq 0 ]
 expect_summary
