@@ -222,8 +222,11 @@ endforeach()
 # The same on data from the independent generator (tests/diagnose/indep:
 # its own valve, damper, rig and sensors, no code shared with the
 # component library): the baseline is never exactly right. One case per
-# effect; left out of the sanitizer run (label diagnose_indep); the dyno
-# cases take several minutes each and run with `ctest -L diagnose_dyno`.
+# effect; left out of the sanitizer run (label diagnose_indep). The dyno
+# cases take 2-7 minutes each: `none` and `compressibility` run in make
+# test (the two that pass), the others with `ctest -L diagnose_dyno`
+# (seal_friction names a false second cause, cavitation the wrong one:
+# docs/diagnose.md).
 foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
              dyno:none:1 dyno:seal_friction:1 dyno:compressibility:1
              dyno:cavitation:1 dyno:thermal:1)
@@ -235,13 +238,13 @@ foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep_case.sh
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON}
                    ${kind} ${effect} ${seed})
-  if(kind STREQUAL "dyno")
+  if(kind STREQUAL "dyno" AND NOT effect MATCHES "^(none|compressibility)$")
     set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
                          LABELS "diagnose;diagnose_indep;diagnose_dyno;slow"
                          TIMEOUT 3600)
   else()
     set_tests_properties(diagnose_indep_${kind}_${effect} PROPERTIES
-                         LABELS "diagnose;diagnose_indep" TIMEOUT 1800)
+                         LABELS "diagnose;diagnose_indep" TIMEOUT 2400)
   endif()
 endforeach()
 add_test(NAME diagnose_confusion
