@@ -72,19 +72,27 @@ int dm_fit_logscale(const dm_fit_param *f) {
   return f->min > 0 && f->max >= 100 * f->min;
 }
 
+/* The fit's coordinate z in [0, 1] over f's range and back: linear, or in
+ * the logarithm (lg). */
+static double fit_theta_of(const dm_fit_param *f, int lg, double z) {
+  if (lg)
+    return exp(log(f->min) + z * (log(f->max) - log(f->min)));
+  return f->min + z * (f->max - f->min);
+}
+
+static double fit_z_raw(const dm_fit_param *f, int lg, double theta) {
+  return lg ? (log(theta) - log(f->min)) / (log(f->max) - log(f->min))
+            : (theta - f->min) / (f->max - f->min);
+}
+
 double dm_fit_inside(const dm_fit_param *f, double v, double margin) {
   int lg = dm_fit_logscale(f);
-  double a = lg ? log(f->min) : f->min, b = lg ? log(f->max) : f->max;
-  double z = ((lg ? log(fmax(v, f->min)) : v) - a) / (b - a);
-  z = fmin(fmax(z, margin), 1.0 - margin);
-  return lg ? exp(a + z * (b - a)) : a + z * (b - a);
+  double z = fit_z_raw(f, lg, lg ? fmax(v, f->min) : v);
+  return fit_theta_of(f, lg, fmin(fmax(z, margin), 1.0 - margin));
 }
 
 static double fit_theta(const fit_ctx *cx, size_t k, double z) {
-  const dm_fit_param *f = &cx->pb->e->free[k];
-  if (cx->logscale[k])
-    return exp(log(f->min) + z * (log(f->max) - log(f->min)));
-  return f->min + z * (f->max - f->min);
+  return fit_theta_of(&cx->pb->e->free[k], cx->logscale[k], z);
 }
 
 static double fit_dtheta_dz(const fit_ctx *cx, size_t k, double z) {
@@ -95,10 +103,7 @@ static double fit_dtheta_dz(const fit_ctx *cx, size_t k, double z) {
 }
 
 static double fit_z_of(const fit_ctx *cx, size_t k, double theta) {
-  const dm_fit_param *f = &cx->pb->e->free[k];
-  double z = cx->logscale[k]
-                 ? (log(theta) - log(f->min)) / (log(f->max) - log(f->min))
-                 : (theta - f->min) / (f->max - f->min);
+  double z = fit_z_raw(&cx->pb->e->free[k], cx->logscale[k], theta);
   return fmin(fmax(z, FIT_Z_EDGE), 1.0 - FIT_Z_EDGE);
 }
 
