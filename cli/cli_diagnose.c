@@ -36,6 +36,20 @@ static const char *diag_unit(const dm_diagnosis *dg) {
   return dg->s.e.n_compare == 1 ? dg->s.e.compare[0].unit : "(scaled)";
 }
 
+/* What the candidate table says after a candidate's gain: that it wins,
+ * or why a gain does not count. */
+static const char *diag_mark(const dm_candidate *c) {
+  if (c->wins)
+    return "  wins";
+  if (c->effect_at_bound)
+    return "  (an effect parameter on its bound: it stands in for something "
+           "else)";
+  if (c->null_inside)
+    return "  (its effect is within the interval of none: the gain is the "
+           "refit's)";
+  return "";
+}
+
 static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
   const dm_study *s = &dg->s;
   const char *u = diag_unit(dg);
@@ -58,13 +72,7 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     }
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", dm_effects[k].id,
            r->rms_train, r->rms_holdout, r->bic, k ? 100.0 * c->gain : 0.0,
-           k && c->wins ? "  wins"
-           : k && c->effect_at_bound
-               ? "  (an effect parameter on its bound: it stands in for "
-                 "something else)"
-           : k && c->null_inside ? "  (its effect is within the interval of "
-                                   "none: the gain is the refit's)"
-                                 : "");
+           k ? diag_mark(c) : "");
   }
   for (size_t k = 1; dg->cause && k < DM_EFFECT_COUNT; k++) {
     const dm_candidate *c = &dg->second[k];
@@ -73,14 +81,7 @@ static void diag_print(const dm_diagnosis *dg, const cli_diag_sig *sig) {
     char nm[64];
     snprintf(nm, sizeof nm, "+ %s", dm_effects[k].id);
     printf("  %-18s %12.4g %14.4g %12.1f %7.1f%%%s\n", nm, c->fit.rms_train,
-           c->fit.rms_holdout, c->fit.bic, 100.0 * c->gain,
-           c->wins ? "  wins"
-           : c->effect_at_bound
-               ? "  (an effect parameter on its bound: it stands in for "
-                 "something else)"
-           : c->null_inside ? "  (its effect is within the interval of none: "
-                              "the gain is the refit's)"
-                            : "");
+           c->fit.rms_holdout, c->fit.bic, 100.0 * c->gain, diag_mark(c));
   }
   if (!dg->base.converged)
     printf("the baseline fit did NOT converge in %d iterations: the verdict "
