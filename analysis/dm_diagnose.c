@@ -63,6 +63,17 @@ typedef struct diag_ctx {
   pthread_mutex_t lock; /* the count and the progress calls */
 } diag_ctx;
 
+/* The user's --set values in a new array with room for `extra` more after
+ * them; *ns is the count so far. NULL when out of memory. */
+static const char **diag_sets(const dm_diagnose_opts *o, size_t extra,
+                              size_t *ns) {
+  const char **sets = calloc(o->n_sets + extra + 1, sizeof *sets);
+  *ns = 0;
+  for (size_t i = 0; sets && i < o->n_sets; i++)
+    sets[(*ns)++] = o->sets[i];
+  return sets;
+}
+
 /* One progress call, under the lock when threads share it. */
 static void diag_say(const dm_diagnose_opts *o, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
@@ -91,15 +102,13 @@ static double diag_screen(const diag_ctx *cx, const dm_candidate *c,
   size_t n_t = 0;
   for (size_t k = 0; k < e->n_free; k++)
     n_t += e->free[k].n_targets;
-  const char **sets = calloc(cx->o->n_sets + n_t + 1, sizeof *sets);
+  size_t ns, b = 0;
+  const char **sets = diag_sets(cx->o, n_t, &ns);
   char *buf = calloc(n_t + 1, 320);
   unsigned char scan[64];
   double h = NAN;
   if (!e1.free || !sets || !buf)
     goto done;
-  size_t ns = 0, b = 0;
-  for (size_t i = 0; i < cx->o->n_sets; i++)
-    sets[ns++] = cx->o->sets[i];
   e1.n_free = 0;
   for (size_t k = 0; k < e->n_free; k++) {
     const dm_fit_param *f = &e->free[k];
@@ -177,8 +186,8 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
                 dm_diagnose_is_effect_param(c->effect_params, s.e.free[i].name);
     /* the cost is bounded: a simulation far slower than the baseline's
      * fails (a trial point is then rejected, a start ends the candidate) */
-    const char **sets = calloc(cx->o->n_sets + 1, sizeof *sets);
-    size_t ns = 0;
+    size_t ns;
+    const char **sets = diag_sets(cx->o, 1, &ns);
     if (!sets) {
       dm_study_free(&s);
       snprintf(c->reason, sizeof c->reason, "out of memory");
@@ -186,8 +195,6 @@ static void diag_fit_one(const diag_ctx *cx, dm_candidate *c) {
     }
     if (cx->cap)
       sets[ns++] = cx->cap;
-    for (size_t i = 0; i < cx->o->n_sets; i++)
-      sets[ns++] = cx->o->sets[i];
     dm_fit_problem pb = {.model = s.model,
                          .scan = isfinite(h1) ? NULL : scan,
                          .e = &s.e,
@@ -445,17 +452,15 @@ static double diag_drive_effect(const dm_diagnosis *dg,
   size_t n_t = 0;
   for (size_t k = 0; k < e.n_free; k++)
     n_t += e.free[k].n_targets;
-  const char **sets = calloc(o->n_sets + 1, sizeof *sets);
+  size_t ns, b = 0;
+  const char **sets = diag_sets(o, 1, &ns);
   const char **tg = calloc(n_t + 1, sizeof *tg);
   double *val = calloc(n_t + 1, sizeof *val);
   double **pr = calloc(e.n_compare, sizeof *pr);
   double ss = 0, n = 0;
   int ok = sets && tg && val && pr;
-  size_t ns = 0, b = 0;
   char rtol[64];
   snprintf(rtol, sizeof rtol, "solver.rtol=%.3g", dg->rtol);
-  for (size_t i = 0; ok && i < o->n_sets; i++)
-    sets[ns++] = o->sets[i];
   if (ok)
     sets[ns++] = rtol;
   for (size_t k = 0; ok && k < e.n_free; k++)
