@@ -15,23 +15,10 @@ damper=$1 root=$2 py=$3 kind=$4 effects=$5 seed=$6
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$py" -W ignore "$root/tests/diagnose/indep/gen.py" "$kind" "$effects" "$seed" "$out" || exit 1
-# a dyno's drawing: the bore, the rod, the volumes and the gas charge as
-# filled, as a user sets them (the fit starts at that charge)
-# (the compression oil split between the piston's and the floating
-# piston's walls: the latter 8 mm of bore)
+. "$root/tests/diagnose/drawing.sh"
 set --
-if [ -f "$out/spec.txt" ]; then
-  eval "$(awk '{ v[$1] = $2 } END { pi = 3.141592653589793
-    Ap = pi * v["bore"]^2 / 4; Ar = pi * v["rod"]^2 / 4; Vf = Ap * 0.008
-    printf "set -- --set rebound.A=%.6gm^2 --set rebound.V0=%.6gm^3", Ap - Ar, v["rebound_volume"]
-    printf " --set comp_p.A=%.6gm^2 --set comp_p.V0=%.6gm^3", Ap, v["compression_volume"] - Vf
-    printf " --set comp_f.A=%.6gm^2 --set comp_f.V0=%.6gm^3 --set gas.A=%.6gm^2", Ap, Vf, Ap
-    printf " --set gas.V0=%.6gm^3 --set leakage.D=%.6gm", v["gas_volume"], v["bore"]
-    for (i = split("rebound comp_p comp_f gas", c, " "); i > 0; i--)
-      printf " --set %s.p0=%.6gPa", c[i], v["gas_charge"]
-    printf "\n" }' "$out/spec.txt")"
-  echo "drawing: $*"
-fi
+indep_drawing "$out/spec.txt"
+[ $# -eq 0 ] || echo "drawing: $*"
 "$damper" diagnose "$root/examples/diagnose/$kind.yaml" --data "$out/data_1.csv" \
   --data "$out/data_2.csv" --data "$out/data_3.csv" -o "$out/d" "$@" >"$out/log" 2>&1
 rc=$?

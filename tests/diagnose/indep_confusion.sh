@@ -4,8 +4,8 @@
 #   indep_confusion.sh DAMPER ROOT PYTHON [N] [CASES...]
 # CASES are kind:effects (effects joined by '+' for two at once); default:
 # every single effect on bench and dyno, and three pairs. Seeds 100 + FIRST
-# .. 100 + N (FIRST from the environment, default 1); -j from JOBS (default
-# 1: one diagnosis at a time, each on all cores). Prints one row per case
+# .. 100 + N (FIRST from the environment, default 1); each diagnosis runs
+# with -j JOBS (from the environment, default 2). Prints one row per case
 # (counts of each verdict), how often each effect's parameter was within
 # its stated 95 % uncertainty, and the time per case; fails when fewer than
 # 95 % of the cases are named right or `none` is named for a hidden effect.
@@ -17,14 +17,17 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 : >"$tmp/results"
 : >"$tmp/params"
+. "$root/tests/diagnose/drawing.sh"
 for c in $cases; do
   kind=${c%%:*} effects=${c#*:}
   s=${FIRST:-1}
   while [ "$s" -le "$n" ]; do
     d="$tmp/$kind-$effects-$s"
     "$py" -W ignore "$root/tests/diagnose/indep/gen.py" "$kind" "$effects" "$((100 + s))" "$d" >/dev/null 2>&1
+    set --
+    indep_drawing "$d/spec.txt"
     "$damper" diagnose "$root/examples/diagnose/$kind.yaml" --data "$d/data_1.csv" \
-      --data "$d/data_2.csv" --data "$d/data_3.csv" -o "$d/out" -q >/dev/null 2>&1
+      --data "$d/data_2.csv" --data "$d/data_3.csv" -o "$d/out" -q -j "${JOBS:-2}" "$@" >/dev/null 2>&1
     j="$d/out/diagnosis.json"
     got=$(sed -n 's/^  "causes": \[\(.*\)\],$/\1/p' "$j" 2>/dev/null | tr -d '" ' | tr ',' '\n' | sort | tr '\n' '+' | sed 's/+$//')
     [ -n "$got" ] || got=$(sed -n 's/^  "cause": "\([a-z_-]*\)",$/\1/p' "$j" 2>/dev/null)
