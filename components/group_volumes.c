@@ -6,6 +6,7 @@
 extern const dm_component_type dm_type_piston_chamber;
 extern const dm_component_type dm_type_gas_spring;
 extern const dm_component_type dm_type_gas_spring_thermal;
+extern const dm_component_type dm_type_gas_spring_heated;
 extern const dm_component_type dm_type_gas_reservoir;
 extern const dm_component_type dm_type_heat_capacity;
 extern const dm_component_type dm_type_thermal_conductance;
@@ -17,6 +18,7 @@ const dm_component_type *const dm_types_volumes[] = {
     &dm_type_piston_chamber,
     &dm_type_gas_spring,
     &dm_type_gas_spring_thermal,
+    &dm_type_gas_spring_heated,
     &dm_type_gas_reservoir,
     &dm_type_heat_capacity,
     &dm_type_thermal_conductance,

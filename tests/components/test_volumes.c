@@ -53,6 +53,36 @@ static void test_gas_stroke(const char *n_set, double n) {
   dm_runsim_free(&s);
 }
 
+/* ---- gas_spring_heated: the charge follows the port's temperature ----- */
+
+static void test_gas_heated(void) {
+  const char *paths[] = {"gas.p", "gas.V", "gas.T", "dyno.F"};
+  dm_runsim s;
+  int rc = dm_runsim_run(&s, MODELS "gas_heated.yaml", NULL, 0, paths, 4);
+  CHECK(rc == 0, "%s", s.err.msg);
+  const double A = 1e-3, V0 = 1e-4, p0 = 10e5, X = 1e-2, w = 2 * pi * 2;
+  double worst = 0, worst_T = 0, worst_F = 0;
+  for (size_t k = 0; k < s.n; k++) {
+    const double t = s.t[k], V = V0 - A * X * sin(w * t);
+    /* the law at the port's temperature as solved, and that temperature
+     * against the ramp (to the solver's tolerance: IDA interpolates the
+     * algebraic T between its steps, across the ramp's corner) */
+    const double T = dm_runsim_at(&s, k, 2);
+    const double p = p0 * pow(V0 / V, 1.2) * T / 298.15;
+    worst = fmax(worst, fabs(dm_runsim_at(&s, k, 0) - p) / p);
+    worst_T = fmax(worst_T, fabs(T - (298.15 + 40.0 * fmin(t, 1.0))));
+    /* the actuator holds the gas against its force p A */
+    worst_F = fmax(worst_F, fabs(dm_runsim_at(&s, k, 3) - p * A) / (p * A));
+  }
+  printf("gas_spring_heated over a 40 K ramp: max |p - p0 (V0/V)^n T/T_ref| / "
+         "p = %.2e, |T - ramp| = %.2e K, force %.2e\n",
+         worst, worst_T, worst_F);
+  CHECK(worst < 1e-7, "pressure off the heated polytrope: %g", worst);
+  CHECK(worst_T < 1e-3, "gas temperature is not the port's: %g K", worst_T);
+  CHECK(worst_F < 1e-6, "force is not p A: %g", worst_F);
+  dm_runsim_free(&s);
+}
+
 /* ---- gas_spring_thermal: limits and the loss at w tau = 1 -------------- */
 
 /* Work done on the gas over the last stroke cycle [J]. */
@@ -441,6 +471,7 @@ int main(void) {
   test_gas_stroke("gas.n=1", 1.0);
   test_gas_stroke("gas.n=1.4", 1.4);
   test_gas_thermal();
+  test_gas_heated();
   test_two_chambers();
   test_cavitation(NULL);
   test_cavitation("ch.x_air=0.005");
