@@ -70,6 +70,35 @@ static void test_oscillator(void) {
   dm_runsim_free(&s);
 }
 
+/* A preloaded spring: tension f0 + k x on the body pulls it to x_e =
+ * -f0/k, about which it swings: x = x_e + (x0 - x_e) cos wt. With f0 =
+ * -k x0 the body starts in equilibrium and stays there. */
+static void test_preload(void) {
+  const char *paths[] = {"body.a.x"};
+  const double w = 2 * M_PI, k = w * w, x0 = 0.01;
+  const double f0s[] = {0.2, -k * x0};
+  for (int c = 0; c < 2; c++) {
+    char set[64];
+    snprintf(set, sizeof set, "spring.f0=%.17gN", f0s[c]);
+    const char *sets[] = {set, "solver.t_end=2s"};
+    dm_runsim s;
+    int rc = dm_runsim_run(&s, MODELS "mass_spring.yaml", sets, 2, paths, 1);
+    CHECK(rc == 0, "%s", s.err.msg);
+    const double xe = -f0s[c] / k;
+    double worst = 0;
+    for (size_t j = 0; j < s.n; j++)
+      worst = fmax(worst, fabs(dm_runsim_at(&s, j, 0) -
+                               (xe + (x0 - xe) * cos(w * s.t[j]))));
+    printf("preloaded spring f0 = %g N: max |x - (x_e + (x0 - x_e) cos wt)| "
+           "= %.3g m\n",
+           f0s[c], worst);
+    /* two periods of BDF phase error: 200 rtol of the swing's amplitude */
+    CHECK(worst <= 200 * 1e-8 * fabs(x0 - xe), "f0 = %g N: error %g m", f0s[c],
+          worst);
+    dm_runsim_free(&s);
+  }
+}
+
 static void test_drain(void) {
   const char *paths[] = {"chamber.p", "tube.Q", "tank.Q", "upper.p"};
   dm_runsim s;
@@ -138,6 +167,7 @@ int main(void) {
   test_dyno_damper();
   test_msd();
   test_oscillator();
+  test_preload();
   test_drain();
   test_fill();
   return dm_test_end();
