@@ -12,7 +12,8 @@
  *   p     = p0 (V(x0) / V)^n (T / T_ref)       the charge p0 at T_ref
  *   F[1]  = 0                                  it draws no heat (its heat
  *           capacity, m c_v ~ 0.1 J/K, is far below the oil's)
- * See docs/components/gas_spring.md and docs/components/gas_spring_heated.md. */
+ * See docs/components/gas_spring.md and docs/components/gas_spring_heated.md.
+ */
 #include <math.h>
 
 #include "dm_component.h"
