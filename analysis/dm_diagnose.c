@@ -120,7 +120,7 @@ static double diag_screen(const diag_ctx *cx, const dm_candidate *c,
     /* held at its initial value: the baseline's fit, as the candidate
      * file says; a per-group copy only on its group's files would need
      * per-file sets, so a grouped parameter ends the screening */
-    if (f->group1)
+    if (f->group1 || f->file1)
       goto done;
     for (size_t t = 0; t < f->n_targets; t++, b++) {
       snprintf(buf + 320 * b, 320, "%s=%.17g", f->targets[t], f->initial);

@@ -11,14 +11,19 @@
 #include "dm_simexp.h"
 
 /* Restrictions and their variants with a heat port (viscosity at the
- * port's temperature, dissipated power into it). */
+ * port's temperature, dissipated power into it), and the gas spring at the
+ * oil's temperature (a charge 13 % higher after 40 K; the last entry: it
+ * alone does not make the candidate apply). */
 static const char *const effects_thermal_swap[][2] = {
     {"bleed", "bleed_thermal"},
     {"annular_leakage", "annular_leakage_thermal"},
     {"orifice", "orifice_thermal"},
     {"laminar_restriction", "laminar_restriction_thermal"},
     {"check_valve", "check_valve_thermal"},
-    {"shim_stack", "shim_stack_thermal"}};
+    {"shim_stack", "shim_stack_thermal"},
+    {"gas_spring", "gas_spring_heated"}};
+#define EFFECTS_THERMAL_GAS                                                    \
+  (sizeof effects_thermal_swap / sizeof effects_thermal_swap[0] - 1)
 
 typedef struct effects_out {
   char comps[8192], conns[8192], fit[8192], exp[1024];
@@ -251,8 +256,9 @@ static int effect_thermal(effects_out *o) {
   const dm_model *m = o->m;
   char *why = o->why, *ep = o->ep;
   size_t wl = o->wl, el = o->el;
-  char heat[4096];
-  size_t hl = 0, n = 0;
+  char heat[4096], visc[4096];
+  size_t hl = 0, vl = 0, n = 0, nv = 0;
+  double B_mu = 0.0; /* the thermal variants' default */
   if (!dm_registry_find(reg, "heat_capacity") ||
       !dm_registry_find(reg, "thermal_conductance") ||
       !dm_registry_find(reg, "temperature_source")) {
@@ -270,7 +276,17 @@ static int effect_thermal(effects_out *o) {
         effects_add(o->comps, sizeof o->comps, &o->nc, "  %s: {type: %s}\n",
                     m->comps[ci].name, effects_thermal_swap[k][1]);
         effects_add(heat, sizeof heat, &hl, "%s.heat, ", m->comps[ci].name);
-        n++;
+        if (k != EFFECTS_THERMAL_GAS && nv < DM_EXP_MAX_TARGETS) {
+          const dm_component_type *ty =
+              dm_registry_find(reg, effects_thermal_swap[k][1]);
+          long pb = dm_type_find_param(ty, "B_mu");
+          if (pb >= 0) {
+            B_mu = ty->params[pb].def;
+            effects_add(visc, sizeof visc, &vl, "%s%s.B_mu", nv++ ? ", " : "",
+                        m->comps[ci].name);
+          }
+        }
+        n += k != EFFECTS_THERMAL_GAS;
       }
   if (!n) {
     snprintf(why, wl, "no restriction whose flow depends on viscosity");
@@ -291,8 +307,18 @@ static int effect_thermal(effects_out *o) {
                 "  effect_oil_node: [%seffect_oil.a]\n", heat);
     effects_add(o->exp, sizeof o->exp, &o->nx,
                 "  drive: {effect_oil.T: \"%s\"}\n", o->s->e.temp_col);
-    ep[0] = '\0';
-    (void)el;
+    /* how fast the viscosity falls with the temperature (the oil's
+     * viscosity index, rarely known: the Vogel law's default is one light
+     * damper oil); no null value, since the gas warms too */
+    if (nv) {
+      effects_add(o->fit, sizeof o->fit, &o->nf,
+                  "  thermal.B_mu: {targets: [%s], initial: %.17g, min: 0, "
+                  "max: 5000}\n",
+                  visc, B_mu);
+      snprintf(ep, el, "thermal.B_mu");
+    } else
+      ep[0] = '\0';
+    o->null = NAN;
     return 1;
   }
   /* the oil and the damper body as one heat capacity, cooled to the
@@ -308,6 +334,15 @@ static int effect_thermal(effects_out *o) {
   effects_add(o->fit, sizeof o->fit, &o->nf,
               "  thermal.C: {targets: [effect_oil.C], initial: 300, min: 5, "
               "max: 1e5}\n");
+  /* each file starts at its own temperature (the cycles of a warm-up run
+   * kept early, midway and late; a damper tested after another run):
+   * one start per file, up to 16 files */
+  if (o->s->n_data > 1 && o->s->n_data <= 16)
+    for (size_t f = 0; f < o->s->n_data; f++)
+      effects_add(o->fit, sizeof o->fit, &o->nf,
+                  "  thermal.T_start_%zu: {targets: [effect_oil.T0], "
+                  "initial: 298.15, min: 278.15, max: 423.15, file: %zu}\n",
+                  f + 1, f + 1);
   snprintf(ep, el, "thermal.C");
   o->null = INFINITY;
   return 1;
@@ -381,17 +416,26 @@ static int effect_compliance(effects_out *o) {
              "taken");
     return 0;
   }
-  /* the rod starts where the stroke starts, at the stroke's rate */
+  /* the rod starts where the stroke starts, at the stroke's rate, and
+   * the rig carries the damper's force there (the measured one: the gas
+   * force at rest), whatever its stiffness; unloaded, it would start
+   * every file with a ring-down */
   const dm_data *d = &s->data[0];
   double x0 = d->drive[0][0];
   size_t j = d->n > 6 ? 5 : d->n - 1;
   double v0 = (d->drive[0][j] - d->drive[0][0]) / (d->t[j] - d->t[0]);
+  double f0 = 0.0;
+  char fout[DM_MODEL_MAX_NAME + 3];
+  snprintf(fout, sizeof fout, "%s.F", comp);
+  for (size_t c = 0; c < s->e.n_compare && c < d->n_meas; c++)
+    if (strcmp(s->e.compare[c].output, fout) == 0)
+      f0 = -d->meas[c][0];
   effects_add(o->comps, sizeof o->comps, &o->nc,
               "  # the rig's stiffness between the actuator and the rod, "
               "whose eye and rod\n  # end are a small mass\n"
-              "  effect_rig: {type: spring, k: 2e5}\n"
+              "  effect_rig: {type: spring, k: 2e5, f0: %.17g}\n"
               "  effect_eye: {type: mass, m: 0.5, x0: %.17g, v0: %.17g}\n",
-              x0, v0);
+              isfinite(f0) ? f0 : 0.0, x0, v0);
   const dm_model_node *nd = &m->nodes[rod];
   /* With the rod free to move, a regularized Coulomb seal (tanh of the
    * velocity, a Stribeck drop) makes it chatter at every reversal and IDA

@@ -195,7 +195,8 @@ static int exp_value(const dm_ynode *map, const char *key, const char *unit,
 static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
                               const dm_ynode *v, dm_fit_param *f,
                               dm_error *err) {
-  static const char *const keys[] = {"initial", "min", "max", "targets", NULL};
+  static const char *const keys[] = {"initial", "min",  "max",
+                                     "targets", "file", NULL};
   int rc;
   if ((rc = dm_yaml_expect(v, DM_Y_MAP, "a fit parameter", err)) ||
       (rc = dm_yaml_check_keys(v, keys, "a fit parameter", err)))
@@ -256,6 +257,19 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
   if ((rc = exp_value(v, "min", f->unit, f->name, &f->min, err)) ||
       (rc = exp_value(v, "max", f->unit, f->name, &f->max, err)))
     return rc;
+  /* `file: F`: the value of the F-th data file only (1-based), e.g. the
+   * temperature a file of a warm-up run starts at */
+  const dm_ynode *fv = dm_yaml_get(v, "file");
+  if (fv) {
+    char *end = NULL;
+    long n1 = fv->kind == DM_Y_SCALAR ? strtol(fv->str, &end, 10) : 0;
+    if (!end || *end || n1 < 1 || n1 > 100000)
+      return dm_yaml_error(err, fv,
+                           "fit '%s': 'file' must be a data file's number "
+                           "(1 for the first --data)",
+                           f->name);
+    f->file1 = (size_t)n1;
+  }
   if (!(f->min < f->max))
     return dm_yaml_error(err, v, "fit '%s': min must be below max", f->name);
   if (!(f->initial >= f->min && f->initial <= f->max))
@@ -286,10 +300,12 @@ static int exp_parse_free(const dm_model *m, const dm_ynode *map,
     dm_fit_param *f = &e->free[e->n_free++];
     if ((rc = exp_parse_one_free(m, map->keys[i], map->items[i], f, err)))
       return rc;
+    /* a target fitted twice only as the values of different files */
     for (size_t j = 0; j < i; j++)
       for (size_t a = 0; a < f->n_targets; a++)
         for (size_t b = 0; b < e->free[j].n_targets; b++)
-          if (strcmp(f->targets[a], e->free[j].targets[b]) == 0)
+          if (strcmp(f->targets[a], e->free[j].targets[b]) == 0 &&
+              !(f->file1 && e->free[j].file1 && f->file1 != e->free[j].file1))
             return dm_yaml_error(err, f->where,
                                  "fit: '%s' is already fitted as '%s'",
                                  f->targets[a], e->free[j].name);

@@ -15,6 +15,8 @@
  *     valve.Cd: {initial: 0.7, min: 0.3, max: 1}
  *     p_release: {targets: [a.p_vap, b.p_vap], initial: 50 kPa,
  *                 min: 2 kPa, max: 3 bar}      # one value, several params
+ *     T_start_2: {targets: [oil.T0], initial: 25 degC, min: 0 degC,
+ *                 max: 150 degC, file: 2}      # the 2nd data file's only
  *
  * Each compared signal also gets a sensor offset fitted with it, unless
  * `offset: false`. */
@@ -72,6 +74,8 @@ typedef struct dm_fit_param {
   /* 0: one value for every file; g + 1: this copy is the value of the
    * files of data group g only (dm_group_apply) */
   size_t group1;
+  /* 0: every file; f + 1: the value of data file f only (`file: F`) */
+  size_t file1;
 } dm_fit_param;
 
 typedef struct dm_experiment {

@@ -130,6 +130,9 @@ static void fit_task(fit_ctx *cx, size_t s, size_t f) {
     /* a per-group copy sets its targets only on its group's files */
     if (e->free[k].group1 && e->free[k].group1 - 1 != pb->data[f].group)
       th = NAN;
+    /* a per-file value only on its file */
+    if (e->free[k].file1 && e->free[k].file1 - 1 != f)
+      th = NAN;
     for (size_t t = 0; t < e->free[k].n_targets; t++)
       v[cx->tgt0[k] + t] = th;
   }
@@ -735,6 +738,14 @@ int dm_fit_default_starts(size_t n_free) {
 }
 
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
+  for (size_t k = 0; k < pb->e->n_free; k++)
+    if (pb->e->free[k].file1 > pb->n_data)
+      return dm_yaml_error(err, pb->e->free[k].where,
+                           "fit '%s': 'file: %zu', but there %s %zu data "
+                           "file%s",
+                           pb->e->free[k].name, pb->e->free[k].file1,
+                           pb->n_data == 1 ? "is" : "are", pb->n_data,
+                           pb->n_data == 1 ? "" : "s");
   fit_ctx cx = {0};
   int rc = fit_alloc(&cx, pb, err);
   size_t n_pred = pb->n_data * pb->e->n_compare;

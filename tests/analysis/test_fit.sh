@@ -81,6 +81,23 @@ m1=$(sed -n 's/.*"params": {"tube.mu\[thin\]": \([^,]*\),.*/\1/p' outg2/fit.json
 m2=$(sed -n 's/.*"tube.mu\[thick\]": \([^,]*\),.*/\1/p' outg2/fit.json | head -1)
 expect "mu[thin] $m1 is the first group's 0.031" awk -v a="$m1" 'BEGIN { exit !(a > 0.0295 && a < 0.0325) }'
 expect "mu[thick] $m2 is the second group's 0.05" awk -v a="$m2" 'BEGIN { exit !(a > 0.0485 && a < 0.0515) }'
+# per file (`file: F`): the same two data sets, mu of the first file and mu
+# of the second as two entries on the one target
+sed 's/^  tube.mu: {\(.*\)}$/  mu_1: {targets: [tube.mu], \1, file: 1}\
+  mu_2: {targets: [tube.mu], \1, file: 2}/' m.yaml >pf.yaml
+"$damper" fit pf.yaml --data data.csv --data data_b.csv -o outpf >pf.log 2>&1
+expect "a per-file fit exits 0" [ $? -eq 0 ] || cat pf.log
+p1=$(sed -n 's/.*"params": {"mu_1": \([^,]*\),.*/\1/p' outpf/fit.json)
+p2=$(sed -n 's/.*"params": {[^}]*"mu_2": \([^,]*\),.*/\1/p' outpf/fit.json)
+expect "mu_1 $p1 is the first file's 0.031" awk -v a="$p1" 'BEGIN { exit !(a > 0.0295 && a < 0.0325) }'
+expect "mu_2 $p2 is the second file's 0.05" awk -v a="$p2" 'BEGIN { exit !(a > 0.0485 && a < 0.0515) }'
+check "a per-file value for a file not given" 1 \
+  "damper: $tmp/pf.yaml:$(grep -n '^  mu_2:' pf.yaml | cut -d: -f1):3: fit 'mu_2': 'file: 2', but there is 1 data file" \
+  "$damper" fit pf.yaml --data data.csv
+sed 's/file: 2}/file: 0}/' pf.yaml >pf0.yaml
+check "file: 0" 1 \
+  "damper: $tmp/pf0.yaml:$(grep -n '^  mu_2:' pf0.yaml | cut -d: -f1):$(grep '^  mu_2:' pf0.yaml | awk '{ print index($0, "file: 0") + 6 }'): fit 'mu_2': 'file' must be a data file's number (1 for the first --data)" \
+  "$damper" fit pf0.yaml --data data.csv
 expect "fitted.yaml runs" "$damper" run out/fitted.yaml -q -o f.csv
 expect "fitted.yaml holds the value" grep -q "mu: $(echo "$mu" | cut -c1-6)" out/fitted.yaml
 # the traces: measured, model (with its offset) and residual per sample;
