@@ -247,6 +247,18 @@ foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
                          LABELS "diagnose;diagnose_indep" TIMEOUT 2400)
   endif()
 endforeach()
+# The warm-up run: three cycles each of three 100-cycle runs heating by
+# 40 K, diagnosed with the measured temperature driving the thermal
+# candidate (dyno_T) and without it (dyno); 5-10 minutes each.
+foreach(model dyno_T dyno)
+  add_test(NAME diagnose_indep_heat_${model}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/indep_heat.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON}
+                   1 ${model})
+  set_tests_properties(diagnose_indep_heat_${model} PROPERTIES
+                       LABELS "diagnose;diagnose_indep;diagnose_dyno;slow"
+                       TIMEOUT 3600)
+endforeach()
 add_test(NAME diagnose_confusion
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/confusion.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} 10)
