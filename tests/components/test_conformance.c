@@ -15,8 +15,22 @@
 #include "dm_builtin.h"
 #include "dm_dae.h"
 
-/* A value for a required parameter, chosen by its unit. */
-static double conf_example(const dm_param_def *p) {
+/* Required parameters whose unit alone gives no usable example: a release
+ * pressure of 1 Pa would put the switch far from the nominal 1e5 Pa that
+ * the random points sample around. */
+static const struct {
+  const char *type, *param;
+  double v;
+} conf_overrides[] = {
+    {"gas_release", "p_rel", 8e4},
+};
+
+/* A value for a required parameter of type t, chosen by its unit. */
+static double conf_example(const dm_component_type *t, const dm_param_def *p) {
+  for (size_t k = 0; k < sizeof conf_overrides / sizeof conf_overrides[0]; k++)
+    if (strcmp(t->name, conf_overrides[k].type) == 0 &&
+        strcmp(p->name, conf_overrides[k].param) == 0)
+      return conf_overrides[k].v;
   double v = 1.0;
   if (strcmp(p->unit, "m^2") == 0)
     v = 1e-5;
@@ -60,7 +74,7 @@ static int conf_model(const dm_component_type *t, const char *path) {
       }
       fprintf(f, "    %s: \"%.*s\"\n", p->name, (int)(q1 - q0 - 1), q0 + 1);
     } else if (p->flags & DM_PARAM_REQUIRED)
-      fprintf(f, "    %s: %.17g\n", p->name, conf_example(p));
+      fprintf(f, "    %s: %.17g\n", p->name, conf_example(t, p));
   }
   fprintf(f, "connections:\n");
   for (size_t k = 0; k < t->n_ports; k++)
