@@ -251,6 +251,95 @@ static int effect_cavitation(effects_out *o) {
   return 1;
 }
 
+/* The node of port `port` of component ci (-1: none). */
+static long effects_port_node(const dm_model *m, size_t ci, size_t port) {
+  for (size_t ni = 0; ni < m->n_nodes; ni++)
+    for (size_t i = 0; i < m->nodes[ni].n_ports; i++)
+      if (m->nodes[ni].ports[i].comp == ci &&
+          m->nodes[ni].ports[i].port == port)
+        return (long)ni;
+  return -1;
+}
+
+/* Air out of solution: a gas_release on the node of every oil chamber (its
+ * liquid volume and oil as the chamber's), with one release pressure and
+ * one absorption time over them all. Below the release pressure the gas
+ * comes out within milliseconds and holds the pressure there; above it, it
+ * dissolves back over a fraction of a second, so the chamber carries a
+ * cushion past the reversal (vapour, the `cavitation` candidate, collapses
+ * at once). */
+static int effect_gas_release(effects_out *o) {
+  const dm_model *m = o->m;
+  char rel[4096], abs_[4096], on[DM_EFFECT_MAX_NODES];
+  size_t rl = 0, al = 0, n = 0;
+  if (!dm_registry_find(o->reg, "gas_release")) {
+    snprintf(o->why, o->wl, "the gas_release type is not available");
+    return 0;
+  }
+  unsigned char *sel = calloc(m->n_comps ? m->n_comps : 1, 1);
+  if (!sel)
+    return -DM_ENOMEM;
+  memset(on, 0, sizeof on);
+  for (size_t ci = 0; ci < m->n_comps && n < DM_EXP_MAX_TARGETS; ci++) {
+    const dm_model_comp *c = &m->comps[ci];
+    long ni = effects_port_node(m, ci, 0);
+    if (!effects_is(m, ci, "piston_chamber") || strchr(c->name, '.') ||
+        ni < 0 || ni >= DM_EFFECT_MAX_NODES)
+      continue;
+    char name[DM_MODEL_MAX_NAME + 16];
+    snprintf(name, sizeof name, "effect_gas_%s", c->name);
+    if (!effects_name_free(m, name))
+      continue;
+    static const char *const oil[] = {"K", "p_ref", "p_vap", "dp_cav"};
+    double v[4];
+    for (size_t k = 0; k < 4; k++) {
+      long pk = dm_type_find_param(c->type, oil[k]);
+      v[k] = pk >= 0 ? c->p[pk] : NAN;
+    }
+    long pv = dm_type_find_param(c->type, "V0");
+    if (pv < 0 || !(c->p[pv] > 0) || !isfinite(v[0]) || !isfinite(v[1]))
+      continue;
+    effects_add(o->comps, sizeof o->comps, &o->nc,
+                "  %s: {type: gas_release, p_rel: 50 kPa, V_l: %.17g, "
+                "tau_rel: 2 ms, tau_abs: 0.3 s, K: %.17g, p_ref: %.17g, "
+                "p_vap: %.17g, dp_cav: %.17g}\n",
+                name, c->p[pv], v[0], v[1], v[2], v[3]);
+    effects_add(rel, sizeof rel, &rl, "%s%s.p_rel", n ? ", " : "", name);
+    effects_add(abs_, sizeof abs_, &al, "%s%s.tau_abs", n ? ", " : "", name);
+    on[ni] = 1;
+    sel[ci] = 1;
+    n++;
+  }
+  if (!n) {
+    free(sel);
+    snprintf(o->why, o->wl, "no oil chamber to release gas into");
+    return 0;
+  }
+  /* each node once, with every chamber's gas on it */
+  for (size_t ni = 0; ni < m->n_nodes && ni < DM_EFFECT_MAX_NODES; ni++) {
+    if (!on[ni])
+      continue;
+    char extra[2048];
+    size_t xl = 0;
+    for (size_t ci = 0; ci < m->n_comps; ci++)
+      if (sel[ci] && effects_port_node(m, ci, 0) == (long)ni)
+        effects_add(extra, sizeof extra, &xl, "%seffect_gas_%s.a",
+                    xl ? ", " : "", m->comps[ci].name);
+    effects_node(o, m, (long)ni, extra);
+  }
+  free(sel);
+  effects_add(o->fit, sizeof o->fit, &o->nf,
+              "  gas_release.p_rel: {targets: [%s], initial: 50 kPa, min: "
+              "5 kPa, max: 0.99 atm}\n"
+              "  gas_release.tau_abs: {targets: [%s], initial: 0.3 s, min: "
+              "10 ms, max: 30 s}\n",
+              rel, abs_);
+  snprintf(o->ep, o->el, "gas_release.p_rel, gas_release.tau_abs");
+  /* no release below any pressure a chamber reaches */
+  o->null = 0.0;
+  return 1;
+}
+
 static int effect_thermal(effects_out *o) {
   const dm_registry *reg = o->reg;
   const dm_model *m = o->m;
@@ -480,9 +569,11 @@ const dm_effect dm_effects[DM_EFFECT_COUNT] = {
      "low effective bulk modulus: entrained air in the oil, or a compliant "
      "volume ahead of the valve",
      effect_compressibility},
-    {"cavitation",
-     "chamber pressure held at the gas-release (cavitation) pressure",
+    {"cavitation", "chamber pressure held at the vapour (cavitation) pressure",
      effect_cavitation},
+    {"gas_release",
+     "air out of the oil below a release pressure, dissolving back slowly",
+     effect_gas_release},
     {"thermal",
      "the oil warms with the dissipated power and its viscosity falls",
      effect_thermal},

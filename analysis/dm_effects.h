@@ -13,7 +13,9 @@
 #include "dm_fit.h"
 #include "dm_study.h"
 
-#define DM_EFFECT_COUNT 7
+#define DM_EFFECT_COUNT 8
+/* nodes a candidate may add components to */
+#define DM_EFFECT_MAX_NODES 256
 
 struct effects_out;
 /* One entry of the table of candidates: its id, its physics in one line,
@@ -25,7 +27,7 @@ typedef struct dm_effect {
   int (*write)(struct effects_out *o);
 } dm_effect;
 
-/* none, disc_friction, compressibility, cavitation, thermal,
+/* none, disc_friction, compressibility, cavitation, gas_release, thermal,
  * seal_friction, compliance */
 extern const dm_effect dm_effects[DM_EFFECT_COUNT];
 

@@ -230,7 +230,7 @@ endforeach()
 # docs/diagnose.md).
 foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
              dyno:none:1 dyno:seal_friction:1 dyno:compressibility:1
-             dyno:cavitation:1 dyno:thermal:1)
+             dyno:gas_release:1 dyno:thermal:1)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 kind)
   list(GET parts 1 effect)

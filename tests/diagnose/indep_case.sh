@@ -16,8 +16,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$py" -W ignore "$root/tests/diagnose/indep/gen.py" "$kind" "$effects" "$seed" "$out" || exit 1
 . "$root/tests/diagnose/drawing.sh"
-set --
-indep_drawing "$out/spec.txt"
+eval "$(indep_drawing "$out/spec.txt")"
 [ $# -eq 0 ] || echo "drawing: $*"
 "$damper" diagnose "$root/examples/diagnose/$kind.yaml" --data "$out/data_1.csv" \
   --data "$out/data_2.csv" --data "$out/data_3.csv" -o "$out/d" "$@" >"$out/log" 2>&1

@@ -12,7 +12,7 @@
 set -u
 damper=$1 root=$2 py=$3 n=${4:-10}
 shift 4 2>/dev/null || shift $#
-cases=${*:-"bench:none bench:disc_friction bench:compressibility bench:disc_friction+compressibility dyno:none dyno:seal_friction dyno:compressibility dyno:cavitation dyno:thermal dyno:seal_friction+compressibility dyno:seal_friction+thermal"}
+cases=${*:-"bench:none bench:disc_friction bench:compressibility bench:disc_friction+compressibility dyno:none dyno:seal_friction dyno:compressibility dyno:gas_release dyno:thermal dyno:seal_friction+compressibility dyno:seal_friction+thermal"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 : >"$tmp/results"
@@ -24,8 +24,7 @@ for c in $cases; do
   while [ "$s" -le "$n" ]; do
     d="$tmp/$kind-$effects-$s"
     "$py" -W ignore "$root/tests/diagnose/indep/gen.py" "$kind" "$effects" "$((100 + s))" "$d" >/dev/null 2>&1
-    set --
-    indep_drawing "$d/spec.txt"
+    eval "$(indep_drawing "$d/spec.txt")"
     "$damper" diagnose "$root/examples/diagnose/$kind.yaml" --data "$d/data_1.csv" \
       --data "$d/data_2.csv" --data "$d/data_3.csv" -o "$d/out" -q -j "${JOBS:-2}" "$@" >/dev/null 2>&1
     j="$d/out/diagnosis.json"

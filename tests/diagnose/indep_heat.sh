@@ -21,8 +21,7 @@ w="$root/tests/diagnose/indep/window.py"
 "$py" "$w" "$out/run/data_1.csv" "$out/data_1.csv" 2 3 &&
   "$py" "$w" "$out/run/data_2.csv" "$out/data_2.csv" 48 3 &&
   "$py" "$w" "$out/run/data_3.csv" "$out/data_3.csv" 96 3 || exit 1
-set --
-indep_drawing "$out/run/spec.txt"
+eval "$(indep_drawing "$out/run/spec.txt")"
 "$damper" diagnose "$root/examples/diagnose/$model.yaml" --data "$out/data_1.csv" \
   --data "$out/data_2.csv" --data "$out/data_3.csv" -o "$out/d" "$@" >"$out/log" 2>&1
 rc=$?

@@ -6,7 +6,8 @@
 KIND    bench | dyno
 EFFECTS none, one effect, or two joined by '+':
         bench: disc_friction, compressibility
-        dyno:  seal_friction, compressibility, cavitation, thermal, compliance
+        dyno:  seal_friction, compressibility, gas_release (alias cavitation),
+               thermal, compliance
 
 Writes OUTDIR/data_1.csv .. data_3.csv and OUTDIR/truth.txt.
 
@@ -29,7 +30,7 @@ BAR = 1e5
 LPM = 1e-3 / 60.0  # 1 l/min in m^3/s
 
 BENCH_EFFECTS = ("disc_friction", "compressibility")
-DYNO_EFFECTS = ("seal_friction", "compressibility", "cavitation", "thermal",
+DYNO_EFFECTS = ("seal_friction", "compressibility", "gas_release", "thermal",
                 "compliance")
 
 
@@ -391,24 +392,24 @@ class Dyno:
         dp_r6 = rng.uniform(9e5, 16e5)        # rebound drop at 0.6 m/s
         dp_c6 = rng.uniform(3e5, 8e5)          # compression drop at 0.6 m/s
         dp_c6_cav = rng.uniform(5e5, 8e5)
-        if "cavitation" in effects:
+        if "gas_release" in effects:
             dp_c6 = dp_c6_cav
         self.g = g
         g["slope_r"], g["A_max_r"] = self._design(dp_r6, g["pcr_r"], g["A_sat_r"])
         g["slope_c"], g["A_max_c"] = self._design(dp_c6, g["pcr_c"], g["A_sat_c"])
         g["dp_r6"], g["dp_c6"] = dp_r6, dp_c6
-        # gas release (cavitation): release pressure, rates
+        # gas release (the cavitation of real dampers): release pressure, rates
         p_rel_c = rng.uniform(0.5e5, 0.95e5)
         p_rel_0 = rng.uniform(2e3, 5e3)
-        g["p_rel"] = p_rel_c if "cavitation" in effects else p_rel_0
+        g["p_rel"] = p_rel_c if "gas_release" in effects else p_rel_0
         g["k_rel"] = rng.uniform(300.0, 1000.0)
         g["k_abs"] = rng.uniform(2.0, 10.0)
         # gas charge (absolute, at mid-stroke and T_0): high enough to keep
-        # the rebound chamber above 2 bar at 0.6 m/s; with cavitation hidden
+        # the rebound chamber above 2 bar at 0.6 m/s; with gas_release hidden
         # low enough that it would fall below the release pressure
         lo = max(3e5, dp_c6 + 2.5e5)
         u = rng.uniform()
-        if "cavitation" in effects:
+        if "gas_release" in effects:
             g["p_g0"] = max(3e5, dp_c6 + g["p_rel"] - (0.8e5 + 1.2e5 * u))
         elif "compressibility" in effects:
             # free air shows at low pressures: a charge at most 3 bar above
@@ -727,8 +728,8 @@ class Dyno:
                 lines.append("seal_friction seal_friction.Fc %.6g" % g["Fc"])
             elif e == "compressibility":
                 lines.append("compressibility compressibility.x_air %.6g" % g["x_air"])
-            elif e == "cavitation":
-                lines.append("cavitation cavitation.p_vap %.6g" % g["p_rel"])
+            elif e == "gas_release":
+                lines.append("gas_release gas_release.p_rel %.6g" % g["p_rel"])
             elif e == "thermal":
                 lines.append("thermal thermal.C %.6g" % g["C_th"])
             elif e == "compliance":
@@ -758,7 +759,9 @@ def parse(argv):
         else:
             sys.exit("gen.py: unknown option " + a)
         i += 1
-    eff = [] if effects == "none" else effects.split("+")
+    # the gas release was called cavitation (as the vapour candidate is)
+    eff = [] if effects == "none" else [
+        "gas_release" if e == "cavitation" else e for e in effects.split("+")]
     allowed = BENCH_EFFECTS if kind == "bench" else DYNO_EFFECTS if kind == "dyno" else None
     if allowed is None:
         sys.exit("gen.py: KIND is bench or dyno")

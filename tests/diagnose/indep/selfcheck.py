@@ -18,11 +18,13 @@ failure.
   release) and stored in the released gas
 - dyno: signs: rebound (extension, x rising) pulls, compression pushes,
   the force at rest is the gas force on the rod
-- dyno: with cavitation hidden the rebound chamber holds at the release
+- dyno: with gas_release hidden the rebound chamber holds at the release
   pressure (and would fall below it without); without, it never reaches it
 - dyno: the temperature rises by the dissipated energy over the heat
   capacity (less cooling); heat program hits its target
 - the CSV headers and truth lines, and determinism of a seed
+- window.py: whole cycles from the stroke's lowest point, the time from 0,
+  the other columns as they were; too many cycles refused
 """
 
 import math
@@ -34,6 +36,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gen  # noqa: E402
+import window  # noqa: E402
 
 failures = 0
 
@@ -118,7 +121,7 @@ def cycle_energy(d, t, x, F, Z, vpk):
 def dyno_checks():
     opts = {"temperature": False, "cycles": 2, "heat": None}
     cases = ((1, []), (2, ["seal_friction"]), (3, ["compressibility"]),
-             (4, ["cavitation"]), (5, ["thermal"]), (6, ["compliance"]),
+             (4, ["gas_release"]), (5, ["thermal"]), (6, ["compliance"]),
              (7, ["seal_friction", "compressibility"]))
     for seed, eff in cases:
         name = "+".join(eff) or "none"
@@ -157,21 +160,21 @@ def dyno_checks():
               "dyno %s seed %d: rebound pulls (%.0f N), compression pushes (%.0f N)"
               % (name, seed, F[reb].mean(), F[com].mean()))
         pr_min = Z[0].min()
-        if "cavitation" in eff:
+        if "gas_release" in eff:
             p_rel = d.g["p_rel"]
             check(0.9 * p_rel < pr_min < 1.05 * p_rel,
-                  "dyno cavitation seed %d: rebound chamber holds at %.3f bar, release "
+                  "dyno gas_release seed %d: rebound chamber holds at %.3f bar, release "
                   "pressure %.3f bar" % (seed, pr_min / 1e5, p_rel / 1e5))
             # the same damper without gas release falls below it
             d.g["p_rel"] = 2e3
             t2, x2, F2, Z2 = d.simulate(vpk, 1)
             d.g["p_rel"] = p_rel
             check(Z2[0].min() < 0.9 * p_rel,
-                  "dyno cavitation seed %d: without release it would fall to %.3f bar"
+                  "dyno gas_release seed %d: without release it would fall to %.3f bar"
                   % (seed, Z2[0].min() / 1e5))
         else:
             check(pr_min > 1.5e5, "dyno %s seed %d: rebound chamber stays at %.2f bar "
-                  "(no cavitation)" % (name, seed, pr_min / 1e5))
+                  "(no gas release)" % (name, seed, pr_min / 1e5))
         if "thermal" in eff:
             g = d.g
             T = Z[8]
@@ -193,7 +196,7 @@ def dyno_checks():
 def output_checks():
     with tempfile.TemporaryDirectory() as tmp:
         for kind, eff, hdr in (("bench", "disc_friction", "time,Q [l/min],dp [bar]"),
-                               ("dyno", "seal_friction+cavitation", "time,x [mm],F [N],T [degC]")):
+                               ("dyno", "seal_friction+gas_release", "time,x [mm],F [N],T [degC]")):
             outs = []
             for k in range(2):
                 out = os.path.join(tmp, "%s%d" % (kind, k))
@@ -220,7 +223,33 @@ def output_checks():
             check(n == want_n, "%s: data_3.csv has %d samples (%d)" % (kind, n, want_n))
 
 
+def window_checks():
+    with tempfile.TemporaryDirectory() as tmp:
+        src, dst = os.path.join(tmp, "run.csv"), os.path.join(tmp, "w.csv")
+        t = np.arange(0, 5.0005, 1e-3)              # 10 cycles of 0.5 s
+        x = 10 * np.sin(2 * math.pi * 2 * t) + 3    # mm, mean 3
+        with open(src, "w") as f:
+            f.write("time,x [mm],F [N]\n")
+            for a, b in zip(t, x):
+                f.write("%.4f,%.6f,%.6f\n" % (a, b, 2 * a))
+        window.main(["window.py", src, dst, 4, 3])
+        w = np.loadtxt(dst, delimiter=",", skiprows=1)
+        # cycle k (1-based) starts at the k-th minimum: t = 0.375 + 0.5 (k - 1)
+        check(abs(w[0, 1] - (-7.0)) < 1e-4 and w[0, 0] == 0.0,
+              "window: starts at the stroke's lowest point, at time 0 (x %.4f)" % w[0, 1])
+        check(len(w) == 1501, "window: three cycles of 500 samples (%d rows)" % len(w))
+        check(abs(w[0, 2] - 2 * 1.875) < 1e-9,
+              "window: the other columns kept (F %.4f at 1.875 s)" % w[0, 2])
+        try:
+            window.main(["window.py", src, dst, 9, 3])
+            check(False, "window: 11 cycles of 9 refused")
+        except SystemExit as e:
+            check("has 9 whole cycles, cycles 9..11 asked for" in str(e),
+                  "window: too many cycles refused: %s" % e)
+
+
 def main():
+    window_checks()
     bench_checks()
     dyno_checks()
     output_checks()
