@@ -591,6 +591,41 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
   return rc;
 }
 
+/* The summary on stdout: the runs' table and the measured files'. */
+static void bench_print(const bench_ctx *cx, const double *qs, size_t n_q) {
+  cli_values_print(stdout, "peak flows", qs, n_q, 60000.0, "l/min");
+  printf("%-12s %12s %9s %13s %11s %12s %10s\n",
+         cx->over_key ? cx->over_key : "", "Qmax [l/min]", "H [%]",
+         "p_open [bar]", "knee [bar]", "p_max [bar]", "area [W]");
+  for (size_t k = 0; k < cx->n_runs; k++) {
+    const bench_run *r = &cx->runs[k];
+    if (bench_ok(r))
+      printf("%-12s %12g %9.3f %13.2f %11.2f %12.2f %10.4g\n", r->over_text,
+             r->qmax * 60000.0, r->h.H, r->p_open < 0 ? NAN : r->p_open * 1e-5,
+             r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5,
+             r->h.area);
+  }
+  if (cx->n_data)
+    printf("measured (--data, wrote data.csv): dev = model - measured\n"
+           "%-24s %12s %13s %13s %9s %7s %9s %9s\n",
+           "file", "Qmax [l/min]", "p_max meas.", "p_max model", "dev [bar]",
+           "dev %", "H meas.", "H model");
+  for (size_t j = 0; j < cx->n_data; j++) {
+    const dm_hyst *dh = &cx->data_h[j];
+    double mp = cx->data_model[j][0], mh = cx->data_model[j][1];
+    const char *base = strrchr(cx->data[j].path, '/');
+    base = base ? base + 1 : cx->data[j].path;
+    if (isfinite(mp) && isfinite(mh))
+      printf("%-24.24s %12.4g %13.2f %13.2f %9.2f %7.1f %9.3f %9.3f\n", base,
+             dh->q_max * 60000.0, dh->p_max * 1e-5, mp * 1e-5,
+             (mp - dh->p_max) * 1e-5, 100.0 * (mp - dh->p_max) / dh->p_max,
+             dh->H, mh);
+    else
+      printf("%-24.24s %12.4g %13.2f %13s %9s %7s %9.3f %9s\n", base,
+             dh->q_max * 60000.0, dh->p_max * 1e-5, "-", "-", "-", dh->H, "-");
+  }
+}
+
 /* A positive quantity of the given unit, or a usage error naming it. */
 static int bench_quantity(const char *opt, const char *text, const char *unit,
                           double *v) {
@@ -694,18 +729,25 @@ int cli_bench(int argc, char **argv) {
     fputs(bench_usage, stderr);
     return DM_EUSAGE;
   }
+  /* From here every exit goes through `out`, which frees what was taken
+   * (each pointer NULL until it is). */
+  int rc = 0, stopped = 0;
+  double *qs = NULL;
+  size_t n_q = 0, n_over = 1, failed = 0;
+  char *over_key = NULL, **over_vals = NULL;
+  pthread_mutex_init(&cx.lock, NULL);
   /* the measured loops, reduced as the model's are */
   for (size_t j = 0; j < cx.n_data; j++) {
     dm_error err = {0};
-    int rc = dm_measured_load(data_paths[j], DM_MEAS_BENCH, NULL, NULL,
-                              &cx.data[j], &err);
+    rc = dm_measured_load(data_paths[j], DM_MEAS_BENCH, NULL, NULL, &cx.data[j],
+                          &err);
     if (!rc && (rc = dm_hyst_width(cx.data[j].a, cx.data[j].b, cx.data[j].n,
                                    NULL, &cx.data_h[j], &err)))
       dm_error_prefix(&err, "--data %s: ", data_paths[j]);
     if (rc) {
       cx.n_data = j + 1;
-      bench_data_free(&cx);
-      return cli_fail(&err);
+      rc = cli_fail(&err);
+      goto out;
     }
   }
   if (cx.n_data && !ramp_given) {
@@ -714,39 +756,34 @@ int cli_bench(int argc, char **argv) {
   }
   /* Peak flows with units; bare numbers are m^3/s, up to 0.01 (600 l/min);
    * with --data and no --qmax, the files' peak flows. */
-  double *qs;
-  size_t n_q;
   cli_display_unit(qmax_given ? qlist : NULL, "m^3/s", "l/min", cx.q_unit,
                    sizeof cx.q_unit, &cx.q_scale);
   if (cx.n_data && !qmax_given) {
     n_q = cx.n_data;
     if (!(qs = malloc(n_q * sizeof *qs))) {
-      bench_data_free(&cx);
-      return DM_ENOMEM;
+      rc = DM_ENOMEM;
+      goto out;
     }
     for (size_t j = 0; j < n_q; j++)
       qs[j] = cx.data_h[j].q_max;
   } else if (cli_numbers_parse("--qmax", qlist, "m^3/s", BENCH_BARE_MAX_Q,
                                "30,60 l/min", &qs, &n_q, &aerr)) {
-    bench_data_free(&cx);
-    return cli_usage_error("bench", &aerr);
+    rc = cli_usage_error("bench", &aerr);
+    goto out;
   }
   for (size_t b = 0; b < n_q; b++)
     if (!(qs[b] > 0)) {
       fprintf(stderr, "damper bench: --qmax: %g m^3/s is not positive\n",
               qs[b]);
-      free(qs);
-      bench_data_free(&cx);
-      return DM_EUSAGE;
+      rc = DM_EUSAGE;
+      goto out;
     }
-  char *over_key = NULL, **over_vals = NULL, *no_over[1] = {NULL};
+  char *no_over[1] = {NULL};
   char **overs = no_over;
-  size_t n_over = 1;
   if (over) {
     if (cli_over_parse("--over", over, &over_key, &over_vals, &n_over, &aerr)) {
-      free(qs);
-      bench_data_free(&cx);
-      return cli_usage_error("bench", &aerr);
+      rc = cli_usage_error("bench", &aerr);
+      goto out;
     }
     cx.over_key = over_key;
     overs = over_vals;
@@ -756,20 +793,21 @@ int cli_bench(int argc, char **argv) {
             "damper bench: %zu peak flows x %zu --over values = %zu runs, at "
             "most %d are allowed\n",
             n_q, n_over, n_over * n_q, CLI_MAX_RUNS);
-    free(qs);
-    bench_data_free(&cx);
-    free(over_key);
-    free(over_vals);
-    return DM_EUSAGE;
+    rc = DM_EUSAGE;
+    goto out;
   }
   cx.n_runs = n_over * n_q;
   cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
-  if (!cx.runs) {
-    free(qs);
-    bench_data_free(&cx);
-    free(over_key);
-    free(over_vals);
-    return DM_ENOMEM;
+  /* The output directory, the model, the flow input and the output paths
+   * checked once, before any run: a mistake there would fail every run
+   * the same way. */
+  cx.n_q = n_q;
+  cx.pools = calloc(n_over, sizeof *cx.pools);
+  cx.prep_rc = calloc(n_over, sizeof *cx.prep_rc);
+  cx.prep_msg = calloc(n_over, sizeof *cx.prep_msg);
+  if (!cx.runs || !cx.pools || !cx.prep_rc || !cx.prep_msg) {
+    rc = DM_ENOMEM;
+    goto out;
   }
   for (size_t a = 0; a < n_over; a++)
     for (size_t b = 0; b < n_q; b++) {
@@ -778,39 +816,14 @@ int cli_bench(int argc, char **argv) {
       snprintf(r->over_text, sizeof r->over_text, "%s",
                overs[a] ? overs[a] : "");
     }
-  free(over_vals);
-  /* The output directory, the model, the flow input and the output paths
-   * checked once, before any run: a mistake there would fail every run
-   * the same way. */
-  cx.n_q = n_q;
-  cx.pools = calloc(n_over, sizeof *cx.pools);
-  cx.prep_rc = calloc(n_over, sizeof *cx.prep_rc);
-  cx.prep_msg = calloc(n_over, sizeof *cx.prep_msg);
-  if (!cx.pools || !cx.prep_rc || !cx.prep_msg) {
-    free(cx.pools);
-    free(cx.prep_rc);
-    free(cx.prep_msg);
-    free(cx.runs);
-    free(qs);
-    bench_data_free(&cx);
-    free(over_key);
-    return DM_ENOMEM;
-  }
   size_t copies = (size_t)jobs < n_q ? (size_t)jobs : n_q;
+  dm_error err = {0};
   {
     /* without --over: the one preparation is the check, and kept */
-    dm_error err = {0};
     dm_sim_pool *p0;
-    int rc = bench_prepare(&cx, NULL, cx.over_key ? 1 : copies, &p0, &err);
-    if (rc) {
-      free(cx.pools);
-      free(cx.prep_rc);
-      free(cx.prep_msg);
-      free(cx.runs);
-      free(qs);
-      bench_data_free(&cx);
-      free(over_key);
-      return cli_fail(&err);
+    if ((rc = bench_prepare(&cx, NULL, cx.over_key ? 1 : copies, &p0, &err))) {
+      rc = cli_fail(&err);
+      goto out;
     }
     if (cx.over_key)
       dm_sim_pool_free(p0);
@@ -826,35 +839,23 @@ int cli_bench(int argc, char **argv) {
   for (size_t j = 0; j < cx.n_data; j++)
     extra[1 + j] = data_paths[j];
   cli_resdir rd = {.extra = extra, .n_extra = 1 + cx.n_data};
-  {
-    dm_error err = {0};
-    if (cli_resdir_begin(&rd, cx.dir, "bench", set, 0, &err)) {
-      dm_sim_pool_free(cx.pools[0]);
-      free(cx.pools);
-      free(cx.prep_rc);
-      free(cx.prep_msg);
-      free(cx.runs);
-      free(qs);
-      bench_data_free(&cx);
-      free(over_key);
-      return cli_fail(&err);
-    }
+  if (cli_resdir_begin(&rd, cx.dir, "bench", set, 0, &err)) {
+    rc = cli_fail(&err);
+    goto out;
   }
   for (size_t a = 0; cx.over_key && a < n_over && !cli_stop; a++) {
-    dm_error err = {0};
+    dm_error perr = {0};
     cx.prep_rc[a] = bench_prepare(&cx, cx.runs[a * n_q].over_text, copies,
-                                  &cx.pools[a], &err);
-    snprintf(cx.prep_msg[a], sizeof cx.prep_msg[a], "%s", err.msg);
+                                  &cx.pools[a], &perr);
+    snprintf(cx.prep_msg[a], sizeof cx.prep_msg[a], "%s", perr.msg);
   }
-  pthread_mutex_init(&cx.lock, NULL);
-  int stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
+  stopped = cli_parallel(cx.n_runs, jobs, bench_one, &cx);
   bench_data_eval(&cx);
   /* The new set replaces the old one from here, marked incomplete until
    * every file is written; rows in run order, whatever the number of
    * threads. */
-  dm_error err = {0};
-  size_t done = 0, failed = 0;
-  int rc = cli_resdir_mark(&rd, &err);
+  size_t done = 0;
+  rc = cli_resdir_mark(&rd, &err);
   for (size_t k = 0; !rc && k < cx.n_runs; k++)
     if (bench_ok(&cx.runs[k]))
       rc = bench_write_loop(&cx, k, &err);
@@ -868,52 +869,21 @@ int cli_bench(int argc, char **argv) {
     rc = cli_resdir_commit(&rd, &err);
   if (rc) {
     fprintf(stderr, "damper: %s\n", err.msg);
-  } else {
-    printf("%zu of %zu runs done, %zu failed; wrote %s/bench.csv, dpq.svg%s "
-           "and report.html\n",
-           done, cx.n_runs, failed, cx.dir, cx.over_key ? ", h.svg" : "");
-    cli_values_print(stdout, "peak flows", qs, n_q, 60000.0, "l/min");
-    printf("%-12s %12s %9s %13s %11s %12s %10s\n",
-           cx.over_key ? cx.over_key : "", "Qmax [l/min]", "H [%]",
-           "p_open [bar]", "knee [bar]", "p_max [bar]", "area [W]");
-    for (size_t k = 0; k < cx.n_runs; k++) {
-      const bench_run *r = &cx.runs[k];
-      if (bench_ok(r))
-        printf("%-12s %12g %9.3f %13.2f %11.2f %12.2f %10.4g\n", r->over_text,
-               r->qmax * 60000.0, r->h.H,
-               r->p_open < 0 ? NAN : r->p_open * 1e-5,
-               r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5,
-               r->h.area);
-    }
-    if (cx.n_data)
-      printf("measured (--data, wrote data.csv): dev = model - measured\n"
-             "%-24s %12s %13s %13s %9s %7s %9s %9s\n",
-             "file", "Qmax [l/min]", "p_max meas.", "p_max model", "dev [bar]",
-             "dev %", "H meas.", "H model");
-    for (size_t j = 0; j < cx.n_data; j++) {
-      const dm_hyst *dh = &cx.data_h[j];
-      double mp = cx.data_model[j][0], mh = cx.data_model[j][1];
-      const char *base = strrchr(cx.data[j].path, '/');
-      base = base ? base + 1 : cx.data[j].path;
-      if (isfinite(mp) && isfinite(mh))
-        printf("%-24.24s %12.4g %13.2f %13.2f %9.2f %7.1f %9.3f %9.3f\n", base,
-               dh->q_max * 60000.0, dh->p_max * 1e-5, mp * 1e-5,
-               (mp - dh->p_max) * 1e-5, 100.0 * (mp - dh->p_max) / dh->p_max,
-               dh->H, mh);
-      else
-        printf("%-24.24s %12.4g %13.2f %13s %9s %7s %9.3f %9s\n", base,
-               dh->q_max * 60000.0, dh->p_max * 1e-5, "-", "-", "-", dh->H,
-               "-");
-    }
+    goto out;
   }
-  for (size_t k = 0; k < cx.n_runs; k++) {
+  printf("%zu of %zu runs done, %zu failed; wrote %s/bench.csv, dpq.svg%s "
+         "and report.html\n",
+         done, cx.n_runs, failed, cx.dir, cx.over_key ? ", h.svg" : "");
+  bench_print(&cx, qs, n_q);
+out:
+  for (size_t k = 0; cx.runs && k < cx.n_runs; k++) {
     free(cx.runs[k].t);
     free(cx.runs[k].q);
     free(cx.runs[k].dp);
     free(cx.runs[k].lift);
   }
   free(cx.runs);
-  for (size_t a = 0; a < n_over; a++)
+  for (size_t a = 0; cx.pools && a < n_over; a++)
     dm_sim_pool_free(cx.pools[a]);
   free(cx.pools);
   free(cx.prep_rc);
@@ -921,6 +891,7 @@ int cli_bench(int argc, char **argv) {
   free(qs);
   bench_data_free(&cx);
   free(over_key);
+  free(over_vals);
   pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;
