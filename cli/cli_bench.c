@@ -559,10 +559,10 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
     int ok = !r->rc;
     if (!ok) {
       (*failed)++;
-      fprintf(stderr,
-              "damper bench: run %zu (Qmax = %g l/min%s%s) failed: %s\n", k + 1,
-              r->qmax * 60000.0, cx->over_key ? ", " : "",
-              cx->over_key ? r->over_text : "", r->msg);
+      fprintf(stderr, "damper bench: run %zu (Qmax = %g %s%s%s) failed: %s\n",
+              k + 1, r->qmax / cx->q_scale, cx->q_unit,
+              cx->over_key ? ", " : "", cx->over_key ? r->over_text : "",
+              r->msg);
     }
     double row[11] = {(double)(k + 1),
                       cx->over_key ? atof(r->over_text) : 0.0,
@@ -591,25 +591,29 @@ static int bench_write_table(const bench_ctx *cx, size_t *done, size_t *failed,
   return rc;
 }
 
-/* The summary on stdout: the runs' table and the measured files'. */
+/* The summary on stdout: the runs' table and the measured files', the
+ * flows in the unit of the plots and the page (cx->q_unit). */
 static void bench_print(const bench_ctx *cx, const double *qs, size_t n_q) {
-  cli_values_print(stdout, "peak flows", qs, n_q, 60000.0, "l/min");
+  char qh[32];
+  snprintf(qh, sizeof qh, "Qmax [%s]", cx->q_unit);
+  cli_values_print(stdout, "peak flows", qs, n_q, 1.0 / cx->q_scale,
+                   cx->q_unit);
   printf("%-12s %12s %9s %13s %11s %12s %10s\n",
-         cx->over_key ? cx->over_key : "", "Qmax [l/min]", "H [%]",
-         "p_open [bar]", "knee [bar]", "p_max [bar]", "area [W]");
+         cx->over_key ? cx->over_key : "", qh, "H [%]", "p_open [bar]",
+         "knee [bar]", "p_max [bar]", "area [W]");
   for (size_t k = 0; k < cx->n_runs; k++) {
     const bench_run *r = &cx->runs[k];
     if (bench_ok(r))
-      printf("%-12s %12g %9.3f %13.2f %11.2f %12.2f %10.4g\n", r->over_text,
-             r->qmax * 60000.0, r->h.H, r->p_open < 0 ? NAN : r->p_open * 1e-5,
-             r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5,
-             r->h.area);
+      printf(
+          "%-12s %12g %9.3f %13.2f %11.2f %12.2f %10.4g\n", r->over_text,
+          r->qmax / cx->q_scale, r->h.H, r->p_open < 0 ? NAN : r->p_open * 1e-5,
+          r->p_knee < 0 ? NAN : r->p_knee * 1e-5, r->h.p_max * 1e-5, r->h.area);
   }
   if (cx->n_data)
     printf("measured (--data, wrote data.csv): dev = model - measured\n"
            "%-24s %12s %13s %13s %9s %7s %9s %9s\n",
-           "file", "Qmax [l/min]", "p_max meas.", "p_max model", "dev [bar]",
-           "dev %", "H meas.", "H model");
+           "file", qh, "p_max meas.", "p_max model", "dev [bar]", "dev %",
+           "H meas.", "H model");
   for (size_t j = 0; j < cx->n_data; j++) {
     const dm_hyst *dh = &cx->data_h[j];
     double mp = cx->data_model[j][0], mh = cx->data_model[j][1];
@@ -617,12 +621,13 @@ static void bench_print(const bench_ctx *cx, const double *qs, size_t n_q) {
     base = base ? base + 1 : cx->data[j].path;
     if (isfinite(mp) && isfinite(mh))
       printf("%-24.24s %12.4g %13.2f %13.2f %9.2f %7.1f %9.3f %9.3f\n", base,
-             dh->q_max * 60000.0, dh->p_max * 1e-5, mp * 1e-5,
+             dh->q_max / cx->q_scale, dh->p_max * 1e-5, mp * 1e-5,
              (mp - dh->p_max) * 1e-5, 100.0 * (mp - dh->p_max) / dh->p_max,
              dh->H, mh);
     else
       printf("%-24.24s %12.4g %13.2f %13s %9s %7s %9.3f %9s\n", base,
-             dh->q_max * 60000.0, dh->p_max * 1e-5, "-", "-", "-", dh->H, "-");
+             dh->q_max / cx->q_scale, dh->p_max * 1e-5, "-", "-", "-", dh->H,
+             "-");
   }
 }
 

@@ -91,6 +91,13 @@ expect "a failing run exits 4" [ $? -eq 4 ]
 expect "it names the run and the parameter" grep -q "run 2 (Qmax = 30 l/min, -1mm) failed: .*'h_pre' of 'valve'.*out of range" "$tmp/fail.out"
 expect "the others finish (ok 1, 0, 1)" [ "$(awk -F, 'NR > 1 { printf "%s", $11 }' "$tmp/fail/bench.csv")" = "101" ]
 expect "the report shows the failure" grep -q "failed: " "$tmp/fail/report.html"
+# the summary on stdout in the unit --qmax was given in, as the plots and
+# the page are: 0.5 l/s, not 30 l/min; the failure names it too
+"$damper" bench "$model" --qmax "0.5 l/s" --over valve.h_pre=0.1mm,-1mm -o "$tmp/ls" >"$tmp/ls.out" 2>"$tmp/ls.err"
+expect "--qmax in l/s: the values as read" grep -qx "peak flows: 0.5 l/s" "$tmp/ls.out"
+expect "--qmax in l/s: the table's header" grep -qx "valve.h_pre    Qmax \[l/s\]     H \[%\]  p_open \[bar\]  knee \[bar\]  p_max \[bar\]   area \[W\]" "$tmp/ls.out"
+expect "--qmax in l/s: the run's peak flow 0.5" awk '$1 == "0.1mm" { ok = $2 == 0.5 } END { exit !ok }' "$tmp/ls.out"
+expect "--qmax in l/s: the failure in l/s" grep -q "^damper bench: run 2 (Qmax = 0.5 l/s, -1mm) failed: " "$tmp/ls.err"
 
 # --lift none: no lift-based opening (-1), the knee still
 "$damper" bench "$model" --lift none -o "$tmp/f" >/dev/null 2>&1
@@ -167,6 +174,8 @@ expect "measured H = 0.5 bar / p_max" awk -v h="$(dcol 7)" -v p="$(dcol 3)" 'BEG
 expect "model H = 0" awk -v h="$(dcol 8)" 'BEGIN { exit !(h < 1e-3 && h > -1e-3) }'
 expect "the ramp time is the file's (1 s): 2 s of loop" [ "$(tail -n 1 "$tmp/bd/loop_1.csv" | cut -d, -f1)" = "2" ]
 expect "dpq.svg: the measured loop" grep -q "measured bm.csv (Qmax 40 l/min)" "$tmp/bd/dpq.svg"
+"$damper" bench "$src/tests/models/bench_orifice.yaml" --lift none --data "$tmp/bm.csv" --qmax "0.5,1 l/s" -o "$tmp/bdl" -j 1 >"$tmp/bdl.out" 2>&1
+expect "bench --data --qmax in l/s: the measured table in l/s" grep -qx "file                       Qmax \[l/s\]   p_max meas.   p_max model dev \[bar\]   dev %   H meas.   H model" "$tmp/bdl.out" && awk '$1 == "bm.csv" { ok = $2 == 0.6667 } END { exit !ok }' "$tmp/bdl.out"
 printf 'time,Q,dp\n0,0,0\n1,0,1\n2,0,2\n3,0,3\n' >"$tmp/bz.csv"
 out=$("$damper" bench "$src/tests/models/bench_orifice.yaml" --lift none --data "$tmp/bz.csv" -o "$tmp/bz" 2>&1)
 expect "--data with no flow: exit 2" [ $? -eq 2 ]
