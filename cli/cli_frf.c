@@ -34,8 +34,9 @@ static const char frf_usage[] =
     "angle by which the force leads the stroke). Writes DIR/frf.csv (SI:\n"
     "f [Hz], |K*| [N/m], loss angle [deg], K' [N/m], K'' [N/m], force\n"
     "amplitude and mean [N], steps), DIR/frf_mag.svg and DIR/frf_angle.svg\n"
-    "(each with its data as .csv beside it; stiffness in N per the unit of\n"
-    "--amplitude) and DIR/report.html. DIR (default .) is created if\n"
+    "(over log frequency, each with its data as .csv beside it; stiffness\n"
+    "in N per the unit of --amplitude) and DIR/report.html. DIR (default .) is "
+    "created if\n"
     "missing; its frf files are replaced as a set. --set changes the model\n"
     "as for damper run. A bare amplitude or frequency is refused: give a\n"
     "unit.\n";
@@ -152,15 +153,22 @@ static int frf_report(const frf_ctx *cx) {
   snprintf(lab, sizeof lab, "amplitude %g %s", cx->o.amplitude / cx->x_scale,
            cx->x_unit);
   svg_series sm = {x, m, n, lab, 1, 0, 1}, sa = {x, a, n, lab, 1, 0, 1};
+  /* over the frequency's logarithm, as an NVH engineer reads them */
+  svg_axes am = {
+      "Dynamic stiffness magnitude", "frequency [Hz]", ylab, 720, 400, 1};
+  svg_axes aa = {"Loss angle (force ahead of the stroke)",
+                 "frequency [Hz]",
+                 "loss angle [deg]",
+                 720,
+                 400,
+                 1};
   if (!rc) {
     snprintf(path, sizeof path, "%s/frf_mag.svg", cx->dir);
-    rc = svg_plot_file(path, "Dynamic stiffness magnitude", "frequency [Hz]",
-                       ylab, &sm, 1, 720, 400);
+    rc = svg_plot_file_axes(path, &am, &sm, 1);
   }
   if (!rc) {
     snprintf(path, sizeof path, "%s/frf_angle.svg", cx->dir);
-    rc = svg_plot_file(path, "Loss angle (force ahead of the stroke)",
-                       "frequency [Hz]", "loss angle [deg]", &sa, 1, 720, 400);
+    rc = svg_plot_file_axes(path, &aa, &sa, 1);
   }
   free(x);
   free(m);

@@ -83,16 +83,52 @@ static double svg_px(double v) {
 
 /* At most this many grid lines per axis, whatever the values. */
 #define SVG_MAX_TICKS 40
+/* ... and on a logarithmic axis (1..9 of up to 12 decades). */
+#define SVG_MAX_LOG_TICKS 120
+
+size_t svg_log_ticks(double lo, double hi, double *v, int *label, size_t max) {
+  double span = hi - lo;
+  if (!(span > 0) || !isfinite(span))
+    return 0;
+  /* wide spans: a line every `step` decades, at most about 12 */
+  double step = span > 12 ? ceil(span / 12) : 1;
+  int minor = span <= 12;
+  size_t n = 0;
+  for (double d = floor(lo / step) * step; d <= hi && n < max; d += step)
+    for (int m = 1; m <= (minor ? 9 : 1) && n < max; m++) {
+      double lv = d + log10((double)m);
+      if (lv < lo - 1e-9 * span || lv > hi + 1e-9 * span)
+        continue;
+      v[n] = m * pow(10.0, d);
+      label[n++] = m == 1 || span < 1 || (span < 3 && (m == 2 || m == 5));
+    }
+  return n;
+}
+
+/* The x a point is drawn at: its value, or its logarithm (NaN for x <= 0,
+ * which a logarithmic axis cannot show). */
+static double svg_xv(double x, int log_x) {
+  return !log_x ? x : x > 0 ? log10(x) : NAN;
+}
 
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height) {
+  svg_axes ax = {title, xlabel, ylabel, width, height, 0};
+  return svg_plot_axes(f, &ax, s, n_series);
+}
+
+int svg_plot_axes(FILE *f, const svg_axes *ax, const svg_series *s,
+                  size_t n_series) {
+  const char *title = ax->title, *xlabel = ax->xlabel, *ylabel = ax->ylabel;
+  int width = ax->width, height = ax->height, lg = ax->log_x;
   double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
   for (size_t k = 0; k < n_series; k++)
     for (size_t i = 0; i < s[k].n; i++) {
-      if (!isfinite(s[k].x[i]) || !isfinite(s[k].y[i]))
+      double xv = svg_xv(s[k].x[i], lg);
+      if (!isfinite(xv) || !isfinite(s[k].y[i]))
         continue; /* not drawn */
-      x0 = fmin(x0, s[k].x[i]);
-      x1 = fmax(x1, s[k].x[i]);
+      x0 = fmin(x0, xv);
+      x1 = fmax(x1, xv);
       y0 = fmin(y0, s[k].y[i]);
       y1 = fmax(y1, s[k].y[i]);
     }
@@ -109,7 +145,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
   width = (int)(L + pw + R); /* the plot keeps its size, the page widens */
   if (T + 16.0 * (double)n_labels + 8 > height)
     height = (int)(T + 16.0 * (double)n_labels + 8);
-#define SX(v) svg_px(L + ((v)-x0) / (x1 - x0) * pw)
+#define SX(v) svg_px(L + (svg_xv(v, lg) - x0) / (x1 - x0) * pw)
 #define SY(v) svg_px(T + (y1 - (v)) / (y1 - y0) * ph)
   fprintf(f,
           "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
@@ -123,7 +159,22 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
    * advancing when step is below v's resolution) */
   double sx = svg_step(x1 - x0), sy = svg_step(y1 - y0);
   double fx = ceil(x0 / sx) * sx, fy = ceil(y0 / sy) * sy;
-  for (int k = 0; k < SVG_MAX_TICKS; k++) {
+  double lt[SVG_MAX_LOG_TICKS];
+  int ll[SVG_MAX_LOG_TICKS];
+  size_t nlt = lg ? svg_log_ticks(x0, x1, lt, ll, SVG_MAX_LOG_TICKS) : 0;
+  for (size_t k = 0; k < nlt; k++) {
+    fprintf(f,
+            "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+            "stroke=\"%s\"/>",
+            SX(lt[k]), T, SX(lt[k]), T + ph, ll[k] ? "#ddd" : "#eee");
+    if (ll[k])
+      fprintf(f,
+              "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g"
+              "</text>",
+              SX(lt[k]), T + ph + 16, lt[k]);
+    fputc('\n', f);
+  }
+  for (int k = 0; !lg && k < SVG_MAX_TICKS; k++) {
     double v = fx + k * sx;
     /* near DBL_MAX a tick or the bound itself may overflow */
     if (!isfinite(v) || !(v - x1 <= 1e-9 * sx))
@@ -175,7 +226,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
               "stroke-width=\"1.5\"%s points=\"",
               c, style);
     for (size_t i = 0, first = 1; s[k].markers != 2 && i < s[k].n; i++)
-      if (isfinite(s[k].x[i]) && isfinite(s[k].y[i])) {
+      if (isfinite(svg_xv(s[k].x[i], lg)) && isfinite(s[k].y[i])) {
         fprintf(f, "%s%.1f,%.1f", first ? "" : " ", SX(s[k].x[i]),
                 SY(s[k].y[i]));
         first = 0;
@@ -183,7 +234,7 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
     if (s[k].markers != 2)
       fputs("\"/>\n", f);
     for (size_t i = 0; s[k].markers && i < s[k].n; i++)
-      if (isfinite(s[k].x[i]) && isfinite(s[k].y[i]))
+      if (isfinite(svg_xv(s[k].x[i], lg)) && isfinite(s[k].y[i]))
         fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                 SX(s[k].x[i]), SY(s[k].y[i]), c);
     if (s[k].label) {
@@ -243,37 +294,39 @@ int svg_plot_csv(FILE *f, const char *xlabel, const char *ylabel,
   return ferror(f) ? -1 : 0;
 }
 
-/* One file written atomically by fn: 0 or DM_EIO. */
-static int svg_write(const char *path, const char *title, const char *xlabel,
-                     const char *ylabel, const svg_series *s, size_t n_series,
-                     int width, int height, int csv) {
+/* The plot (csv 0) or its data (csv 1) written atomically: 0 or DM_EIO. */
+static int svg_write(const char *path, const svg_axes *ax, const svg_series *s,
+                     size_t n_series, int csv) {
   dm_file *h;
   FILE *f;
   dm_error err;
   if (dm_file_open(&h, &f, path, &err))
     return DM_EIO;
-  if (csv ? svg_plot_csv(f, xlabel, ylabel, s, n_series)
-          : svg_plot(f, title, xlabel, ylabel, s, n_series, width, height)) {
+  if (csv ? svg_plot_csv(f, ax->xlabel, ax->ylabel, s, n_series)
+          : svg_plot_axes(f, ax, s, n_series)) {
     dm_file_abort(h);
     return DM_EIO;
   }
   return dm_file_commit(h, &err) ? DM_EIO : 0;
 }
 
-int svg_plot_file(const char *path, const char *title, const char *xlabel,
-                  const char *ylabel, const svg_series *s, size_t n_series,
-                  int width, int height) {
+int svg_plot_file_axes(const char *path, const svg_axes *ax,
+                       const svg_series *s, size_t n_series) {
   char csv[4096];
   size_t n = strlen(path);
   if (n < 4 || n >= sizeof csv || strcmp(path + n - 4, ".svg") != 0)
     return DM_EIO;
   memcpy(csv, path, n - 4);
   strcpy(csv + n - 4, ".csv");
-  int rc =
-      svg_write(path, title, xlabel, ylabel, s, n_series, width, height, 0);
-  return rc ? rc
-            : svg_write(csv, title, xlabel, ylabel, s, n_series, width, height,
-                        1);
+  int rc = svg_write(path, ax, s, n_series, 0);
+  return rc ? rc : svg_write(csv, ax, s, n_series, 1);
+}
+
+int svg_plot_file(const char *path, const char *title, const char *xlabel,
+                  const char *ylabel, const svg_series *s, size_t n_series,
+                  int width, int height) {
+  svg_axes ax = {title, xlabel, ylabel, width, height, 0};
+  return svg_plot_file_axes(path, &ax, s, n_series);
 }
 
 /* The report's date: SOURCE_DATE_EPOCH if set (reproducible outputs, as

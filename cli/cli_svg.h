@@ -19,10 +19,30 @@ typedef struct svg_series {
                   black (measured data) */
 } svg_series;
 
-/* Writes one plot (width x height px) with axes, ticks, labels and a
- * legend. Returns 0, or -1 on a write error. */
+/* A plot's frame: its title, the axes' labels, its size in px, and
+ * whether the x axis is logarithmic (frequencies: ticks at 1, 2, 5 or
+ * every 1..9 of each decade; a point with x <= 0 is not drawn). */
+typedef struct svg_axes {
+  const char *title, *xlabel, *ylabel;
+  int width, height;
+  int log_x;
+} svg_axes;
+
+/* Writes one plot with axes, ticks, labels and a legend. Returns 0, or -1
+ * on a write error. */
+int svg_plot_axes(FILE *f, const svg_axes *ax, const svg_series *s,
+                  size_t n_series);
+/* The same on linear axes. */
 int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
              const svg_series *s, size_t n_series, int width, int height);
+
+/* The ticks of a logarithmic axis over [lo, hi] (decades, log10 of the
+ * values): at most max values v[] (ascending, the values themselves) and
+ * whether each is labelled; returns how many. Spans of up to 12 decades
+ * get a grid line at 1..9 of each decade (labels at every one below one
+ * decade, at 1, 2 and 5 below three, else at 1); wider spans a line per
+ * decade or per few decades, each labelled. */
+size_t svg_log_ticks(double lo, double hi, double *v, int *label, size_t max);
 
 /* The plot's data as CSV, to re-plot it: one row per point, "series"
  * (the label; an unlabelled line continues the one before), "line" (the
@@ -30,8 +50,12 @@ int svg_plot(FILE *f, const char *title, const char *xlabel, const char *ylabel,
 int svg_plot_csv(FILE *f, const char *xlabel, const char *ylabel,
                  const svg_series *s, size_t n_series);
 
-/* svg_plot into a file of its own (PATH.svg) and its data beside it
- * (PATH.csv, svg_plot_csv), each written atomically: 0 or DM_EIO. */
+/* svg_plot_axes into a file of its own (PATH.svg) and its data beside it
+ * (PATH.csv, svg_plot_csv: the values, never their logarithms), each
+ * written atomically: 0 or DM_EIO. */
+int svg_plot_file_axes(const char *path, const svg_axes *ax,
+                       const svg_series *s, size_t n_series);
+/* The same on linear axes. */
 int svg_plot_file(const char *path, const char *title, const char *xlabel,
                   const char *ylabel, const svg_series *s, size_t n_series,
                   int width, int height);

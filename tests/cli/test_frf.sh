@@ -22,6 +22,17 @@ expect "frf.csv: the ends of the range" [ "$(awk -F, 'NR == 2 || NR == 7 { print
 expect "frf.csv: the force amplitude A |K*| at 2 mm" awk -F, 'NR > 1 { e = $6 - 0.002 * $2; if (e > 1e-6 * $6 || e < -1e-6 * $6) bad = 1 } END { exit bad }' "$tmp/k/frf.csv"
 expect "the plots' data beside them, |K*| in N/mm (the amplitude's unit)" [ "$(head -n 1 "$tmp/k/frf_mag.csv")" = "series,line,frequency [Hz],|K*| [N/mm]" ] && [ -s "$tmp/k/frf_angle.csv" ]
 expect "frf_mag.csv: 20 N/mm at 0.5 Hz" awk -F, 'NR == 2 { exit !($4 > 20.06 && $4 < 20.07) }' "$tmp/k/frf_mag.csv"
+# the frequency axis logarithmic on both plots: the decade 1..10 Hz as wide
+# as 2..20 Hz, and the 6 log-spaced frequencies evenly spaced; the CSV
+# keeps the frequencies themselves (0.5 .. 30)
+tick() { sed -n "s/.*<text x=\"\([0-9.]*\)\" y=\"[0-9.]*\" text-anchor=\"middle\">$2<\/text>.*/\1/p" "$1"; }
+for p in frf_mag frf_angle; do
+  svg=$tmp/k/$p.svg
+  expect "$p.svg: ticks 0.5 1 2 5 10 20 Hz" [ "$(grep -o 'text-anchor="middle">[0-9.]*</text>' "$svg" | sed 's/.*">//; s/<.*//' | tr '\n' ' ')" = "0.5 1 2 5 10 20 " ]
+  expect "$p.svg: log axis, 1..10 Hz as wide as 2..20 Hz" awk -v a="$(tick "$svg" 1)" -v b="$(tick "$svg" 10)" -v c="$(tick "$svg" 2)" -v d="$(tick "$svg" 20)" 'BEGIN { e = (b - a) - (d - c); exit !(b - a > 300 && e < 0.15 && e > -0.15) }'
+  expect "$p.svg: the 6 log-spaced frequencies evenly spaced" sh -c 'sed -n "s/.*points=\"\([^\"]*\)\".*/\1/p" "$1" | tr " " "\n" | awk -F, "{ x[NR] = \$1 } END { for (i = 2; i < NR; i++) { e = (x[i + 1] - x[i]) - (x[2] - x[1]); if (e > 0.15 || e < -0.15) bad = 1 } exit bad || NR != 6 }"' - "$svg"
+  expect "$p.csv: the frequencies, not their logarithms" [ "$(awk -F, 'NR == 2 || NR == 7 { printf "%s ", $3 }' "$tmp/k/$p.csv")" = "0.5 30 " ]
+done
 expect "the report: both plots, the table, the model's SHA-256" [ "$(grep -c '<svg' "$tmp/k/report.html")" -eq 2 ] && grep -q "<th>|K\*| \[N/mm\]</th>" "$tmp/k/report.html" && grep -q "$(sha256sum "$m" | cut -c1-64)" "$tmp/k/report.html"
 expect "the printed table" grep -q "^ *30  *96346.5  *78.019  *20000  *94247.8$" "$tmp/k.out"
 # a list of frequencies, and --set: c = 1000 N s/m doubles K''

@@ -139,7 +139,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   FILE *f = open_memstream(&buf, &len);
   if (!f)
     abort();
-  int rc = svg_plot(f, title, xl, yl, s, n_series, wh[0], wh[1]);
+  /* a logarithmic x axis too (damper frf) */
+  svg_axes ax = {title, xl, yl, wh[0], wh[1], (int)(head / 30) & 1};
+  int rc = svg_plot_axes(f, &ax, s, n_series);
   if (fclose(f) != 0 || rc != 0)
     abort();
   if (len > (4u << 20) || len < 7 || strcmp(buf + len - 7, "</svg>\n") != 0)
@@ -156,7 +158,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         abort();
       snprintf(dir, sizeof dir, "%.*s", (int)(strrchr(plot, '/') - plot), plot);
     }
-    if (svg_plot_file(plot, title, xl, yl, s, n_series, wh[0], wh[1]))
+    if (svg_plot_file_axes(plot, &ax, s, n_series))
       abort();
     const char *svgs[] = {"p.svg", "missing.svg"};
     dm_file *h = NULL;

@@ -4,7 +4,9 @@
  * to 15 digits, a zero range at 0, +-1e308 (the span overflows), denormals,
  * non-finite points, no points at all. And the look of many series: no
  * two of 24 alike (ten colours, then line styles), the legend right of the
- * plot's frame and within the page, the data as CSV. */
+ * plot's frame and within the page, the data as CSV. The logarithmic x
+ * axis (damper frf): its ticks, points spaced by their logarithm, points
+ * at x <= 0 left out. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -115,8 +117,86 @@ static void test_looks(void) {
   free(buf);
 }
 
+/* The labelled ticks of svg_log_ticks over [a, b] as "v v v", and how
+ * many ticks in all. */
+static size_t log_labels(double a, double b, char *out, size_t size) {
+  double v[200];
+  int lab[200];
+  size_t n = svg_log_ticks(log10(a), log10(b), v, lab, 200);
+  out[0] = '\0';
+  for (size_t k = 0; k < n; k++)
+    if (lab[k])
+      snprintf(out + strlen(out), size - strlen(out), "%s%g", out[0] ? " " : "",
+               v[k]);
+  return n;
+}
+
+/* The x coordinates of the first polyline's points, at most max. */
+static size_t poly_x(const char *buf, double *x, size_t max) {
+  const char *p = strstr(buf, "points=\"");
+  size_t n = 0;
+  for (p = p ? p + 8 : NULL; p && *p != '"' && n < max; n++) {
+    char *end;
+    x[n] = strtod(p, &end);
+    p = end + strcspn(end, " \"");
+    p += *p == ' ';
+  }
+  return n;
+}
+
+static void test_log_axis(void) {
+  char got[512];
+  size_t n = log_labels(0.5, 30, got, sizeof got);
+  /* 0.5..0.9, 1..9, 10, 20, 30; labelled at 1, 2, 5 of each decade */
+  CHECK(n == 17, "0.5..30: %zu ticks", n);
+  CHECK(strcmp(got, "0.5 1 2 5 10 20") == 0, "0.5..30: labels %s", got);
+  log_labels(2, 6, got, sizeof got);
+  CHECK(strcmp(got, "2 3 4 5 6") == 0, "2..6: labels %s", got);
+  n = log_labels(1e-3, 1e9, got, sizeof got);
+  CHECK(n == 9 * 12 + 1, "12 decades: %zu ticks", n);
+  CHECK(strcmp(got, "0.001 0.01 0.1 1 10 100 1000 10000 100000 1e+06 1e+07 "
+                    "1e+08 1e+09") == 0,
+        "12 decades: labels %s", got);
+  n = log_labels(1e-300, 1e300, got, sizeof got);
+  CHECK(n == 13 && strcmp(got, "1e-300 1e-250 1e-200 1e-150 1e-100 1e-50 1 "
+                               "1e+50 1e+100 1e+150 1e+200 1e+250 1e+300") == 0,
+        "600 decades: %zu ticks, labels %s", n, got);
+  /* 1, 10, 100 evenly spaced across the frame (70 to 70 + 630 px); 0 and
+   * -1 not drawn */
+  double x[5] = {-1, 0, 1, 10, 100}, y[5] = {5, 4, 1, 2, 3}, px[8];
+  svg_series s = {x, y, 5, NULL, 1, 0, 0}; /* no legend, no dot there */
+  svg_axes ax = {"log", "f [Hz]", "y", 720, 300, 1};
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  CHECK(svg_plot_axes(f, &ax, &s, 1) == 0, "svg_plot_axes");
+  fclose(f);
+  n = poly_x(buf, px, 8);
+  CHECK(n == 3, "%zu points drawn of 1, 10, 100", n);
+  CHECK(n == 3 && fabs(px[0] - 70) < 0.06 && fabs(px[1] - 385) < 0.06 &&
+            fabs(px[2] - 700) < 0.06,
+        "1, 10, 100 at x = %g, %g, %g", px[0], px[1], px[2]);
+  CHECK(svg_count(buf, "<circle") == 3, "%zu dots", svg_count(buf, "<circle"));
+  CHECK(strstr(buf, "text-anchor=\"middle\">10</text>") != NULL,
+        "the decade 10 labelled");
+  CHECK(!strstr(buf, "nan") && !strstr(buf, "inf"), "NaN or inf: %s", buf);
+  free(buf);
+  /* nothing positive: an empty plot, no NaN */
+  double neg[3] = {-3, -2, 0};
+  s = (svg_series){neg, y, 3, "s", 1, 0, 0};
+  buf = NULL;
+  f = open_memstream(&buf, &len);
+  CHECK(svg_plot_axes(f, &ax, &s, 1) == 0, "svg_plot_axes, x <= 0");
+  fclose(f);
+  CHECK(!strstr(buf, "nan") && !strstr(buf, "inf") &&
+            strstr(buf, "</svg>\n") != NULL,
+        "x <= 0: %s", buf);
+  free(buf);
+}
+
 int main(void) {
   test_looks();
+  test_log_axis();
   double x[4] = {-0.3, -0.1, 0.1, 0.3};
   double y[4];
   for (int i = 0; i < 4; i++)
