@@ -22,7 +22,14 @@ double *cli_diag_excitation(const dm_diagnosis *dg, size_t f);
 void cli_diag_signatures(const dm_diagnosis *dg, cli_diag_sig *sig);
 int cli_diag_json(const char *path, const dm_diagnosis *dg,
                   const cli_diag_sig *sig, dm_error *err);
-int cli_diag_report(const char *path, const dm_diagnosis *dg,
-                    const cli_diag_sig *sig, dm_error *err);
+/* DIR/report.html with what was run (the model file as given, its
+ * SHA-256, the --set values, the version, the date), the verdict, the
+ * tables, and per file (the first 8) DIR/signal_K.svg and
+ * DIR/residual_K.svg with their .csv, inline: in the units of the first
+ * data file's header (bar, l/min, mm/s when it has none). 0, DM_ENOMEM
+ * or DM_EIO. */
+int cli_diag_report(const char *dir, const char *model, const char *const *sets,
+                    size_t n_sets, const dm_diagnosis *dg,
+                    const cli_diag_sig *sig);
 
 #endif

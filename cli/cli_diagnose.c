@@ -14,13 +14,15 @@
 
 static const char diag_usage[] =
     "usage: damper diagnose MODEL.yaml --data A.csv [--data B.csv ...]\n"
-    "                       [-o DIR] [--set comp.param=VALUE ...] [-j N]\n"
+    "                       [-o DIR] [--set comp.param=VALUE ...]\n"
+    "                       [-j N|--jobs N]\n"
     "                       [--max-iter N] [--starts N] [-q]\n"
     "                       [--group NAME --data A.csv ... --per-group P]\n"
     "\n"
     "Fits the model (its `fit:` parameters and sensor offsets) to the data,\n"
     "then each candidate extension: disc_friction, compressibility,\n"
-    "cavitation, thermal, seal_friction (those that apply to the model).\n"
+    "cavitation, thermal, seal_friction, compliance (those that apply to\n"
+    "the model).\n"
     "Held out from every fit: the last third in time of every file. The\n"
     "cause is the candidate with the\n"
     "lowest held-out error among those that lower the BIC by more than 10\n"
@@ -29,8 +31,12 @@ static const char diag_usage[] =
     "otherwise 'none' (docs/diagnose.md). Writes DIR/diagnosis.json,\n"
     "DIR/extended.yaml (the model with the cause, fitted),\n"
     "DIR/baseline.yaml (the fitted baseline), DIR/candidates/*.yaml and\n"
-    "DIR/report.html (DIR defaults to 'diagnosis'). Candidates are fitted\n"
-    "in parallel on -j threads (default: all cores).\n";
+    "DIR/report.html (DIR defaults to 'diagnosis'; the model file, its\n"
+    "SHA-256, the --set values, the version and the date on the page; per\n"
+    "file the plots DIR/signal_K.svg and DIR/residual_K.svg, each with its\n"
+    "data as .csv beside it, in the units of the data's header). Candidates\n"
+    "are fitted in parallel: -j N (-jN, --jobs N) threads (default: all\n"
+    "cores).\n";
 
 static const char *diag_unit(const dm_diagnosis *dg) {
   return dg->s.e.n_compare == 1 ? dg->s.e.compare[0].unit : "(scaled)";
@@ -177,6 +183,8 @@ int cli_diagnose(int argc, char **argv) {
    * diagnosis leaves the previous results whole. */
   static const char *const set[] = {"diagnosis.json",    "extended.yaml",
                                     "baseline.yaml",     "report.html",
+                                    "signal_*.svg",      "signal_*.csv",
+                                    "residual_*.svg",    "residual_*.csv",
                                     "candidates/*.yaml", NULL};
   cli_resdir rd = {0};
   const char **extra = calloc(a.n_data + 1, sizeof *extra);
@@ -258,10 +266,8 @@ int cli_diagnose(int argc, char **argv) {
              : dm_fit_write_yaml(path, dg.s.model, &dg.s.e, &dg.base,
                                  "no cause found: the fitted baseline", &err);
   }
-  if (!rc) {
-    snprintf(path, sizeof path, "%s/report.html", stage);
-    rc = cli_diag_report(path, &dg, sig, &err);
-  }
+  if (!rc && (rc = cli_diag_report(stage, a.model, a.sets, a.n_sets, &dg, sig)))
+    dm_error_set(&err, rc, "%s: cannot write the plots and report", dir);
   if (!rc && cli_stop)
     rc = dm_error_set(&err, DM_EINTR,
                       "diagnose interrupted by %s; %s left as it was",
@@ -273,7 +279,8 @@ int cli_diagnose(int argc, char **argv) {
   free(extra);
   if (!rc && !a.quiet)
     printf("wrote %s/diagnosis.json, extended.yaml, baseline.yaml, "
-           "report.html\n",
+           "report.html (plots signal_K.svg, residual_K.svg and their "
+           ".csv)\n",
            dir);
   free(sig);
   dm_diagnose_free(&dg);

@@ -392,7 +392,14 @@ FILE *svg_report_open(const char *dir, const char *command, const char *subject,
   fputs(": ", f);
   cli_xml_escape(f, subject);
   fputs("</h1>\n", f);
+  svg_report_inline(f, dir, svgs, n);
+  return f;
+}
+
+void svg_report_inline(FILE *f, const char *dir, const char *const *svgs,
+                       size_t n) {
   for (size_t k = 0; k < n; k++) {
+    char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, svgs[k]);
     FILE *in = fopen(path, "r");
     if (!in)
@@ -405,7 +412,6 @@ FILE *svg_report_open(const char *dir, const char *command, const char *subject,
     fclose(in);
     fputs("</div>\n", f);
   }
-  return f;
 }
 
 int svg_report_close(dm_file *h, FILE *f) {

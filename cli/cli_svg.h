@@ -68,6 +68,11 @@ int svg_plot_file(const char *path, const char *title, const char *xlabel,
  * be written. */
 FILE *svg_report_open(const char *dir, const char *command, const char *subject,
                       const char *const *svgs, size_t n, dm_file **h);
+/* The plots DIR/svgs[0..n-1] inline at this point of the page, each in a
+ * <div> (a missing one is left out): for a page whose plots come after
+ * its text (the diagnosis). */
+void svg_report_inline(FILE *f, const char *dir, const char *const *svgs,
+                       size_t n);
 /* The page's provenance (table id="provenance"): the model file, its
  * SHA-256, the parameters set on the command line (sets[0..n_sets-1] as
  * given) and the --over key if any, the damperlab version and the date

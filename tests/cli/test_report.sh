@@ -1,7 +1,8 @@
 #!/bin/sh
 # The sweep, bench and diagnose reports as a person sees them: headless Chromium
 # loads each report.html with no script errors, and the plots are in its
-# DOM with their series.
+# DOM with their series; what was run on each page (model, SHA-256, --set,
+# version, date), each plot's data as CSV beside it, in the user's units.
 set -u
 damper=$1
 src=$2
@@ -78,9 +79,48 @@ if [ -n "$chromium" ]; then
 fi
 # diagnose: a bench case with hidden disc friction (tests/diagnose/gen.sh)
 sh "$src/tests/diagnose/gen.sh" "$damper" disc_friction 1 "$tmp/gen" bench
-"$damper" diagnose "$src/examples/diagnose/bench.yaml" --data "$tmp/gen/data_1.csv" \
-  --data "$tmp/gen/data_2.csv" --data "$tmp/gen/data_3.csv" -o "$tmp/diag" -q
+# (the --set gives rig.V the value the model has: the page shows it, the
+# diagnosis is the same)
+SOURCE_DATE_EPOCH=1700000000 "$damper" diagnose "$src/examples/diagnose/bench.yaml" --data "$tmp/gen/data_1.csv" \
+  --data "$tmp/gen/data_2.csv" --data "$tmp/gen/data_3.csv" -o "$tmp/diag" -q \
+  --set rig.V=100cm^3
 expect "diagnose writes the report" [ -s "$tmp/diag/report.html" ]
+# what was run, as on the sweep and bench pages
+dg=$tmp/diag/report.html
+expect "diagnose: the model's SHA-256 on the page" grep -q "<th align=\"left\">SHA-256</th><td><code>$(sha256sum "$src/examples/diagnose/bench.yaml" | cut -c1-64)</code>" "$dg"
+expect "diagnose: the --set on the page" grep -q "(--set)</th><td><code>rig.V=100cm^3</code>" "$dg"
+expect "diagnose: the version on the page" grep -q "damperlab</th><td>$("$damper" --version | head -n 1 | awk '{print $2}')</td>" "$dg"
+expect "diagnose: the date on the page (SOURCE_DATE_EPOCH)" grep -q "date</th><td>2023-11-14 22:13:20 UTC</td>" "$dg"
+# the data's units (l/min, bar): the noise on the page is diagnosis.json's
+# (Pa) in bar, the tables' RMS errors in bar
+noise_pa=$(sed -n 's/^ *"noise_rms": \([^,]*\),*$/\1/p' "$tmp/diag/diagnosis.json")
+expect "diagnose: the noise in bar ($noise_pa Pa)" awk -v b="$(sed -n 's/.*Noise estimated from the data: \([^ ]*\) bar\..*/\1/p' "$dg")" -v p="$noise_pa" 'BEGIN { e = b * 1e5 / p - 1; exit !(p > 0 && e < 1e-3 && e > -1e-3) }'
+expect "diagnose: the RMS errors in bar" grep -q "<th>train RMS \[bar\]</th><th>held-out RMS \[bar\]</th>" "$dg" && grep -q "<th>RMS baseline \[bar\]</th>" "$dg"
+# the usage names every candidate the page lists
+for id in $(sed -n 's/^<tr><td>\([a-z_]*\)[ <].*/\1/p' "$dg" | grep -v '^none$' | sort -u); do
+  expect "diagnose --help names the candidate $id" sh -c '"$1" diagnose --help | tr "\n" " " | grep -q "[ ,]$2[ ,]"' - "$damper" "$id"
+done
+# each plot's data beside it, in l/min and bar: the data series is the
+# file's columns as written
+for k in 1 2 3; do
+  expect "diagnose: signal_$k.csv and residual_$k.csv beside the plots" [ "$(head -n 1 "$tmp/diag/signal_$k.csv")" = "series,line,flow [l/min],valve.dp [bar]" ] && [ "$(head -n 1 "$tmp/diag/residual_$k.csv")" = "series,line,time [s],valve.dp [bar]" ]
+done
+expect "diagnose: signal_1.csv's data are data_1.csv's Q [l/min] and dp [bar]" awk -F, 'NR == FNR { if (FNR > 1) { q[FNR] = $2; p[FNR] = $3; n = FNR } next }
+  FNR > 1 && $1 == "data" { m++; dq = $3 - q[m + 1]; dp = $4 - p[m + 1]; if (dq > 1e-6 || dq < -1e-6 || dp > 1e-6 || dp < -1e-6) bad = 1 }
+  END { exit bad || m != n - 1 }' "$tmp/gen/data_1.csv" "$tmp/diag/signal_1.csv"
+expect "diagnose: signal_1.csv: data, baseline, extended, 2001 points each" [ "$(awk -F, 'NR > 1 { c[$1]++ } END { for (s in c) print s ":" c[s] }' "$tmp/diag/signal_1.csv" | sort | tr '\n' ' ')" = "baseline:2001 data:2001 extended (disc_friction):2001 " ]
+expect "diagnose: residual_1.csv: data - baseline = data - the baseline of signal_1.csv" awk -F, 'NR == FNR { if ($1 == "data") d[++i] = $4; else if ($1 == "baseline") b[++j] = $4; next }
+  $1 == "data - baseline" { k++; e = $4 - (d[k] - b[k]); if (e > 1e-6 || e < -1e-6) bad = 1 } END { exit bad || k != 2001 }' "$tmp/diag/signal_1.csv" "$tmp/diag/residual_1.csv"
+strokes() { grep -o 'polyline class="series" fill="none" stroke="#[0-9a-f]*"' "$1" | sed 's/.*stroke=//' | tr '\n' ' '; }
+expect "diagnose: the data black, each model's colour the same on both plots" [ "$(strokes "$tmp/diag/signal_1.svg")" = '"#000000" "#d62728" "#2ca02c" ' ] && [ "$(strokes "$tmp/diag/residual_1.svg")" = '"#d62728" "#2ca02c" ' ]
+# a dyno file in inches and lbf: the velocity in in/s, the force in lbf
+sh "$src/tests/diagnose/gen.sh" "$damper" none 1 "$tmp/gend" dyno
+awk -F, 'NR == 1 { print "time,x [in],F [lbf]"; next } NR <= 800 { printf "%s,%.9f,%.7f\n", $1, $2 / 25.4, $3 / 4.4482216152605 }' "$tmp/gend/data_1.csv" >"$tmp/gend/in.csv"
+"$damper" diagnose "$src/examples/diagnose/dyno.yaml" --data "$tmp/gend/in.csv" \
+  -o "$tmp/diagd" -q --max-iter 1 --starts 0
+expect "diagnose, dyno in in and lbf: signal_1.csv in in/s and lbf" [ "$(head -n 1 "$tmp/diagd/signal_1.csv")" = "series,line,velocity [in/s],dyno.F [lbf]" ]
+expect "diagnose, dyno: the first velocity 0.2 m/s = 7.874 in/s, the force the file's" awk -F, 'NR == FNR { if (FNR == 2) f = $3; next } FNR == 2 { e = $3 / 7.874 - 1; d = $4 - f; exit !($1 == "data" && e < 0.01 && e > -0.01 && d < 1e-6 && d > -1e-6) }' "$tmp/gend/in.csv" "$tmp/diagd/signal_1.csv"
+expect "diagnose, dyno: the page in lbf" grep -q "Noise estimated from the data: [0-9.e+-]* lbf\." "$tmp/diagd/report.html"
 if [ -n "$chromium" ]; then
   timeout 120 "$chromium" --headless --no-sandbox --disable-gpu \
     --disable-quic --no-first-run --disable-background-networking \
@@ -94,6 +134,7 @@ if [ -n "$chromium" ]; then
   expect "diagnose: 15 series" [ "$(grep -o '<polyline class="series"' "$tmp/ddom.html" | wc -l)" -eq 15 ]
   expect "diagnose: the cause is named" grep -q 'id="cause">Cause: <b>disc_friction</b>' "$tmp/ddom.html"
   expect "diagnose: the candidates table" grep -q 'id="candidates"' "$tmp/ddom.html"
+  expect "diagnose: what was run, in the DOM" grep -q '<table id="provenance"' "$tmp/ddom.html"
   expect "diagnose: no script errors" [ "$(grep -c 'Uncaught\|CONSOLE(' "$tmp/dchromium.log")" -eq 0 ]
 fi
 expect_summary
