@@ -17,7 +17,7 @@
 static const char fit_usage[] =
     "usage: damper fit MODEL.yaml --data A.csv [--data B.csv ...] [-o DIR]\n"
     "                  [--set comp.param=VALUE ...] [--holdout auto|none]\n"
-    "                  [-j N] [--max-iter N] [--starts N] [-q]\n"
+    "                  [-j N|--jobs N] [--max-iter N] [--starts N] [-q]\n"
     "                  [--group NAME --data A.csv ... --per-group P ...]\n"
     "\n"
     "Fits the parameters under the model's `fit:` section (initial value\n"
