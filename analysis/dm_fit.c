@@ -734,6 +734,24 @@ int dm_fit_default_starts(size_t n_free) {
   return n_free ? (int)(n < 40 ? n : 40) : 0;
 }
 
+/* The stage the fit is at, to pb->progress. */
+static void fit_note(const dm_fit_problem *pb, const char *what) {
+  if (pb->progress)
+    pb->progress(pb->progress_user, what);
+}
+
+/* After each Levenberg-Marquardt iteration (gsl_multifit_nlinear_driver's
+ * callback, on the calling thread). */
+static void fit_iteration(const size_t iter, void *params,
+                          const gsl_multifit_nlinear_workspace *w) {
+  (void)w;
+  const dm_fit_problem *pb = params;
+  char what[96];
+  snprintf(what, sizeof what, "iteration %zu of at most %d", iter + 1,
+           pb->max_iter > 0 ? pb->max_iter : 50);
+  fit_note(pb, what);
+}
+
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_ctx cx = {0};
   int rc = fit_alloc(&cx, pb, err);
@@ -764,6 +782,11 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
     fit_rms(&cx, q0, &res->rms_train0, &res->rms_holdout0, NULL);
   }
   fit_best_offsets(&cx, 0, q);
+  if (!pb->predict && pb->starts > 0 && cx.n_free) {
+    char what[96];
+    snprintf(what, sizeof what, "global look at %d points", pb->starts);
+    fit_note(pb, what);
+  }
   if (!pb->predict && pb->starts > 0 && cx.n_free &&
       fit_multistart(&cx, q, res)) {
     rc = fit_first_error(&cx, 0, err);
@@ -800,12 +823,13 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
     gsl_multifit_nlinear_init(x, &fdf, w);
     int st = gsl_multifit_nlinear_driver(
         (size_t)(pb->max_iter > 0 ? pb->max_iter : 50), FIT_XTOL, FIT_GTOL,
-        FIT_FTOL, NULL, NULL, &info, w);
+        FIT_FTOL, pb->progress ? fit_iteration : NULL, (void *)pb, &info, w);
     res->converged = st == GSL_SUCCESS;
     res->iterations = (int)gsl_multifit_nlinear_niter(w);
     gsl_vector_memcpy(x, gsl_multifit_nlinear_position(w));
     gsl_multifit_nlinear_free(w);
   }
+  fit_note(pb, "the fitted values and their standard errors");
   /* the final point, all samples */
   fit_set_slot(&cx, 0, x);
   fit_batch(&cx, 0, 1);

@@ -45,6 +45,11 @@ typedef struct dm_fit_problem {
    * dm_study_rtol gives it), unless sets hold a solver.rtol of the user's,
    * which wins */
   double rtol;
+  /* called on the calling thread as the fit goes ("global look at 20
+   * points", "iteration 3 of at most 50"), for a progress line; NULL:
+   * none */
+  void (*progress)(void *user, const char *what);
+  void *progress_user;
 } dm_fit_problem;
 
 typedef struct dm_fit_result {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_progress.h"
 #include "dm_csv.h"
 #include "dm_file.h"
 #include "dm_fit.h"
@@ -411,6 +412,11 @@ int cli_fit_check_finite(const dm_fit_result *r, double noise, dm_error *err) {
                       what, *name ? " '" : "", name, *name ? "'" : "", bad);
 }
 
+/* The fit's stage on stderr once it has run a second (cli_progress). */
+static void fit_progress(void *user, const char *what) {
+  cli_progress_update(user, 0, "fit: %s", what);
+}
+
 int cli_fit(int argc, char **argv) {
   cli_fit_args a;
   int rc = cli_fit_opts(argc, argv, fit_usage, &a);
@@ -436,6 +442,7 @@ int cli_fit(int argc, char **argv) {
   }
   if (a.holdout)
     dm_study_holdout_auto(&s);
+  cli_progress prog;
   dm_fit_problem pb = {
       .model = s.model,
       .e = &s.e,
@@ -448,7 +455,9 @@ int cli_fit(int argc, char **argv) {
       .max_iter = a.max_iter,
       .predict = a.predict,
       .rtol = dm_study_rtol(&s),
-      .starts = a.starts >= 0 ? a.starts : dm_fit_default_starts(s.e.n_free)};
+      .starts = a.starts >= 0 ? a.starts : dm_fit_default_starts(s.e.n_free),
+      .progress = a.quiet ? NULL : fit_progress,
+      .progress_user = &prog};
   /* DIR and its two files checked before the fit: neither may be one of
    * the inputs just read (refitting DIR/fitted.yaml into DIR would replace
    * the model being fitted) */
@@ -461,8 +470,11 @@ int cli_fit(int argc, char **argv) {
     snprintf(path, sizeof path, "%s/fitted.yaml", dir);
     rc = dm_file_check_output(path, &err);
   }
-  if (!rc)
+  if (!rc) {
+    cli_progress_begin(&prog);
     rc = dm_fit_run(&pb, &r, &err);
+    cli_progress_end(&prog);
+  }
   if (!rc && cli_stop) { /* a fit stopped half way is no result */
     dm_fit_result_free(&r, s.n_data * s.e.n_compare);
     rc =

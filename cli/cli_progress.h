@@ -1,8 +1,8 @@
 /* A progress line on stderr for commands that run longer than a second
- * (run, sweep, bench, regress): nothing in the first CLI_PROGRESS_AFTER
- * seconds; then on a terminal one line redrawn in place, else a line
- * "damper: progress: MESSAGE (T s)" at most every CLI_PROGRESS_EVERY
- * seconds. One thread at a time. */
+ * (run, sweep, bench, frf, fit, diagnose): nothing in the first
+ * CLI_PROGRESS_AFTER seconds; then on a terminal one line redrawn in place,
+ * else a line "damper: progress: MESSAGE (T s)" at most every
+ * CLI_PROGRESS_EVERY seconds. One thread at a time. */
 #ifndef DM_CLI_PROGRESS_H
 #define DM_CLI_PROGRESS_H
 

@@ -126,7 +126,7 @@ endforeach()
 set(DM_REPLAY_CLI ${CMAKE_SOURCE_DIR}/cli)
 add_executable(replay_fuzz_args fuzz/fuzz_args.c ${DM_REPLAY_CLI}/cli_args.c
                ${DM_REPLAY_CLI}/cli_fit.c ${DM_REPLAY_CLI}/cli_common.c
-               ${DM_REPLAY_CLI}/cli_signal.c)
+               ${DM_REPLAY_CLI}/cli_signal.c ${DM_REPLAY_CLI}/cli_progress.c)
 add_executable(replay_fuzz_plugin fuzz/fuzz_plugin.c)
 add_executable(replay_fuzz_svg fuzz/fuzz_svg.c ${DM_REPLAY_CLI}/cli_svg.c
                ${DM_REPLAY_CLI}/cli_sha256.c
@@ -303,7 +303,8 @@ add_test(NAME data_overflow_refused
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
 # damper fit refuses a result that is not finite (issue 11, item 8).
 dm_test(fit_refuses_nonfinite unit/test_fit_finite.c ../cli/cli_fit.c
-        ../cli/cli_common.c ../cli/cli_args.c ../cli/cli_signal.c)
+        ../cli/cli_common.c ../cli/cli_args.c ../cli/cli_signal.c
+        ../cli/cli_progress.c)
 target_include_directories(fit_refuses_nonfinite PRIVATE ../cli)
 target_link_libraries(fit_refuses_nonfinite PRIVATE damperlab_analysis)
 # The command table: --help lists every command, --version the versions.

@@ -156,4 +156,14 @@ check "a negative offset bound" 2 "damper: om.yaml:14:47: 'offset_max' must be p
 sed 's/^experiment:/experiment:\n  temperature: T/' m.yaml >temp.yaml
 check "a named temperature column that is not there" 2 "damper: temperature: data.csv: no column 'T'; columns are: time, Q, dp" \
   "$damper" fit temp.yaml --data data.csv
+# a fit longer than a second says where it is on stderr (a dyno file on
+# one thread: about 3 s), one quicker says nothing, -q nothing either
+"$damper" fit m.yaml --data data.csv -o quick >/dev/null 2>quick.err
+expect "a quick fit: no progress line" [ ! -s quick.err ]
+sh "$src/tests/diagnose/gen.sh" "$damper" none 1 dyno dyno
+"$damper" fit "$src/examples/diagnose/dyno.yaml" --data dyno/data_1.csv -o slow -j 1 >/dev/null 2>slow.err
+expect "a long fit: progress lines with its iteration" grep -q "^damper: progress: fit: iteration [0-9]* of at most 50 ([0-9.]* s)$" slow.err || cat slow.err
+expect "a long fit: nothing else on stderr" [ "$(grep -vc "^damper: progress: fit: " slow.err)" -eq 0 ]
+"$damper" fit "$src/examples/diagnose/dyno.yaml" --data dyno/data_1.csv -o slowq -j 1 -q >/dev/null 2>slowq.err
+expect "a long fit with -q: no progress line" [ ! -s slowq.err ]
 expect_summary

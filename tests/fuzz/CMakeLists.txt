@@ -17,7 +17,7 @@ endforeach()
 set(DM_FUZZ_CLI ${CMAKE_SOURCE_DIR}/cli)
 add_executable(fuzz_args fuzz_args.c ${DM_FUZZ_CLI}/cli_args.c
                ${DM_FUZZ_CLI}/cli_fit.c ${DM_FUZZ_CLI}/cli_common.c
-               ${DM_FUZZ_CLI}/cli_signal.c)
+               ${DM_FUZZ_CLI}/cli_signal.c ${DM_FUZZ_CLI}/cli_progress.c)
 add_executable(fuzz_plugin fuzz_plugin.c)
 add_executable(fuzz_svg fuzz_svg.c ${DM_FUZZ_CLI}/cli_svg.c ${DM_FUZZ_CLI}/cli_sha256.c
                ${DM_FUZZ_CLI}/cli_common.c)
