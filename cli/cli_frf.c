@@ -342,13 +342,17 @@ int cli_frf(int argc, char **argv) {
     printf("%zu of %zu frequencies done, %zu failed; wrote %s/frf.csv, "
            "frf_mag.svg, frf_angle.svg and report.html\n",
            done, cx.n_f, failed, cx.dir);
-    printf("%10s %14s %12s %14s %14s\n", "f [Hz]", "|K*| [N/m]", "loss [deg]",
-           "K' [N/m]", "K'' [N/m]");
+    /* in N per the amplitude's unit, as the plots and the page */
+    char hm[40], hr[40], hi[40];
+    snprintf(hm, sizeof hm, "|K*| [N/%s]", cx.x_unit);
+    snprintf(hr, sizeof hr, "K' [N/%s]", cx.x_unit);
+    snprintf(hi, sizeof hi, "K'' [N/%s]", cx.x_unit);
+    printf("%10s %14s %12s %14s %14s\n", "f [Hz]", hm, "loss [deg]", hr, hi);
     for (size_t k = 0; k < cx.n_f; k++)
       if (cx.ok[k])
         printf("%10.4g %14.6g %12.3f %14.6g %14.6g\n", cx.pts[k].f,
-               cx.pts[k].k_mag, cx.pts[k].loss_angle * 180 / M_PI,
-               cx.pts[k].k_re, cx.pts[k].k_im);
+               cx.pts[k].k_mag * cx.x_scale, cx.pts[k].loss_angle * 180 / M_PI,
+               cx.pts[k].k_re * cx.x_scale, cx.pts[k].k_im * cx.x_scale);
   }
   frf_free(&cx);
   if (!rc && cli_stop)

@@ -34,7 +34,7 @@ for p in frf_mag frf_angle; do
   expect "$p.csv: the frequencies, not their logarithms" [ "$(awk -F, 'NR == 2 || NR == 7 { printf "%s ", $3 }' "$tmp/k/$p.csv")" = "0.5 30 " ]
 done
 expect "the report: both plots, the table, the model's SHA-256" [ "$(grep -c '<svg' "$tmp/k/report.html")" -eq 2 ] && grep -q "<th>|K\*| \[N/mm\]</th>" "$tmp/k/report.html" && grep -q "$(sha256sum "$m" | cut -c1-64)" "$tmp/k/report.html"
-expect "the printed table" grep -q "^ *30  *96346.5  *78.019  *20000  *94247.8$" "$tmp/k.out"
+expect "the printed table, in N/mm as the plots" grep -q "^ *30  *96.3465  *78.019  *20  *94.2478$" "$tmp/k.out" && grep -q "^ *f \[Hz\]  *|K\*| \[N/mm\]  *loss \[deg\]  *K' \[N/mm\]  *K'' \[N/mm\]$" "$tmp/k.out"
 # a list of frequencies, and --set: c = 1000 N s/m doubles K''
 "$damper" frf "$m" --amplitude 1mm --frequencies "1,10 Hz" --set damper.d=1000 \
   -o "$tmp/l" >/dev/null 2>&1
