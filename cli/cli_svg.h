@@ -1,5 +1,5 @@
-/* Line plots as self-contained SVG (no external fonts, scripts or files),
- * for the reports of `damper sweep`. */
+/* Line plots as self-contained SVG (no external fonts, scripts or files)
+ * and the report page around them, for sweep, bench, frf and diagnose. */
 #ifndef DM_CLI_SVG_H
 #define DM_CLI_SVG_H
 
