@@ -34,8 +34,9 @@ static const char frf_usage[] =
     "angle by which the force leads the stroke). Writes DIR/frf.csv (SI:\n"
     "f [Hz], |K*| [N/m], loss angle [deg], K' [N/m], K'' [N/m], force\n"
     "amplitude and mean [N], steps), DIR/frf_mag.svg and DIR/frf_angle.svg\n"
-    "(each with its data as .csv beside it; stiffness in N per the unit of\n"
-    "--amplitude) and DIR/report.html. DIR (default .) is created if\n"
+    "(over log frequency, each with its data as .csv beside it; stiffness\n"
+    "in N per the unit of --amplitude) and DIR/report.html. DIR (default .) is "
+    "created if\n"
     "missing; its frf files are replaced as a set. --set changes the model\n"
     "as for damper run. A bare amplitude or frequency is refused: give a\n"
     "unit.\n";
@@ -152,15 +153,22 @@ static int frf_report(const frf_ctx *cx) {
   snprintf(lab, sizeof lab, "amplitude %g %s", cx->o.amplitude / cx->x_scale,
            cx->x_unit);
   svg_series sm = {x, m, n, lab, 1, 0, 1}, sa = {x, a, n, lab, 1, 0, 1};
+  /* over the frequency's logarithm, as an NVH engineer reads them */
+  svg_axes am = {
+      "Dynamic stiffness magnitude", "frequency [Hz]", ylab, 720, 400, 1};
+  svg_axes aa = {"Loss angle (force ahead of the stroke)",
+                 "frequency [Hz]",
+                 "loss angle [deg]",
+                 720,
+                 400,
+                 1};
   if (!rc) {
     snprintf(path, sizeof path, "%s/frf_mag.svg", cx->dir);
-    rc = svg_plot_file(path, "Dynamic stiffness magnitude", "frequency [Hz]",
-                       ylab, &sm, 1, 720, 400);
+    rc = svg_plot_file_axes(path, &am, &sm, 1);
   }
   if (!rc) {
     snprintf(path, sizeof path, "%s/frf_angle.svg", cx->dir);
-    rc = svg_plot_file(path, "Loss angle (force ahead of the stroke)",
-                       "frequency [Hz]", "loss angle [deg]", &sa, 1, 720, 400);
+    rc = svg_plot_file_axes(path, &aa, &sa, 1);
   }
   free(x);
   free(m);
@@ -334,13 +342,17 @@ int cli_frf(int argc, char **argv) {
     printf("%zu of %zu frequencies done, %zu failed; wrote %s/frf.csv, "
            "frf_mag.svg, frf_angle.svg and report.html\n",
            done, cx.n_f, failed, cx.dir);
-    printf("%10s %14s %12s %14s %14s\n", "f [Hz]", "|K*| [N/m]", "loss [deg]",
-           "K' [N/m]", "K'' [N/m]");
+    /* in N per the amplitude's unit, as the plots and the page */
+    char hm[40], hr[40], hi[40];
+    snprintf(hm, sizeof hm, "|K*| [N/%s]", cx.x_unit);
+    snprintf(hr, sizeof hr, "K' [N/%s]", cx.x_unit);
+    snprintf(hi, sizeof hi, "K'' [N/%s]", cx.x_unit);
+    printf("%10s %14s %12s %14s %14s\n", "f [Hz]", hm, "loss [deg]", hr, hi);
     for (size_t k = 0; k < cx.n_f; k++)
       if (cx.ok[k])
         printf("%10.4g %14.6g %12.3f %14.6g %14.6g\n", cx.pts[k].f,
-               cx.pts[k].k_mag, cx.pts[k].loss_angle * 180 / M_PI,
-               cx.pts[k].k_re, cx.pts[k].k_im);
+               cx.pts[k].k_mag * cx.x_scale, cx.pts[k].loss_angle * 180 / M_PI,
+               cx.pts[k].k_re * cx.x_scale, cx.pts[k].k_im * cx.x_scale);
   }
   frf_free(&cx);
   if (!rc && cli_stop)
