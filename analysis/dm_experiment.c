@@ -195,8 +195,8 @@ static int exp_value(const dm_ynode *map, const char *key, const char *unit,
 static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
                               const dm_ynode *v, dm_fit_param *f,
                               dm_error *err) {
-  static const char *const keys[] = {"initial", "min",  "max",
-                                     "targets", "file", NULL};
+  static const char *const keys[] = {"initial", "min",    "max", "targets",
+                                     "file",    "within", NULL};
   int rc;
   if ((rc = dm_yaml_expect(v, DM_Y_MAP, "a fit parameter", err)) ||
       (rc = dm_yaml_check_keys(v, keys, "a fit parameter", err)))
@@ -254,9 +254,34 @@ static int exp_parse_one_free(const dm_model *m, const dm_ynode *k,
     f->initial = first_value;
   else if ((rc = exp_value(v, "initial", f->unit, f->name, &f->initial, err)))
     return rc;
-  if ((rc = exp_value(v, "min", f->unit, f->name, &f->min, err)) ||
-      (rc = exp_value(v, "max", f->unit, f->name, &f->max, err)))
+  /* `within: W`: the value is known to +/- W around the model's (the first
+   * target's as loaded, with --set: a gas charge as filled, known to its
+   * gauge's error); min and max, where given too, only narrow that. Around
+   * the model's value, not the start's, so that a candidate or a refit
+   * starting elsewhere keeps the same range. */
+  const dm_ynode *wv = dm_yaml_get(v, "within");
+  double w = 0.0;
+  if (wv) {
+    char what[320];
+    snprintf(what, sizeof what, "'within' of fit '%s'", f->name);
+    if ((rc = dm_yaml_quantity(wv, f->unit, what, &w, err)))
+      return rc;
+    if (!(w > 0.0) || !isfinite(w))
+      return dm_yaml_error(err, wv, "fit '%s': 'within' must be positive",
+                           f->name);
+  }
+  if (wv && !dm_yaml_get(v, "min"))
+    f->min = first_value - w;
+  else if ((rc = exp_value(v, "min", f->unit, f->name, &f->min, err)))
     return rc;
+  if (wv && !dm_yaml_get(v, "max"))
+    f->max = first_value + w;
+  else if ((rc = exp_value(v, "max", f->unit, f->name, &f->max, err)))
+    return rc;
+  if (wv) {
+    f->min = fmax(f->min, first_value - w);
+    f->max = fmin(f->max, first_value + w);
+  }
   /* `file: F`: the value of the F-th data file only (1-based), e.g. the
    * temperature a file of a warm-up run starts at */
   const dm_ynode *fv = dm_yaml_get(v, "file");

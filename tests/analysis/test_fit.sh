@@ -63,6 +63,23 @@ sed 's/  tube.mu: {initial: 0.02 Pa\*s/  tube.mu: {initial: model/' m.yaml >im.y
 "$damper" fit im.yaml --data data.csv --max-iter 0 --set tube.mu=0.031Pa*s -o outim >fitim.log 2>&1
 expect "initial: model exits 0" [ $? -eq 0 ] || cat fitim.log
 expect "initial: model starts at the --set value" grep -q '"params": {"tube.mu": 0.031,' outim/fit.json
+# `within: W`: known to +/- W around the model's value (as --set gives it),
+# whatever the start
+sed 's/  tube.mu: {initial: 0.02 Pa\*s, min: 0.001 Pa\*s, max: 0.2 Pa\*s}/  tube.mu: {initial: model, within: 0.005 Pa*s}/' m.yaml >wi.yaml
+"$damper" fit wi.yaml --data data.csv -o outwi >fitwi.log 2>&1
+expect "within: exits 0" [ $? -eq 0 ] || cat fitwi.log
+expect "within 0.005 of the model's 0.02: mu on its upper bound 0.025" \
+  grep -q '"upper_bound": {"tube.mu": 0.025,' outwi/fit.json
+expect "and reported so" grep -q "^  tube.mu .*(on its upper bound)$" fitwi.log
+"$damper" fit wi.yaml --data data.csv --set tube.mu=0.03Pa*s -o outwi2 >fitwi2.log 2>&1
+wmu=$(sed -n 's/.*"params": {"tube.mu": \([^,]*\),.*/\1/p' outwi2/fit.json)
+expect "within 0.005 of --set 0.03: mu $wmu is the data's 0.031" \
+  awk -v a="$wmu" 'BEGIN { exit !(a > 0.0295 && a < 0.0325) }'
+expect "the bounds follow --set" grep -q '"lower_bound": {"tube.mu": 0.025' outwi2/fit.json
+sed 's/within: 0.005 Pa\*s/within: -1 Pa*s/' wi.yaml >wn.yaml
+check "within: negative" 1 \
+  "damper: $tmp/wn.yaml:$(grep -n 'within' wn.yaml | cut -d: -f1):$(grep 'within' wn.yaml | awk '{ print index($0, "-1 Pa") }'): fit 'tube.mu': 'within' must be positive" \
+  "$damper" fit wn.yaml --data data.csv
 # groups: a second data set through a tube of another oil (mu 0.05); the
 # shared fit cannot explain both, mu per group does and finds both values
 awk 'BEGIN { srand(12); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
