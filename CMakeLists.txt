@@ -77,6 +77,7 @@ add_library(damperlab STATIC
   core/dm_nvector.c
   core/dm_numfmt.c
   core/dm_pool.c
+  core/dm_dist.c
   core/dm_plugin.c
   core/dm_expr.c
   core/dm_eqtype.c
@@ -112,11 +113,31 @@ target_include_directories(damperlab_analysis PUBLIC analysis)
 target_link_libraries(damperlab_analysis PUBLIC damperlab_components
                       PkgConfig::GSL Threads::Threads)
 
+# A sweep's runs across processes (mpirun; docs/scaling.md): the MPI
+# transport of dm_dist in a library of its own that only the damper program
+# links, so that libdamperlab.so, the Python module and the FMU never load
+# MPI. Without MPI found (Debian: libopenmpi-dev), `mpirun damper` is
+# refused with a message saying so.
+option(DM_MPI "Share a sweep's runs among MPI processes when MPI is found" ON)
+if(DM_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  add_library(damperlab_mpi STATIC core/dm_mpi.c)
+  target_link_libraries(damperlab_mpi PUBLIC damperlab PRIVATE MPI::MPI_C)
+  message(STATUS "MPI ${MPI_C_VERSION}: damper sweep shares its runs under mpirun")
+else()
+  add_library(damperlab_mpi STATIC core/dm_mpi_none.c)
+  target_link_libraries(damperlab_mpi PUBLIC damperlab)
+  message(STATUS "MPI not found (Debian: libopenmpi-dev openmpi-bin): "
+                 "damper sweep runs in one process")
+endif()
+
 # The libraries' symbols are hidden: only what the public headers mark
 # DM_API (core/dm_export.h) is exported, from libdamperlab.so and, for the
 # plugins it loads, from the damper executable.
 set_target_properties(damperlab damperlab_components damperlab_analysis
-                      PROPERTIES C_VISIBILITY_PRESET hidden)
+                      damperlab_mpi PROPERTIES C_VISIBILITY_PRESET hidden)
 
 # libdamperlab.so: the engine, the built-in components and the analysis in
 # one shared library with a versioned SONAME (libdamperlab.so.0), from the
@@ -151,14 +172,15 @@ add_executable(damper cli/main.c cli/cli_common.c cli/cli_args.c cli/cli_run.c
                cli/cli_pool.c cli/cli_signal.c cli/cli_resdir.c cli/cli_bench.c
                cli/cli_fit.c cli/cli_diagnose.c cli/cli_diag_out.c
                cli/cli_diag_report.c cli/cli_out.c cli/cli_mat.c
-               cli/cli_fmu.c cli/cli_progress.c fmu/fmu_export.c
+               cli/cli_fmu.c cli/cli_progress.c cli/cli_mpi.c fmu/fmu_export.c
                fmu/fmu_desc.c)
 # Results as MATLAB files (damper run -o OUT.mat): libmatio; FMU export
 # writes its archive with libzip.
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_include_directories(damper PRIVATE fmu cli)
-target_link_libraries(damper PRIVATE damperlab_analysis Threads::Threads
+target_link_libraries(damper PRIVATE damperlab_analysis damperlab_mpi
+                      Threads::Threads
                       PkgConfig::MATIO PkgConfig::LIBZIP)
 # --version names the KLU it was built with (klu.h)
 target_include_directories(damper PRIVATE ${SUITESPARSE_INCLUDE_DIR})

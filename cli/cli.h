@@ -6,6 +6,8 @@
 #include <stdio.h>
 
 #include "cli_args.h" /* the values of the command line */
+#include "cli_progress.h"
+#include "dm_dist.h"
 #include "dm_model.h"
 #include "dm_netlist.h"
 #include "dm_probe.h"
@@ -103,6 +105,29 @@ int cli_usage_error(const char *cmd, const dm_error *err);
  * step: returns 1 then, else 0. */
 int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
                  void *ctx);
+/* The progress line of cli_parallel for runs on another pool (dm_dist):
+ * n runs; cli_runs_done is its done callback (ctx: the cli_runs). */
+typedef struct cli_runs {
+  size_t n;
+  cli_progress pr;
+} cli_runs;
+void cli_runs_begin(cli_runs *b);
+void cli_runs_done(void *ctx, size_t n_done);
+void cli_runs_end(cli_runs *b);
+
+/* The processes of the command under mpirun (cli_mpi.c): this one's rank
+ * and their number (rank 0 of 1 without mpirun). */
+extern dm_dist cli_dist;
+/* Before a command: under a launcher (mpirun) with more than one process,
+ * starts MPI for a command that shares its work (dist), or refuses one
+ * that does not (only the first process says why); the processes but
+ * rank 0 write nothing on stdout, and their stderr is kept back (shown
+ * if they fail otherwise than rank 0). Returns 0 or an exit code. */
+int cli_mpi_begin(int *argc, char ***argv, const char *cmd, int dist);
+/* After it, with its exit code: the processes that never reached the
+ * command's agreement (dm_dist_agree) agree now, then MPI ends. Returns
+ * the exit code. */
+int cli_mpi_end(int rc);
 
 /* SIGINT/SIGTERM (cli_signal.c): cli_stop is the signal received, 0 if
  * none; installed by main for every command. */

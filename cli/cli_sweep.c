@@ -4,7 +4,6 @@
  * dyno conventions (analysis/dm_dyno.h): peak forces, force at peak
  * velocity, raw and gas-force corrected, the lowest chamber pressure;
  * runs go in parallel. */
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -18,6 +17,7 @@
 #include "dm_dyno.h"
 #include "dm_measured.h"
 #include "dm_sim.h"
+#include "dm_sweep.h"
 #include "dm_units.h"
 
 static const char sweep_usage[] =
@@ -78,65 +78,20 @@ static const char sweep_usage[] =
 #define SWEEP_MAX_SETS 32
 /* measured files (--data) */
 #define SWEEP_MAX_DATA 64
-/* hydraulic chambers whose pressure is watched (the first ones) */
-#define SWEEP_MAX_CH 64
-/* the vapour pressure of a chamber without p_vap (the oil's default) */
-#define SWEEP_P_VAP_DEFAULT 2000.0
-/* cavitation: below p_vap + this many dp_cav (the vapour volume is then
- * softplus(-5) = 0.7 % of the liquid's) */
-#define SWEEP_CAV_WIDTHS 5.0
-/* how long the static run holds the stroke at mid-stroke [s] */
-#define SWEEP_STATIC_T 1.0
 
-typedef struct sweep_run {
-  double v, over; /* peak velocity [m/s], --over value (NaN if none) */
-  double stroke;  /* the sine's amplitude [m] */
-  char over_text[64];
-  int done, rc;
-  dm_dyno_cycle cyc; /* the last cycle by the dyno conventions */
-  double f_gas;      /* the static force the forces are corrected by */
-  double p_min;      /* lowest chamber pressure [Pa] (NaN: no chamber) */
-  size_t p_where;    /* the chamber where it is */
-  int cavitation;    /* some chamber below its threshold */
-  long steps;
-  double *loop; /* the last cycle: rows of time, x, v, F, pressures */
-  size_t loop_n, loop_cap;
-  char msg[sizeof(((dm_error *)0)->msg)];
-} sweep_run;
-
-/* The model prepared once per --over value (its value set when the model
- * is read, so that any parameter can be swept, a disc stack's text too),
- * one copy per thread; the drive, x, v and force handles are the same in
- * every copy. */
-typedef struct sweep_prep {
-  dm_sim_pool *pool;
-  int rc;
-  /* the gas force: --force with the stroke held at mid-stroke, at rest,
-   * after SWEEP_STATIC_T (NaN if that run failed) */
-  double f_static;
-  char msg[sizeof(((dm_error *)0)->msg)];
-} sweep_prep;
-
+/* The program's runs (analysis/dm_sweep.h) and what only the command
+ * has: where the files go and how they are shown. */
 typedef struct sweep_ctx {
-  const char *model, *drive, *force, *over_key, *dir;
-  const char *timeout; /* "solver.max_wall_time=T", or NULL */
+  dm_sweep sw;
+  const char *model, *dir;
   /* the tolerances from --resolution (none when the user gave his own) */
   char tol_sets[2][64];
   size_t n_tol_sets;
   double stroke;
-  int cycles;
-  double sign;         /* +1: rebound positive, -1: compression positive */
-  double half_window;  /* |x| around mid-stroke, HUGE_VAL: whole cycle */
-  double window_share; /* --window as a share of the amplitude, or NaN */
-  size_t n_ch, stride; /* chambers watched; doubles per loop row */
-  char ch_name[SWEEP_MAX_CH][DM_MODEL_MAX_NAME + 1];
-  double ch_thr[SWEEP_MAX_CH]; /* cavitation threshold per chamber [Pa] */
-  sweep_run *runs;
-  size_t n_runs, n_vel;
-  sweep_prep *prep;                      /* per --over value */
+  double sign; /* +1: rebound positive, -1: compression positive */
   const char *user_sets[SWEEP_MAX_SETS]; /* --set */
   size_t n_user_sets;
-  int h_drive, h_out[3 + SWEEP_MAX_CH];
+  const char *run_sets[SWEEP_MAX_SETS + 2]; /* --set, then the tolerances */
   int partial; /* interrupted before every run was done */
   /* display units of the plots and the page: those --velocities and
    * --stroke were given in (mm/s and mm if none), value = SI / scale */
@@ -150,157 +105,7 @@ typedef struct sweep_ctx {
   double *data_rows[SWEEP_MAX_DATA];
   dm_dyno_cycle data_cyc[SWEEP_MAX_DATA];
   double data_model[SWEEP_MAX_DATA][2];
-  pthread_mutex_t lock;
 } sweep_ctx;
-
-typedef struct sweep_loop {
-  double t_last_cycle;
-  size_t stride; /* time, then the outputs */
-  sweep_run *r;  /* the loop is kept in memory, written with the set */
-} sweep_loop;
-
-static int sweep_sample(void *user, double t, const double *v, dm_error *err) {
-  sweep_loop *s = user;
-  if (t >= s->t_last_cycle) {
-    sweep_run *r = s->r;
-    if (r->loop_n == r->loop_cap) {
-      size_t cap = r->loop_cap ? 2 * r->loop_cap : 512;
-      double *p = realloc(r->loop, cap * s->stride * sizeof *p);
-      if (!p)
-        return dm_error_set(err, DM_ENOMEM, "out of memory");
-      r->loop = p;
-      r->loop_cap = cap;
-    }
-    double *row = r->loop + s->stride * r->loop_n++;
-    row[0] = t;
-    memcpy(row + 1, v, (s->stride - 1) * sizeof *v);
-  }
-  return 0;
-}
-
-/* The static run's sample: the last one stays. */
-static int sweep_static_sample(void *user, double t, const double *v,
-                               dm_error *err) {
-  (void)t;
-  (void)err;
-  *(double *)user = v[0];
-  return 0;
-}
-
-/* Reads the model for an --over value (NULL: none) into pp, serially,
- * before the runs; with static_run, runs it once held at mid-stroke for
- * the static (gas) force. */
-static void sweep_prepare(sweep_ctx *cx, sweep_prep *pp, const char *over_text,
-                          size_t copies, int static_run) {
-  char over[CLI_MAX_PATH + CLI_MAX_OVER_VALUE + 2];
-  const char *sets[SWEEP_MAX_SETS + 4];
-  size_t n_sets = 0;
-  for (size_t i = 0; i < cx->n_user_sets; i++)
-    sets[n_sets++] = cx->user_sets[i];
-  for (size_t i = 0; i < cx->n_tol_sets; i++)
-    sets[n_sets++] = cx->tol_sets[i];
-  if (cx->over_key && over_text) {
-    snprintf(over, sizeof over, "%s=%s", cx->over_key, over_text);
-    sets[n_sets++] = over;
-  }
-  if (cx->timeout)
-    sets[n_sets++] = cx->timeout;
-  dm_error err = {0};
-  dm_sim *s = NULL;
-  pp->f_static = NAN;
-  int rc = dm_sim_open(dm_builtin_register, cx->model, sets, n_sets, &s, &err);
-  char px[CLI_MAX_PATH + 8], pv[CLI_MAX_PATH + 8];
-  const char *dot = strrchr(cx->drive, '.');
-  snprintf(px, sizeof px, "%.*s.a.x", (int)(dot - cx->drive), cx->drive);
-  snprintf(pv, sizeof pv, "%.*s.a.v", (int)(dot - cx->drive), cx->drive);
-  const char *outs[3] = {px, pv, cx->force};
-  if (!rc)
-    rc = dm_sim_input(s, cx->drive, &cx->h_drive, &err);
-  for (int i = 0; !rc && i < 3; i++)
-    rc = dm_sim_output(s, outs[i], &cx->h_out[i], &err);
-  for (size_t i = 0; !rc && i < cx->n_ch; i++) {
-    char pp_[DM_MODEL_MAX_NAME + 4];
-    snprintf(pp_, sizeof pp_, "%s.p", cx->ch_name[i]);
-    rc = dm_sim_output(s, pp_, &cx->h_out[3 + i], &err);
-  }
-  if (!rc && static_run) {
-    /* the static force: the drive held at its mid-stroke value (the
-     * sine's centre, 0), from the model's initial state */
-    double t0, t1, dt;
-    dm_error e2 = {0};
-    dm_sim_stats st = {0};
-    dm_sim_get_time(s, &t0, &t1, &dt);
-    int r2 = dm_sim_set_input_value(s, cx->h_drive, t0, 0.0, 0.0, &e2);
-    if (!r2)
-      r2 =
-          dm_sim_set_time(s, t0, t0 + SWEEP_STATIC_T, SWEEP_STATIC_T / 10, &e2);
-    if (!r2)
-      r2 = dm_sim_run(s, &cx->h_out[2], 1, sweep_static_sample, &pp->f_static,
-                      &st, &e2);
-    if (r2)
-      pp->f_static = NAN;
-  }
-  if (!rc)
-    rc = dm_sim_pool_new(s, copies, &pp->pool, &err);
-  else
-    dm_sim_close(s);
-  pp->rc = rc;
-  if (rc)
-    snprintf(pp->msg, sizeof pp->msg, "%s", err.msg);
-}
-
-static void sweep_one(void *ctx, size_t k) {
-  sweep_ctx *cx = ctx;
-  sweep_run *r = &cx->runs[k];
-  const sweep_prep *pp = &cx->prep[k / cx->n_vel];
-  double f = r->v / (2.0 * M_PI * r->stroke), T = 1.0 / f;
-  dm_error err = {0};
-  sweep_loop s = {.stride = cx->stride, .r = r};
-  dm_sim_stats st = {0};
-  int rc = pp->rc;
-  if (rc)
-    dm_error_set(&err, rc, "%s", pp->msg);
-  else {
-    dm_sim *sim = dm_sim_pool_take(pp->pool);
-    double t0;
-    dm_sim_get_time(sim, &t0, NULL, NULL);
-    s.t_last_cycle = (cx->cycles - 1) * T * (1.0 - 1e-9);
-    rc = dm_sim_set_input_sine(sim, cx->h_drive, r->stroke, f, 0, 0, &err);
-    if (!rc)
-      rc = dm_sim_set_time(sim, t0, cx->cycles * T, T / 400, &err);
-    if (!rc)
-      rc =
-          dm_sim_run(sim, cx->h_out, 3 + cx->n_ch, sweep_sample, &s, &st, &err);
-    dm_sim_pool_give(pp->pool, sim);
-  }
-  if (!rc) { /* the run's own data: no lock needed */
-    size_t cols[SWEEP_MAX_CH];
-    for (size_t i = 0; i < cx->n_ch; i++)
-      cols[i] = 4 + i;
-    dm_dyno_cycle_eval(r->loop, r->loop_n, cx->stride, 1, 2, 3,
-                       isfinite(cx->window_share) ? cx->window_share * r->stroke
-                                                  : cx->half_window,
-                       &r->cyc);
-    /* the static run's, or without it the cycle's own force at v = 0 */
-    r->f_gas = isfinite(pp->f_static) ? pp->f_static : r->cyc.f_static;
-    r->p_min =
-        dm_dyno_min_pressure(r->loop, r->loop_n, cx->stride, cols, cx->n_ch,
-                             cx->ch_thr, &r->p_where, &r->cavitation);
-  }
-  pthread_mutex_lock(&cx->lock);
-  if (rc) { /* only a run that finished keeps its loop */
-    free(r->loop);
-    r->loop = NULL;
-    r->loop_n = 0;
-  }
-  r->rc = rc;
-  r->steps = st.steps;
-  if (rc)
-    snprintf(r->msg, sizeof r->msg, "%s", err.msg);
-  /* stopped by Ctrl-C: not done, and not a failure of the model */
-  r->done = !(rc == DM_EINTR || (rc && cli_stop));
-  pthread_mutex_unlock(&cx->lock);
-}
 
 static void sweep_data_free(sweep_ctx *cx) {
   for (size_t j = 0; j < cx->n_data; j++) {
@@ -314,8 +119,8 @@ static void sweep_data_free(sweep_ctx *cx) {
  * force-at-peak-velocity curve of the first --over value, interpolated
  * linearly between the velocities run (NaN outside them). */
 static void sweep_data_eval(sweep_ctx *cx) {
-  double *v = malloc(2 * cx->n_vel * sizeof *v + 1);
-  double *f = malloc(2 * cx->n_vel * sizeof *f + 1);
+  double *v = malloc(2 * cx->sw.n_vel * sizeof *v + 1);
+  double *f = malloc(2 * cx->sw.n_vel * sizeof *f + 1);
   for (size_t j = 0; j < cx->n_data; j++)
     cx->data_model[j][0] = cx->data_model[j][1] = NAN;
   if (!v || !f) {
@@ -325,8 +130,8 @@ static void sweep_data_eval(sweep_ctx *cx) {
   }
   for (int br = 0; br < 2; br++) {
     size_t m = 0;
-    for (size_t b = 0; b < cx->n_vel; b++) {
-      const sweep_run *r = &cx->runs[b];
+    for (size_t b = 0; b < cx->sw.n_vel; b++) {
+      const dm_sweep_run *r = &cx->sw.runs[b];
       if (!r->done || r->rc)
         continue;
       v[m] = br ? -r->v : r->v;
@@ -393,15 +198,15 @@ static double sw_t(double f) { return fabs(f) < 0.05 ? 0.0 : f; }
 
 /* Values as reported: in the sign of --sign, raw or less the gas force. */
 static double sw_f(const sweep_ctx *cx, double f) { return cx->sign * f; }
-static double sw_corr(const sweep_ctx *cx, const sweep_run *r, double f) {
+static double sw_corr(const sweep_ctx *cx, const dm_sweep_run *r, double f) {
   return cx->sign * (f - r->f_gas);
 }
 
 /* A loop of the last cycle of run r: column c against column d (1: x,
  * 2: v, 3: F), in the reported sign, the force less the gas force when
  * corr; the arrays are the caller's to free. */
-static int sweep_loop_series(const sweep_ctx *cx, const sweep_run *r, int cx_,
-                             int corr, double **px, double **py) {
+static int sweep_loop_series(const sweep_ctx *cx, const dm_sweep_run *r,
+                             int cx_, int corr, double **px, double **py) {
   size_t rows = r->loop_n;
   double *lx = malloc(rows * sizeof *lx), *lf = malloc(rows * sizeof *lf);
   if (!lx || !lf) {
@@ -410,7 +215,7 @@ static int sweep_loop_series(const sweep_ctx *cx, const sweep_run *r, int cx_,
     return DM_ENOMEM;
   }
   for (size_t i = 0; i < rows; i++) {
-    const double *row = r->loop + i * cx->stride;
+    const double *row = r->loop + i * cx->sw.stride;
     lx[i] = cx->sign * row[cx_];
     lf[i] = corr ? sw_corr(cx, r, row[3]) : sw_f(cx, row[3]);
   }
@@ -436,8 +241,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   /* the measured points and loops are shifted by the model's gas force
    * (of the first --over value), so that the gap between model and data
    * is the raw deviation */
-  double f_gas0 =
-      cx->n_runs && isfinite(cx->runs[0].f_gas) ? cx->runs[0].f_gas : 0.0;
+  double f_gas0 = cx->sw.n_runs && isfinite(cx->sw.runs[0].f_gas)
+                      ? cx->sw.runs[0].f_gas
+                      : 0.0;
   int loop_col[SWEEP_MAX_DATA];
   svg_series *sr = calloc(n_sr, sizeof *sr);
   char(*labels)[96] = calloc(n_over + n_vel + cx->n_data + 1, sizeof *labels);
@@ -453,7 +259,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     double *xs = x + a * n, *ys = y + a * n;
     size_t mr = 0, mc = 0; /* rebound in xs[0..], compression after */
     for (size_t b = 0; b < n_vel; b++) {
-      const sweep_run *r = &cx->runs[a * n_vel + b];
+      const dm_sweep_run *r = &cx->sw.runs[a * n_vel + b];
       double fr = sw_corr(cx, r, r->cyc.f_at_vmax);
       if (r->done && !r->rc && isfinite(fr)) {
         xs[mr] = cx->sign * r->v / cx->v_scale;
@@ -461,7 +267,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       }
     }
     for (size_t b = 0; b < n_vel; b++) {
-      const sweep_run *r = &cx->runs[a * n_vel + b];
+      const dm_sweep_run *r = &cx->sw.runs[a * n_vel + b];
       double fc = sw_corr(cx, r, r->cyc.f_at_vmin);
       if (r->done && !r->rc && isfinite(fc)) {
         xs[n_vel + mc] = -cx->sign * r->v / cx->v_scale;
@@ -471,9 +277,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     if (!mr && !mc)
       continue;
     snprintf(labels[a], sizeof labels[a], "%s%s%s",
-             cx->over_key ? cx->over_key : "force at peak velocity",
-             cx->over_key ? " = " : "",
-             cx->over_key ? cx->runs[a * n_vel].over_text : "");
+             cx->sw.over_key ? cx->sw.over_key : "force at peak velocity",
+             cx->sw.over_key ? " = " : "",
+             cx->sw.over_key ? cx->sw.runs[a * n_vel].over_text : "");
     int col = (int)(a % 1000) + 1;
     if (mr)
       sr[ns++] = (svg_series){xs, ys, mr, labels[a], 1, 0, col};
@@ -508,7 +314,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
     size_t nl = 0;
     double loop_v[64];
     for (size_t b = 0; b < n_vel && nl < 64; b++) {
-      const sweep_run *r = &cx->runs[b];
+      const dm_sweep_run *r = &cx->sw.runs[b];
       if (!r->done || r->rc || !r->loop_n)
         continue;
       double *lx, *lf;
@@ -581,7 +387,8 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
   FILE *f = svg_report_open(cx->dir, "sweep", cx->model, svgs, 3, &h);
   if (!f)
     return DM_EIO;
-  svg_report_meta(f, cx->model, cx->user_sets, cx->n_user_sets, cx->over_key);
+  svg_report_meta(f, cx->model, cx->user_sets, cx->n_user_sets,
+                  cx->sw.over_key);
   if (cx->partial)
     fprintf(f,
             "<p><b>Partial</b>: interrupted by %s; only the runs that "
@@ -591,8 +398,8 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
           "<p>%s positive. Peak forces over %s; corrected = less the gas "
           "force (the force at rest at mid-stroke).</p>\n",
           cx->sign > 0 ? "Rebound" : "Compression",
-          isfinite(cx->half_window) ? "the window around mid-stroke"
-                                    : "the last cycle");
+          isfinite(cx->sw.half_window) ? "the window around mid-stroke"
+                                       : "the last cycle");
   fprintf(f,
           "<table border=\"1\" cellpadding=\"3\"><tr><th>run</th>"
           "<th>%s</th><th>v [%s]</th><th>F rebound [N]</th>"
@@ -601,9 +408,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
           "<th>F at v peak rebound corr. [N]</th>"
           "<th>F at v peak compression corr. [N]</th>"
           "<th>p min [bar]</th><th>cavitation</th><th>steps</th></tr>\n",
-          cx->over_key ? cx->over_key : "", cx->v_unit);
-  for (size_t k = 0; k < cx->n_runs; k++) {
-    const sweep_run *r = &cx->runs[k];
+          cx->sw.over_key ? cx->sw.over_key : "", cx->v_unit);
+  for (size_t k = 0; k < cx->sw.n_runs; k++) {
+    const dm_sweep_run *r = &cx->sw.runs[k];
     if (!r->done)
       continue;
     if (r->rc)
@@ -613,7 +420,7 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
               k + 1, r->over_text, r->v / cx->v_scale);
     else {
       char pm[32] = "-";
-      if (cx->n_ch)
+      if (cx->sw.n_ch)
         snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
       fprintf(f,
               "<tr><td>%zu</td><td>%s</td><td>%.4g</td><td>%.1f</td>"
@@ -628,9 +435,9 @@ static int sweep_report(const sweep_ctx *cx, size_t n_over, size_t n_vel) {
       if (r->cavitation)
         fputs("<b>yes</b> (", f);
       else
-        fputs(cx->n_ch ? "no (" : "-", f);
-      if (cx->n_ch) {
-        cli_xml_escape(f, cx->ch_name[r->p_where]);
+        fputs(cx->sw.n_ch ? "no (" : "-", f);
+      if (cx->sw.n_ch) {
+        cli_xml_escape(f, cx->sw.ch_name[r->p_where]);
         fputs(")", f);
       }
       fprintf(f, "</td><td>%ld</td></tr>\n", r->steps);
@@ -690,14 +497,15 @@ static double sweep_share_parse(const char *text) {
 }
 
 int cli_sweep(int argc, char **argv) {
-  sweep_ctx cx = {.drive = "dyno.x",
-                  .force = "dyno.F",
+  sweep_ctx cx = {.sw = {.drive = "dyno.x",
+                         .force = "dyno.F",
+                         .cycles = 3,
+                         .half_window = HUGE_VAL,
+                         .window_share = NAN,
+                         .stop = &cli_stop},
                   .dir = ".",
                   .stroke = 0.025,
-                  .cycles = 3,
-                  .sign = 1.0,
-                  .half_window = HUGE_VAL,
-                  .window_share = NAN};
+                  .sign = 1.0};
   const char *window = NULL;
   double resolution = 1e-3; /* share of each run's peak force */
   const char *data_paths[SWEEP_MAX_DATA];
@@ -717,7 +525,7 @@ int cli_sweep(int argc, char **argv) {
     } else if (v && (strcmp(a, "--drive") == 0 || strcmp(a, "--force") == 0)) {
       if (cli_path_parse(a, v, &aerr))
         return cli_usage_error("sweep", &aerr);
-      *(a[2] == 'd' ? &cx.drive : &cx.force) = argv[++i];
+      *(a[2] == 'd' ? &cx.sw.drive : &cx.sw.force) = argv[++i];
     } else if (v && strcmp(a, "--velocities") == 0) {
       vel = argv[++i];
       vel_given = 1;
@@ -771,12 +579,12 @@ int cli_sweep(int argc, char **argv) {
         return cli_usage_error("sweep", &aerr);
     } else if (v && strcmp(a, "--timeout") == 0) {
       snprintf(timeout, sizeof timeout, "solver.max_wall_time=%s", argv[++i]);
-      cx.timeout = timeout;
+      cx.sw.timeout = timeout;
     } else if (v && strcmp(a, "--cycles") == 0) {
       long c;
       if (cli_count_parse(a, argv[++i], 2, 10000, &c, &aerr))
         return cli_usage_error("sweep", &aerr);
-      cx.cycles = (int)c;
+      cx.sw.cycles = (int)c;
     } else if (v && strcmp(a, "--stroke") == 0) {
       stroke_given = 1;
       stroke_text = argv[i + 1];
@@ -796,7 +604,7 @@ int cli_sweep(int argc, char **argv) {
       cx.model = a;
     }
   }
-  if (!cx.model || cx.cycles < 2 || jobs < 1 || !strchr(cx.drive, '.')) {
+  if (!cx.model || cx.sw.cycles < 2 || jobs < 1 || !strchr(cx.sw.drive, '.')) {
     fputs(sweep_usage, stderr);
     return DM_EUSAGE;
   }
@@ -819,7 +627,7 @@ int cli_sweep(int argc, char **argv) {
       if (!bad) {
         snprintf(num, sizeof num, "%.*s", (int)(pc - window), window);
         bad = dm_units_convert(num, "1", &w, &err) || !(w > 0 && w <= 100);
-        cx.window_share = w / 100.0;
+        cx.sw.window_share = w / 100.0;
         w *= cx.stroke / 100.0;
       }
     } else {
@@ -838,7 +646,7 @@ int cli_sweep(int argc, char **argv) {
               window);
       return DM_EUSAGE;
     }
-    cx.half_window = w;
+    cx.sw.half_window = w;
   }
   cli_display_unit(stroke_text, "m", "mm", cx.x_unit, sizeof cx.x_unit,
                    &cx.x_scale);
@@ -869,51 +677,19 @@ int cli_sweep(int argc, char **argv) {
     extra[1 + j] = data_paths[j];
   cli_resdir rd = {.extra = extra, .n_extra = 1 + cx.n_data};
   dm_error derr = {0};
-  {
-    dm_registry *reg;
-    dm_model *m;
-    dm_netlist *net;
-    if (!cli_load(cx.model, cx.user_sets, cx.n_user_sets, &reg, &m, &net,
-                  &derr)) {
-      /* the hydraulic chambers: a hydraulic port and an output p */
-      for (size_t c = 0; c < m->n_comps && cx.n_ch < SWEEP_MAX_CH; c++) {
-        const dm_component_type *t = m->comps[c].type;
-        int hyd = 0, has_p = 0;
-        for (size_t j = 0; j < t->n_ports; j++)
-          hyd |= t->ports[j].domain == DM_HYDRAULIC;
-        for (size_t j = 0; j < t->n_outputs; j++)
-          has_p |= strcmp(t->outputs[j].name, "p") == 0;
-        if (!hyd || !has_p || strlen(m->comps[c].name) > DM_MODEL_MAX_NAME)
-          continue;
-        /* the oil's vapour pressure, and with a cavitation width, the
-         * pressure at which the vapour fills 0.7 % of the liquid's volume
-         * (the model's vapour volume is softplus((p_vap - p) / dp_cav)
-         * per liquid volume: 0.69 already at p_vap) */
-        long k = dm_type_find_param(t, "p_vap");
-        long kw = dm_type_find_param(t, "dp_cav");
-        double thr = k >= 0 ? m->comps[c].p[k] : SWEEP_P_VAP_DEFAULT;
-        if (k >= 0 && kw >= 0)
-          thr += SWEEP_CAV_WIDTHS * m->comps[c].p[kw];
-        snprintf(cx.ch_name[cx.n_ch], sizeof cx.ch_name[0], "%s",
-                 m->comps[c].name);
-        cx.ch_thr[cx.n_ch++] = isfinite(p_min_thr) ? p_min_thr : thr;
-      }
-      cli_unload(reg, m, net);
-    }
-  }
-  cx.stride = 4 + cx.n_ch;
-  {
-    /* the model, --set, --drive and --force are the same for every run: a
-     * mistake there is refused before any run (an --over value's own
-     * failure is reported per run) */
-    sweep_prep chk = {0};
-    sweep_prepare(&cx, &chk, NULL, 1, 0);
-    dm_sim_pool_free(chk.pool);
-    if (chk.rc) {
-      dm_error_set(&derr, chk.rc, "%s", chk.msg);
-      return cli_fail(&derr);
-    }
-  }
+  cx.sw.model = cx.model;
+  for (size_t i = 0; i < cx.n_user_sets; i++)
+    cx.run_sets[i] = cx.user_sets[i];
+  for (size_t i = 0; i < cx.n_tol_sets; i++)
+    cx.run_sets[cx.n_user_sets + i] = cx.tol_sets[i];
+  cx.sw.sets = cx.run_sets;
+  cx.sw.n_sets = cx.n_user_sets + cx.n_tol_sets;
+  dm_sweep_chambers(&cx.sw, cx.user_sets, cx.n_user_sets, p_min_thr);
+  /* the model, --set, --drive and --force are the same for every run: a
+   * mistake there is refused before any run (an --over value's own
+   * failure is reported per run) */
+  if (dm_sweep_check(&cx.sw, &derr))
+    return cli_fail(&derr);
   /* the measured runs, reduced by the conventions of the model's */
   for (size_t j = 0; j < cx.n_data; j++) {
     int rc = dm_measured_load(data_paths[j], DM_MEAS_DYNO, NULL, NULL,
@@ -936,8 +712,8 @@ int cli_sweep(int argc, char **argv) {
     if (!rc) {
       double amp = 0.5 * (xhi - xlo);
       dm_dyno_cycle_eval(rows, d->n, 4, 1, 2, 3,
-                         isfinite(cx.window_share) ? cx.window_share * amp
-                                                   : cx.half_window,
+                         isfinite(cx.sw.window_share) ? cx.sw.window_share * amp
+                                                      : cx.sw.half_window,
                          &cx.data_cyc[j]);
       if (!(cx.data_cyc[j].v_max > 0 && cx.data_cyc[j].v_min < 0 && amp > 0))
         rc = dm_error_set(&derr, DM_EINPUT,
@@ -961,7 +737,9 @@ int cli_sweep(int argc, char **argv) {
     sweep_data_free(&cx);
     return cli_usage_error("sweep", &aerr);
   }
-  if (cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr)) {
+  /* rank 0 alone writes (under mpirun) */
+  if (cli_dist.rank == 0 &&
+      cli_resdir_begin(&rd, cx.dir, "sweep", set, 0, &derr)) {
     free(vels_read);
     sweep_data_free(&cx);
     return cli_fail(&derr);
@@ -1012,7 +790,7 @@ int cli_sweep(int argc, char **argv) {
     }
     snprintf(over_key, sizeof over_key, "%s", key); /* at most 257 */
     free(key);
-    cx.over_key = over_key;
+    cx.sw.over_key = over_key;
     overs = over_vals;
   }
   if (n_over * n_vel > CLI_MAX_RUNS) {
@@ -1026,52 +804,63 @@ int cli_sweep(int argc, char **argv) {
     free(over_vals);
     return DM_EUSAGE;
   }
-  cx.n_runs = n_over * n_vel;
-  cx.runs = calloc(cx.n_runs, sizeof *cx.runs);
-  if (!cx.runs) {
-    free(vels);
-    free(strokes);
-    sweep_data_free(&cx);
-    free(over_vals);
-    return DM_ENOMEM;
-  }
   /* what was read, with its unit (the runs' table follows at the end) */
   cli_values_print(stdout, "velocities", vels, n_vel, 1.0, "m/s");
-  for (size_t a = 0; a < n_over; a++)
-    for (size_t b = 0; b < n_vel; b++) {
-      sweep_run *r = &cx.runs[a * n_vel + b];
-      r->v = vels[b];
-      r->stroke = strokes ? strokes[b] : cx.stroke;
-      snprintf(r->over_text, sizeof r->over_text, "%s",
-               overs[a] ? overs[a] : "");
-    }
-  cx.n_vel = n_vel;
-  cx.prep = calloc(n_over, sizeof *cx.prep);
-  if (!cx.prep) {
-    free(over_vals);
-    free(vels);
-    free(strokes);
-    sweep_data_free(&cx);
-    free(cx.runs);
-    return DM_ENOMEM;
-  }
-  for (size_t a = 0; a < n_over && !cli_stop; a++)
-    sweep_prepare(&cx, &cx.prep[a], overs[a] ? overs[a] : "",
-                  (size_t)jobs < n_vel ? (size_t)jobs : n_vel, 1);
+  int rc =
+      dm_sweep_setup(&cx.sw, vels, strokes, cx.stroke, n_vel,
+                     (const char *const *)overs, n_over, (size_t)jobs, &derr);
   free(over_vals);
   free(vels);
   free(strokes);
-  pthread_mutex_init(&cx.lock, NULL);
-  int stopped = cli_parallel(cx.n_runs, jobs, sweep_one, &cx) || cli_stop;
-  for (size_t k = 0; k < cx.n_runs; k++)
-    cx.partial |= !cx.runs[k].done;
+  /* every process of mpirun has read the model and prepared its copies:
+   * all start the runs, or none */
+  int *rcs = calloc((size_t)cli_dist.size, sizeof *rcs);
+  if (!rcs && !rc)
+    rc = dm_error_set(&derr, DM_ENOMEM, "out of memory");
+  if (rc) {
+    free(rcs);
+    dm_sweep_free(&cx.sw);
+    sweep_data_free(&cx);
+    return cli_fail(&derr);
+  }
+  if ((rc = dm_dist_agree(&cli_dist, 0, rcs, &derr)) != 0) {
+    for (int r = 1; cli_dist.rank == 0 && r < cli_dist.size; r++)
+      if (rcs[r]) {
+        fprintf(stderr,
+                "damper sweep: process %d of %d (mpirun) stopped before the "
+                "runs (its message is marked [process %d of %d]); nothing "
+                "written\n",
+                r, cli_dist.size, r, cli_dist.size);
+        break;
+      }
+    free(rcs);
+    dm_sweep_free(&cx.sw);
+    sweep_data_free(&cx);
+    return rc;
+  }
+  free(rcs);
+  cli_runs bar = {.n = dm_dist_share(&cli_dist, cx.sw.n_runs)};
+  if (cli_dist.rank == 0)
+    cli_runs_begin(&bar);
+  rc = dm_sweep_run_all(&cx.sw, &cli_dist, (int)(jobs > 256 ? 256 : jobs),
+                        cli_dist.rank == 0 ? cli_runs_done : NULL, &bar, &derr);
+  if (cli_dist.rank == 0)
+    cli_runs_end(&bar);
+  int stopped = cli_stop != 0;
+  if (rc || cli_dist.rank != 0) { /* the others' results are rank 0's */
+    dm_sweep_free(&cx.sw);
+    sweep_data_free(&cx);
+    return rc ? cli_fail(&derr) : 0;
+  }
+  for (size_t k = 0; k < cx.sw.n_runs; k++)
+    cx.partial |= !cx.sw.runs[k].done;
   sweep_data_eval(&cx);
   /* The new set replaces the old one from here: marked incomplete until
    * every file is written. */
   dm_error err = {0};
-  int rc = cli_resdir_mark(&rd, &err);
-  for (size_t k = 0; !rc && k < cx.n_runs; k++) {
-    sweep_run *r = &cx.runs[k];
+  rc = cli_resdir_mark(&rd, &err);
+  for (size_t k = 0; !rc && k < cx.sw.n_runs; k++) {
+    dm_sweep_run *r = &cx.sw.runs[k];
     if (!r->done || r->rc)
       continue;
     static const char *const lcols[] = {"time [s]", "x [m]", "v [m/s]",
@@ -1081,7 +870,7 @@ int cli_sweep(int argc, char **argv) {
     dm_csv_writer *lw = NULL;
     rc = dm_csv_writer_open(&lw, lpath, 4, lcols, &err);
     for (size_t i = 0; !rc && i < r->loop_n; i++) {
-      const double *q = r->loop + cx.stride * i;
+      const double *q = r->loop + cx.sw.stride * i;
       double row[4] = {q[0], cx.sign * q[1], cx.sign * q[2], cx.sign * q[3]};
       rc = dm_csv_writer_row(lw, row, &err);
     }
@@ -1115,23 +904,23 @@ int cli_sweep(int argc, char **argv) {
                         "cavitation"};
   enum { NCOLS = sizeof cols / sizeof cols[0] };
   /* the pressure columns only for a model with a hydraulic chamber */
-  size_t ncols = cx.n_ch ? NCOLS : NCOLS - 2;
+  size_t ncols = cx.sw.n_ch ? NCOLS : NCOLS - 2;
   dm_csv_writer *w = NULL;
   if (!rc)
     rc = dm_csv_writer_open(&w, path, ncols, cols, &err);
   size_t failed = 0, done = 0;
-  for (size_t k = 0; !rc && k < cx.n_runs; k++) {
-    sweep_run *r = &cx.runs[k];
+  for (size_t k = 0; !rc && k < cx.sw.n_runs; k++) {
+    dm_sweep_run *r = &cx.sw.runs[k];
     if (!r->done)
       continue;
     done++;
     if (r->rc) {
       failed++;
       fprintf(stderr, "damper sweep: run %zu (v = %g m/s%s%s) failed: %s\n",
-              k + 1, r->v, cx.over_key ? ", " : "",
-              cx.over_key ? r->over_text : "", r->msg);
+              k + 1, r->v, cx.sw.over_key ? ", " : "",
+              cx.sw.over_key ? r->over_text : "", r->msg);
     }
-    double ov = cx.over_key ? atof(r->over_text) : 0.0;
+    double ov = cx.sw.over_key ? atof(r->over_text) : 0.0;
     const dm_dyno_cycle *c = &r->cyc;
     double row[NCOLS] = {(double)(k + 1),
                          ov,
@@ -1161,7 +950,7 @@ int cli_sweep(int argc, char **argv) {
     char note[256];
     snprintf(note, sizeof note,
              "partial: interrupted by %s; %zu of %zu runs done",
-             cli_signal_name((int)cli_stop), done, cx.n_runs);
+             cli_signal_name((int)cli_stop), done, cx.sw.n_runs);
     rc = dm_csv_writer_note(w, note, &err);
   }
   if (w && !rc)
@@ -1179,7 +968,7 @@ int cli_sweep(int argc, char **argv) {
   } else {
     printf("%zu of %zu runs done, %zu failed; wrote %s, fv.svg, fv_loops.svg, "
            "loops.svg and report.html\n",
-           done, cx.n_runs, failed, path);
+           done, cx.sw.n_runs, failed, path);
     if (cx.n_tol_sets)
       printf("forces resolved to %.3g %% of each run's peak force, p_min to "
              "1 %%: solver rtol = atol = %.3g (--resolution)\n",
@@ -1191,19 +980,19 @@ int cli_sweep(int argc, char **argv) {
     printf("%s positive; peak forces over %s; corr = less the gas force "
            "(at rest at mid-stroke); at v_pk = at peak velocity\n",
            cx.sign > 0 ? "rebound" : "compression",
-           isfinite(cx.half_window) ? "the window around mid-stroke"
-                                    : "the last cycle");
+           isfinite(cx.sw.half_window) ? "the window around mid-stroke"
+                                       : "the last cycle");
     printf("%-10s %-10s %10s %10s %9s %10s %10s %11s %11s %10s  %s\n",
-           cx.over_key ? cx.over_key : "", "v [m/s]", "F_reb [N]", "F_comp [N]",
-           "F_gas [N]", "F_reb_corr", "F_comp_corr", "reb_v_pk", "comp_v_pk",
-           "p_min[bar]", "cavitation");
-    for (size_t k = 0; k < cx.n_runs; k++) {
-      const sweep_run *r = &cx.runs[k];
+           cx.sw.over_key ? cx.sw.over_key : "", "v [m/s]", "F_reb [N]",
+           "F_comp [N]", "F_gas [N]", "F_reb_corr", "F_comp_corr", "reb_v_pk",
+           "comp_v_pk", "p_min[bar]", "cavitation");
+    for (size_t k = 0; k < cx.sw.n_runs; k++) {
+      const dm_sweep_run *r = &cx.sw.runs[k];
       if (!r->done || r->rc)
         continue;
       const dm_dyno_cycle *c = &r->cyc;
       char pm[32] = "-";
-      if (cx.n_ch)
+      if (cx.sw.n_ch)
         snprintf(pm, sizeof pm, "%.3g", r->p_min / 1e5);
       printf("%-10s %-10g %10.1f %10.1f %9.1f %10.1f %11.1f %11.1f %11.1f "
              "%10s  %s%s%s\n",
@@ -1213,8 +1002,9 @@ int cli_sweep(int argc, char **argv) {
              sw_t(cx.sign * (c->f_min - r->f_gas)),
              sw_t(cx.sign * (c->f_at_vmax - r->f_gas)),
              sw_t(cx.sign * (c->f_at_vmin - r->f_gas)), pm,
-             cx.n_ch ? (r->cavitation ? "YES (" : "no (") : "-",
-             cx.n_ch ? cx.ch_name[r->p_where] : "", cx.n_ch ? ")" : "");
+             cx.sw.n_ch ? (r->cavitation ? "YES (" : "no (") : "-",
+             cx.sw.n_ch ? cx.sw.ch_name[r->p_where] : "",
+             cx.sw.n_ch ? ")" : "");
     }
     if (cx.n_data)
       printf("measured (--data, wrote data.csv): force at peak velocity, raw; "
@@ -1238,14 +1028,8 @@ int cli_sweep(int argc, char **argv) {
                  sw_t(cx.sign * fm), "-", "-", "-");
       }
   }
-  for (size_t k = 0; k < cx.n_runs; k++)
-    free(cx.runs[k].loop);
-  free(cx.runs);
-  for (size_t a = 0; a < n_over; a++)
-    dm_sim_pool_free(cx.prep[a].pool);
-  free(cx.prep);
+  dm_sweep_free(&cx.sw);
   sweep_data_free(&cx);
-  pthread_mutex_destroy(&cx.lock);
   if (rc)
     return rc;
   if (stopped)
