@@ -1,14 +1,16 @@
 #!/bin/sh
-# Installs the Debian packages damperlab builds with, if any are missing;
-# with the argument "test", also those the test suite uses (headless
-# Chromium, to load the HTML reports as a person would; Python 3 with numpy
-# and scipy for the independent data generator, tests/diagnose/indep); with
+# Installs the Debian packages damperlab builds with, if any are missing
+# (Open MPI for `mpirun -n N damper sweep`: the build goes on without it,
+# docs/scaling.md); with the argument "test", also those the test suite
+# uses (headless Chromium, to load the HTML reports as a person would;
+# Python 3 with numpy and scipy for the independent data generator,
+# tests/diagnose/indep; Dask for the Python module's distributed study); with
 # "valgrind", valgrind (make valgrind); with "fuzz", clang and llvm
 # (libFuzzer, and llvm-cov for scripts/fuzz-coverage.sh; make fuzz).
 set -eu
-pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev libmatio-dev libzip-dev"
+pkgs="build-essential cmake pkg-config libsundials-dev libsuitesparse-dev libyaml-dev libgsl-dev libmatio-dev libzip-dev libopenmpi-dev openmpi-bin"
 if [ "${1:-}" = "test" ]; then
-  pkgs="$pkgs chromium python3-numpy python3-scipy python3-pytest"
+  pkgs="$pkgs chromium python3-numpy python3-scipy python3-pytest python3-dask python3-distributed"
 fi
 if [ "${1:-}" = "valgrind" ]; then
   pkgs="$pkgs valgrind"
