@@ -9,7 +9,8 @@
 The module calls the C library through ctypes (no compiled extension):
 the library is found from $DAMPERLAB_LIB, next to this package in an
 installed prefix (lib/), or on the linker's path. fit() and diagnose()
-run the `damper` command and return its JSON as dicts.
+run the `damper` command and return its JSON as dicts; sweep() runs the
+dyno program one run per task, on any map or a Dask cluster (study.py).
 """
 
 import ctypes
@@ -22,7 +23,8 @@ import tempfile
 
 import numpy as np
 
-__all__ = ["Model", "Result", "Error", "fit", "diagnose", "version"]
+__all__ = ["Model", "Result", "Error", "fit", "diagnose", "version",
+           "dyno_run", "sweep"]
 
 _INTERP = {"linear": 0, "spline": 1, "smooth": 2}
 
@@ -418,3 +420,6 @@ def fit(model, data, out=None, args=()):
 def diagnose(model, data, out=None, args=()):
     """`damper diagnose MODEL --data ...`: returns diagnosis.json."""
     return _command("diagnose", model, data, "diagnosis.json", out, args)
+
+
+from .study import dyno_run, sweep  # noqa: E402  (it uses Model)
