@@ -106,9 +106,10 @@ int cli_usage_error(const char *cmd, const dm_error *err);
 int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
                  void *ctx);
 /* The progress line of cli_parallel for runs on another pool (dm_dist):
- * n runs; cli_runs_done is its done callback (ctx: the cli_runs). */
+ * n runs, of all (0: n; more under mpirun: rank 0's share of all);
+ * cli_runs_done is its done callback (ctx: the cli_runs). */
 typedef struct cli_runs {
-  size_t n;
+  size_t n, all;
   cli_progress pr;
 } cli_runs;
 void cli_runs_begin(cli_runs *b);

@@ -58,6 +58,10 @@ static const char sweep_usage[] =
     "exit code 130 (143). The files of DIR are replaced as a set: an earlier\n"
     "sweep's loop_K.csv, sweep.csv, plots and report are removed first, and\n"
     "DIR/INCOMPLETE exists while the new ones are written.\n"
+    "Under mpirun (mpirun -n N damper sweep ...) the runs are shared among\n"
+    "the N processes (run k on process k mod N, each on -j threads,\n"
+    "default: the cores over the processes on its host); process 0 writes\n"
+    "the same files as one process would (docs/scaling.md).\n"
     "--timeout T (e.g. '30 s') bounds each run's wall-clock time, as\n"
     "solver.max_wall_time; a run that reaches it is reported as failed.\n"
     "--set changes the model for every run, as for damper run (the stroke\n"
@@ -513,7 +517,10 @@ int cli_sweep(int argc, char **argv) {
   const char *stroke_text = NULL;
   double p_min_thr = NAN;
   const char *vel = "20,50,75,100,150,200,250,300 mm/s", *over = NULL;
-  long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+  /* the host's cores, shared by the processes mpirun put on it */
+  long jobs = sysconf(_SC_NPROCESSORS_ONLN) / dm_dist_launched_local_size();
+  if (jobs < 1)
+    jobs = 1;
   char timeout[256];
   dm_error aerr = {0};
   int jr;
@@ -839,7 +846,8 @@ int cli_sweep(int argc, char **argv) {
     return rc;
   }
   free(rcs);
-  cli_runs bar = {.n = dm_dist_share(&cli_dist, cx.sw.n_runs)};
+  cli_runs bar = {.n = dm_dist_share(&cli_dist, cx.sw.n_runs),
+                  .all = cx.sw.n_runs};
   if (cli_dist.rank == 0)
     cli_runs_begin(&bar);
   rc = dm_sweep_run_all(&cx.sw, &cli_dist, (int)(jobs > 256 ? 256 : jobs),

@@ -28,6 +28,13 @@ int dm_dist_launched_size(void) {
   return n < 1 ? 1 : n;
 }
 
+int dm_dist_launched_local_size(void) {
+  static const char *const names[] = {"OMPI_COMM_WORLD_LOCAL_SIZE",
+                                      "MPI_LOCALNRANKS", NULL};
+  int n = dist_env_int(names, 1);
+  return n < 1 ? 1 : n;
+}
+
 int dm_dist_launched_rank(void) {
   static const char *const names[] = {"OMPI_COMM_WORLD_RANK", "PMI_RANK", NULL};
   return dist_env_int(names, 0);

@@ -41,6 +41,9 @@ void dm_dist_single(dm_dist *d);
  * before it starts MPI, or that was built without it. */
 int dm_dist_launched_size(void);
 int dm_dist_launched_rank(void);
+/* How many of the job's processes are on this host (OMPI_COMM_WORLD_
+ * LOCAL_SIZE or MPI_LOCALNRANKS), 1 if none. */
+int dm_dist_launched_local_size(void);
 
 /* A growing buffer of bytes, for pack; on allocation failure it keeps
  * failed set and takes nothing more. */
