@@ -46,7 +46,10 @@ typedef struct dm_sweep_run {
   char msg[sizeof(((dm_error *)0)->msg)];
 } dm_sweep_run;
 
-/* The model prepared for one --over value. */
+/* The model prepared for one --over value (the value set when the model
+ * is read, so that any parameter can be swept, a disc stack's text too),
+ * one copy per thread; the drive, x, v and force handles are the same in
+ * every copy. */
 typedef struct dm_sweep_prep {
   dm_sim_pool *pool;
   int rc;

@@ -47,7 +47,8 @@ static int box_send(void *ctx, int to, const void *buf, size_t n,
   int from = ((rank_ctx *)ctx)->rank;
   msg *m = calloc(1, sizeof *m);
   m->p = malloc(n + 1);
-  memcpy(m->p, buf, n);
+  if (n)
+    memcpy(m->p, buf, n);
   m->n = n;
   pthread_mutex_lock(&box.lock);
   if (box.tail[from][to])
