@@ -4,10 +4,12 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dm_dist.h"
 #include "dm_pool.h"
 #include "dm_simexp.h"
 
@@ -143,14 +145,108 @@ static void fit_pool_task(void *arg, size_t t) {
   fit_task(cx, cx->first + t / cx->pb->n_data, t % cx->pb->n_data);
 }
 
+/* Across processes (pb->dist): rank 0 runs the fit and, for each batch,
+ * sends the others an order (first slot, number of slots: 0 when the fit
+ * is over, then the slots' z values); every rank simulates its share of
+ * the batch's tasks (dm_dist_run) and rank 0 receives their results: per
+ * task its status, message, valid samples and predictions. */
+static int fit_order_send(fit_ctx *cx, size_t first, size_t n, dm_error *err) {
+  dm_dist *d = cx->pb->dist;
+  dm_dist_buf b = {0};
+  uint64_t head[2] = {first, n};
+  dm_dist_put(&b, head, sizeof head);
+  for (size_t s = first; s < first + n; s++)
+    dm_dist_put(&b, cx->zs[s], cx->n_free * sizeof **cx->zs);
+  int rc = b.failed ? dm_error_set(err, DM_ENOMEM, "out of memory") : 0;
+  for (int to = 1; !rc && to < d->size; to++)
+    rc = d->send(d->ctx, to, b.p, b.n, err);
+  free(b.p);
+  return rc;
+}
+
+/* A rank but 0: the next order into cx (*n = 0: the fit is over). */
+static int fit_order_recv(fit_ctx *cx, size_t *first, size_t *n,
+                          dm_error *err) {
+  dm_dist *d = cx->pb->dist;
+  unsigned char *p = NULL;
+  size_t len = 0;
+  uint64_t head[2] = {0, 0};
+  int rc = d->recv(d->ctx, 0, &p, &len, err);
+  dm_dist_reader r = {.p = p, .n = len};
+  if (!rc && (dm_dist_get(&r, head, sizeof head) || head[0] > cx->n_slots ||
+              head[1] > cx->n_slots - head[0] ||
+              len != sizeof head + head[1] * cx->n_free * sizeof **cx->zs))
+    rc = dm_error_set(err, DM_EINTERNAL,
+                      "rank %d: a batch order of %zu bytes does not read",
+                      d->rank, len);
+  for (size_t s = 0; !rc && s < head[1]; s++)
+    dm_dist_get(&r, cx->zs[head[0] + s], cx->n_free * sizeof **cx->zs);
+  free(p);
+  *first = (size_t)head[0];
+  *n = (size_t)head[1];
+  return rc;
+}
+
+static int fit_pack(void *arg, size_t t, dm_dist_buf *b) {
+  const fit_ctx *cx = arg;
+  size_t f = t % cx->pb->n_data, s = cx->first + t / cx->pb->n_data;
+  size_t i = s * cx->pb->n_data + f;
+  int32_t rc[2] = {cx->rcs[i], cx->errs[i].code};
+  uint64_t valid = cx->valid[s][f];
+  dm_dist_put(b, rc, sizeof rc);
+  dm_dist_put(b, cx->errs[i].msg, sizeof cx->errs[i].msg);
+  dm_dist_put(b, &valid, sizeof valid);
+  for (size_t c = 0; c < cx->nc; c++)
+    dm_dist_put(b, cx->pred[s][f * cx->nc + c],
+                cx->pb->data[f].n * sizeof(double));
+  return b->failed ? DM_ENOMEM : 0;
+}
+
+static int fit_unpack(void *arg, size_t t, dm_dist_reader *r) {
+  fit_ctx *cx = arg;
+  size_t f = t % cx->pb->n_data, s = cx->first + t / cx->pb->n_data;
+  size_t i = s * cx->pb->n_data + f;
+  int32_t rc[2];
+  uint64_t valid;
+  if (dm_dist_get(r, rc, sizeof rc) ||
+      dm_dist_get(r, cx->errs[i].msg, sizeof cx->errs[i].msg) ||
+      dm_dist_get(r, &valid, sizeof valid) || valid > cx->pb->data[f].n)
+    return DM_EINTERNAL;
+  cx->rcs[i] = rc[0];
+  cx->errs[i].code = rc[1];
+  cx->errs[i].msg[sizeof cx->errs[i].msg - 1] = '\0';
+  cx->valid[s][f] = (size_t)valid;
+  for (size_t c = 0; c < cx->nc; c++)
+    if (dm_dist_get(r, cx->pred[s][f * cx->nc + c],
+                    cx->pb->data[f].n * sizeof(double)))
+      return DM_EINTERNAL;
+  return 0;
+}
+
 /* Simulates slots first..first+n-1 on every file, on pb->threads
- * threads (dm_pool). */
+ * threads (dm_pool), and with pb->dist across its ranks (a transport
+ * failure fails every simulation of the batch with its message). */
 static void fit_batch(fit_ctx *cx, size_t first, size_t n) {
   cx->first = first;
   cx->n_tasks = n * cx->pb->n_data;
   cx->sims += (long)cx->n_tasks;
   int nt = cx->pb->threads > 1 ? cx->pb->threads : 1;
-  dm_pool_run(cx->n_tasks, nt > 64 ? 64 : nt, fit_pool_task, cx, NULL, NULL);
+  dm_dist *d = cx->pb->dist;
+  if (!d || d->size <= 1) {
+    dm_pool_run(cx->n_tasks, nt > 64 ? 64 : nt, fit_pool_task, cx, NULL, NULL);
+    return;
+  }
+  dm_error e = {0};
+  int rc = fit_order_send(cx, first, n, &e);
+  if (!rc)
+    rc = dm_dist_run(d, cx->n_tasks, nt > 64 ? 64 : nt, fit_pool_task, cx, NULL,
+                     NULL, fit_pack, fit_unpack, &e);
+  for (size_t t = 0; rc && t < cx->n_tasks; t++) {
+    size_t f = t % cx->pb->n_data, s = first + t / cx->pb->n_data;
+    cx->rcs[s * cx->pb->n_data + f] = rc;
+    cx->errs[s * cx->pb->n_data + f] = e;
+    cx->valid[s][f] = 0;
+  }
 }
 
 /* Residuals (scaled by each signal's measured standard deviation) of slot
@@ -734,13 +830,54 @@ int dm_fit_default_starts(size_t n_free) {
   return n_free ? (int)(n < 40 ? n : 40) : 0;
 }
 
+/* Every rank has prepared the fit, or none goes on (dm_dist_agree; the
+ * others' own failure is theirs to report). */
+static int fit_agree(const dm_fit_problem *pb, int rc, dm_error *err) {
+  if (!pb->dist || pb->dist->size <= 1)
+    return rc;
+  dm_error e = {0};
+  int n = pb->dist->size, *rcs = calloc((size_t)n, sizeof *rcs);
+  int all = dm_dist_agree(pb->dist, rc, rcs, &e), who = 1;
+  while (rcs && who < n - 1 && !rcs[who])
+    who++;
+  if (!rc && all)
+    rc = dm_error_set(err, all,
+                      "process %d of %d (mpirun) stopped before the fit (its "
+                      "message is marked [process %d of %d]); nothing fitted",
+                      who, n, who, n);
+  free(rcs);
+  return rc;
+}
+
+int dm_fit_serve(const dm_fit_problem *pb, dm_error *err) {
+  fit_ctx cx = {0};
+  int rc = fit_agree(pb, fit_alloc(&cx, pb, err), err);
+  size_t first = 0, n = 1;
+  while (!rc && n) {
+    rc = fit_order_recv(&cx, &first, &n, err);
+    if (!rc && n) {
+      cx.first = first;
+      cx.n_tasks = n * pb->n_data;
+      int nt = pb->threads > 1 ? pb->threads : 1;
+      rc = dm_dist_run(pb->dist, cx.n_tasks, nt > 64 ? 64 : nt, fit_pool_task,
+                       &cx, NULL, NULL, fit_pack, fit_unpack, err);
+    }
+  }
+  if (cx.pb)
+    fit_free_ctx(&cx);
+  return rc;
+}
+
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   fit_ctx cx = {0};
-  int rc = fit_alloc(&cx, pb, err);
+  int rc = fit_alloc(&cx, pb, err), have_res = !rc;
   size_t n_pred = pb->n_data * pb->e->n_compare;
-  if (!rc && !fit_result_alloc(res, cx.p, n_pred))
+  if (have_res && !fit_result_alloc(res, cx.p, n_pred))
     rc = dm_error_set(err, DM_ENOMEM, "out of memory");
+  rc = fit_agree(pb, rc, err);
   if (rc) {
+    if (have_res)
+      dm_fit_result_free(res, n_pred);
     if (cx.pb)
       fit_free_ctx(&cx);
     return rc;
@@ -868,6 +1005,10 @@ int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err) {
   }
   res->simulations = cx.sims;
 done:
+  if (pb->dist && pb->dist->size > 1) { /* the others' fit is over */
+    dm_error e = {0};
+    fit_order_send(&cx, 0, 0, &e);
+  }
   gsl_vector_free(x);
   fit_free_ctx(&cx);
   if (rc)

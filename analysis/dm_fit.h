@@ -45,6 +45,10 @@ typedef struct dm_fit_problem {
    * dm_study_rtol gives it), unless sets hold a solver.rtol of the user's,
    * which wins */
   double rtol;
+  /* across processes (mpirun; NULL: this process alone): rank 0 calls
+   * dm_fit_run and the others dm_fit_serve with the same problem; each
+   * batch of simulations is shared among the ranks (docs/scaling.md) */
+  struct dm_dist *dist;
 } dm_fit_problem;
 
 typedef struct dm_fit_result {
@@ -82,6 +86,10 @@ typedef struct dm_fit_result {
  * file and the failure. A simulation failing at a trial point only makes
  * the step be rejected. */
 int dm_fit_run(const dm_fit_problem *pb, dm_fit_result *res, dm_error *err);
+/* A rank but 0 of pb->dist while rank 0 runs dm_fit_run on the same
+ * problem: prepares the same simulations and runs its share of every
+ * batch rank 0 sends, until the fit is over. */
+int dm_fit_serve(const dm_fit_problem *pb, dm_error *err);
 void dm_fit_result_free(dm_fit_result *res, size_t n_pred);
 /* Does sets hold the user's solver.rtol (which wins over pb->rtol)? */
 int dm_fit_user_rtol(const char *const *sets, size_t n_sets);

@@ -9,6 +9,9 @@
 #include "dm_simexp.h"
 #include "dm_units.h"
 
+/* This process among mpirun's (set by cli_mpi_begin): alone by default. */
+dm_dist cli_dist = {.rank = 0, .size = 1};
+
 int cli_registry(dm_registry **reg, dm_error *err) {
   int rc = dm_registry_new(reg, err);
   if (!rc)

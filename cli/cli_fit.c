@@ -29,7 +29,8 @@ static const char fit_usage[] =
     "(the model with the fitted values; DIR defaults to 'fit').\n"
     "--holdout auto keeps some data out of the fit and reports the error\n"
     "on it (see docs/diagnose.md); -j N (-jN, --jobs N): simulations in\n"
-    "parallel (default: all cores). --starts N: a global look at N\n"
+    "parallel (default: all cores; under mpirun -n N each batch is shared\n"
+    "among the N processes, docs/scaling.md). --starts N: a global look at N\n"
     "points of a Latin hypercube over the free parameters before the local\n"
     "search (default: 4 per free parameter plus 4, at most 40; 0: from the\n"
     "initial values only). --max-iter 0 fits nothing but the sensor\n"
@@ -43,7 +44,9 @@ int cli_fit_opts(int argc, char **argv, const char *usage, cli_fit_args *a) {
   memset(a, 0, sizeof *a);
   a->dir = NULL;
   a->starts = -1;
-  a->threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
+  /* the host's cores, shared by the processes mpirun put on it */
+  a->threads =
+      (int)(sysconf(_SC_NPROCESSORS_ONLN) / dm_dist_launched_local_size());
   if (a->threads < 1)
     a->threads = 1;
   a->data = calloc((size_t)argc, sizeof *a->data);
@@ -448,7 +451,14 @@ int cli_fit(int argc, char **argv) {
       .max_iter = a.max_iter,
       .predict = a.predict,
       .rtol = dm_study_rtol(&s),
-      .starts = a.starts >= 0 ? a.starts : dm_fit_default_starts(s.e.n_free)};
+      .starts = a.starts >= 0 ? a.starts : dm_fit_default_starts(s.e.n_free),
+      .dist = &cli_dist};
+  if (cli_dist.rank != 0) { /* under mpirun: a share of rank 0's batches */
+    rc = dm_fit_serve(&pb, &err);
+    dm_study_free(&s);
+    cli_fit_args_free(&a);
+    return rc ? cli_fail(&err) : 0;
+  }
   /* DIR and its two files checked before the fit: neither may be one of
    * the inputs just read (refitting DIR/fitted.yaml into DIR would replace
    * the model being fitted) */

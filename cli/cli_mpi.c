@@ -11,8 +11,6 @@
 #include "cli.h"
 #include "dm_mpi.h"
 
-dm_dist cli_dist = {.rank = 0, .size = 1};
-
 static FILE *mpi_held;      /* the kept stderr of a rank but 0 */
 static int mpi_stderr = -1; /* the real stderr, while it is kept */
 static int mpi_started;     /* MPI was started */
@@ -61,7 +59,7 @@ int cli_mpi_begin(int *argc, char ***argv, const char *cmd, int dist) {
       fprintf(stderr,
               "damper %s: started by mpirun as one of %d processes, each "
               "would do the same work: run it without mpirun (damper sweep "
-              "shares its runs among processes)\n",
+              "and damper fit share their simulations among processes)\n",
               cmd, n);
     return DM_EUSAGE;
   }
@@ -89,6 +87,8 @@ int cli_mpi_end(int rc) {
     /* the same failure as rank 0's is rank 0's to report */
     if (rcs && rcs[0] == mine)
       mine = 0;
+  } else if (!cli_dist.agreed_mine && cli_dist.agreed_first) {
+    mine = 0; /* stopped because another failed: that one says why */
   }
   if (mpi_held && rc && mine)
     mpi_show();

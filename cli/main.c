@@ -49,7 +49,9 @@ static const struct main_cmd {
      "from the geometry",
      0},
     {"fit", cli_fit, "MODEL.yaml --data A.csv [--data B.csv ...]",
-     "fit the model's free parameters to measured data", 0},
+     "fit the model's free parameters to measured data (simulations "
+     "shared among processes under mpirun)",
+     1},
     {"diagnose", cli_diagnose, "MODEL.yaml --data A.csv [...] [-o DIR]",
      "name the physical cause of the model's misfit, extend the model and "
      "measure the gain",

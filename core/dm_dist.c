@@ -170,6 +170,7 @@ int dm_dist_run(dm_dist *d, size_t n_tasks, int n_threads, dm_pool_fn fn,
 
 int dm_dist_agree(dm_dist *d, int rc, int *rcs, dm_error *err) {
   d->agreed = 1;
+  d->agreed_mine = d->agreed_first = rc;
   if (d->size <= 1) {
     if (rcs)
       rcs[0] = rc;
@@ -218,5 +219,6 @@ int dm_dist_agree(dm_dist *d, int rc, int *rcs, dm_error *err) {
       first = all[r];
   }
   free(all);
-  return trc ? trc : first;
+  d->agreed_first = trc ? trc : first;
+  return d->agreed_first;
 }

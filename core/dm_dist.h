@@ -29,7 +29,9 @@ typedef struct dm_dist {
    * caller frees it) of *n bytes */
   int (*recv)(void *ctx, int from, unsigned char **buf, size_t *n,
               dm_error *err);
-  int agreed; /* dm_dist_agree was called (set by it) */
+  /* set by dm_dist_agree: it was called, with this rank's status, and
+   * the first failure of any rank (0: all went on) */
+  int agreed, agreed_mine, agreed_first;
 } dm_dist;
 
 /* One process alone (size 1, no transport): dm_dist_run is dm_pool_run. */

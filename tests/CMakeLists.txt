@@ -425,17 +425,18 @@ add_test(NAME bench_fit
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON})
 set_tests_properties(bench_fit PROPERTIES LABELS bench TIMEOUT 3600)
 
-# A sweep's runs across processes (issue 12, item 7; docs/scaling.md):
-# `mpirun -n 2` and `-n 3` against `-j 1` and `-j 2`, every file byte for
-# byte; a mistake said once; one process failing alone; a command that
-# does not share its work refused. In a build without MPI, a launch by
-# mpirun (its environment) is refused with the message saying so.
+# A sweep's runs and a fit's simulations across processes (issue 12,
+# item 7; docs/scaling.md): `mpirun -n 2` and `-n 3` against `-j 1` and
+# `-j 2`, every file byte for byte; a mistake said once; one process
+# failing alone; a command that does not share its work refused. In a
+# build without MPI, a launch by mpirun (its environment) is refused with
+# the message saying so.
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
-  add_test(NAME mpi_sweep
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_sweep.sh
+  add_test(NAME mpi
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.sh
                    $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
                    ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(mpi_sweep PROPERTIES TIMEOUT 120)
+  set_tests_properties(mpi PROPERTIES TIMEOUT 120)
 else()
   add_test(NAME mpi_absent
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_absent.sh

@@ -1,11 +1,12 @@
 #!/bin/sh
-# A sweep across processes (docs/scaling.md): `mpirun -n 2` and `-n 3`
-# write the same bytes as `-j 1` and `-j 2` (every file of DIR, a failed
-# run's row and message included; stdout but for DIR's name); a mistake
-# is reported once; a process that fails alone (its model file missing)
+# Sweeps and fits across processes (docs/scaling.md): `mpirun -n 2` and
+# `-n 3` write the same bytes as `-j 1` and `-j 2` (every file of a
+# sweep's DIR, a failed run's row and message included, stdout but for
+# DIR's name; a fit's fit.json, fitted.yaml and traces); a mistake is
+# reported once; a process that fails alone (its model file missing)
 # stops every process before the runs, with its message marked; a command
 # that does not share its work is refused under mpirun.
-#   test_mpi_sweep.sh DAMPER SOURCE_DIR MPIEXEC
+#   test_mpi.sh DAMPER SOURCE_DIR MPIEXEC
 set -u
 damper=$1
 src=$2
@@ -74,8 +75,43 @@ expect "... and nothing is written" [ ! -e "$tmp/alone/sweep.csv" ]
 "$mpiexec" -n 2 "$damper" run "$mono" -q -o "$tmp/run.csv" >/dev/null 2>"$tmp/r.err"
 expect "mpirun damper run: refused" [ $? -ne 0 ]
 expect "... once, saying why" \
-  [ "$(grep -c '^damper run: started by mpirun as one of 2 processes, each would do the same work: run it without mpirun (damper sweep shares its runs among processes)$' "$tmp/r.err")" -eq 1 ]
+  [ "$(grep -c '^damper run: started by mpirun as one of 2 processes, each would do the same work: run it without mpirun (damper sweep and damper fit share their simulations among processes)$' "$tmp/r.err")" -eq 1 ]
 expect "... and writes nothing" [ ! -e "$tmp/run.csv" ]
+
+# a fit (its batches of simulations shared): the laminar orifice of
+# tests/analysis on noisy data, as tests/cli/test_determinism.sh fits it
+mkdir -p "$tmp/fit"
+cp "$src/tests/analysis/laminar_fit.yaml" "$tmp/fit/m.yaml"
+awk 'BEGIN { srand(11); pi = 3.141592653589793; k = 128 * 0.02 / (pi * 1e-12)
+  print "time,Q [l/min],dp [bar]"
+  for (i = 0; i <= 1000; i++) {
+    t = i / 1000; q = 2e-6 * sin(2 * pi * 3 * t) + 1e-6
+    u = rand(); v = rand(); n = sqrt(-2 * log(1 - u)) * cos(2 * pi * v)
+    printf "%.3f,%.10g,%.10g\n", t, q * 60000, (k * 0.031 * q + 2e4 * n + 5e3) / 1e5 } }' >"$tmp/fit/data.csv"
+(cd "$tmp/fit" && "$damper" fit m.yaml --data data.csv -j 1 -o j1 >j1.out 2>&1)
+expect "fit -j 1 exits 0" [ $? -eq 0 ] || cat "$tmp/fit/j1.out"
+# the data's viscosity is 0.031 Pa s
+expect "fit -j 1: tube.mu fitted near 0.031 Pa s" \
+  grep -q '"params": {"tube.mu": 0\.03[01]' "$tmp/fit/j1/fit.json"
+for n in 2 3; do
+  (cd "$tmp/fit" && "$mpiexec" -n $n "$damper" fit m.yaml --data data.csv -j 1 -o n$n >n$n.out 2>&1)
+  expect "mpirun -n $n damper fit exits 0" [ $? -eq 0 ] || cat "$tmp/fit/n$n.out"
+  expect "mpirun -n $n and -j 1: the same fit, byte for byte" \
+    diff -r "$tmp/fit/j1" "$tmp/fit/n$n"
+  expect "mpirun -n $n: the same report on stdout but for DIR" \
+    sh -c 'sed "s|n$3/|j1/|g" "$1" | cmp -s - "$2"' - "$tmp/fit/n$n.out" "$tmp/fit/j1.out" "$n"
+done
+
+# the fit's process 2 alone cannot read the data
+(cd "$tmp/fit" && "$mpiexec" -n 3 sh -c \
+  'if [ "$OMPI_COMM_WORLD_RANK" = 2 ]; then cd /; fi
+   exec "$0" fit m.yaml --data data.csv -q -o alone' "$damper" >a.out 2>a.err)
+expect "a fit's process failing alone: exits non-zero" [ $? -ne 0 ]
+expect "... its message, marked" \
+  grep -q '^\[process 2 of 3\] damper: m.yaml: cannot open: No such file or directory$' "$tmp/fit/a.err"
+expect "... rank 0 says why nothing was fitted, and no other process speaks" \
+  sh -c '[ "$(grep "damper" "$1" | sort)" = "$(printf "%s\n" "[process 2 of 3] damper: m.yaml: cannot open: No such file or directory" "damper: process 2 of 3 (mpirun) stopped before the fit (its message is marked [process 2 of 3]); nothing fitted" | sort)" ]' - "$tmp/fit/a.err"
+expect "... and writes nothing" [ ! -e "$tmp/fit/alone/fit.json" ]
 
 expect "--version names the MPI" sh -c '"$1" --version | grep -q "^processes: Open MPI v[0-9]"' - "$damper"
 expect_summary
