@@ -21,6 +21,14 @@ OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 OMPI_MCA_rmaps_base_oversubscribe=1
 export SOURCE_DATE_EPOCH OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM \
   OMPI_MCA_rmaps_base_oversubscribe
+# Under the sanitizers (make sanitize) Open MPI keeps what MPI_Init
+# allocated past MPI_Finalize, in plugins it has unloaded (no stack to
+# suppress by): no leak check for the processes of mpirun. dm_dist's own
+# allocations are checked by test_dist, the runs' by the tests without
+# mpirun.
+mpi() {
+  ASAN_OPTIONS="detect_leaks=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}" "$mpiexec" "$@"
+}
 mono=$src/models/monotube.yaml
 # 2 values x 3 velocities: 6 runs, shared 3+3 and 2+2+2; clicks = 50 is
 # beyond the needle's travel: runs 4-6 fail (exit code 4, their rows 0)
@@ -32,7 +40,7 @@ done
 expect "-j 1: the 6 rows" [ "$(grep -c '^[1-6],' "$tmp/j1/sweep.csv")" -eq 6 ]
 expect "-j 1: 3 failed runs reported" [ "$(grep -c 'failed: .*clicks = 50 is beyond' "$tmp/j1.err")" -eq 3 ]
 for n in 2 3; do
-  "$mpiexec" -n $n "$damper" sweep "$mono" --velocities "50,150,300 mm/s" \
+  mpi -n $n "$damper" sweep "$mono" --velocities "50,150,300 mm/s" \
     --over bleed.clicks=0,50 -j 1 -o "$tmp/n$n" >"$tmp/n$n.out" 2>"$tmp/n$n.err"
   expect "mpirun -n $n: exits non-zero (runs failed)" [ $? -ne 0 ] || cat "$tmp/n$n.err"
   for j in 1 2; do
@@ -54,13 +62,13 @@ done
 expect "a loop computed by rank 1 arrives whole" cmp -s "$tmp/j1/loop_2.csv" "$tmp/n3/loop_2.csv"
 
 # a mistake of the command line, the same on every process: said once
-"$mpiexec" -n 3 "$damper" sweep "$mono" --bogus >"$tmp/u.out" 2>"$tmp/u.err"
+mpi -n 3 "$damper" sweep "$mono" --bogus >"$tmp/u.out" 2>"$tmp/u.err"
 expect "mpirun: a usage error exits non-zero" [ $? -ne 0 ]
 expect "... and is said once (not by each of 3 processes)" \
   [ "$(grep -c "unexpected argument '--bogus'" "$tmp/u.err")" -eq 1 ]
 
 # process 2 alone cannot read the model (its working directory lacks it)
-(cd "$src" && "$mpiexec" -n 3 sh -c \
+(cd "$src" && mpi -n 3 sh -c \
   'if [ "$OMPI_COMM_WORLD_RANK" = 2 ]; then cd /; fi
    exec "$0" sweep models/monotube.yaml --velocities "50 mm/s" -o "$1"' \
   "$damper" "$tmp/alone" >"$tmp/a.out" 2>"$tmp/a.err")
@@ -72,7 +80,7 @@ expect "... rank 0 says the runs did not start" \
 expect "... and nothing is written" [ ! -e "$tmp/alone/sweep.csv" ]
 
 # a command that does not share its work
-"$mpiexec" -n 2 "$damper" run "$mono" -q -o "$tmp/run.csv" >/dev/null 2>"$tmp/r.err"
+mpi -n 2 "$damper" run "$mono" -q -o "$tmp/run.csv" >/dev/null 2>"$tmp/r.err"
 expect "mpirun damper run: refused" [ $? -ne 0 ]
 expect "... once, saying why" \
   [ "$(grep -c '^damper run: started by mpirun as one of 2 processes, each would do the same work: run it without mpirun (damper sweep and damper fit share their simulations among processes)$' "$tmp/r.err")" -eq 1 ]
@@ -94,7 +102,7 @@ expect "fit -j 1 exits 0" [ $? -eq 0 ] || cat "$tmp/fit/j1.out"
 expect "fit -j 1: tube.mu fitted near 0.031 Pa s" \
   grep -q '"params": {"tube.mu": 0\.03[01]' "$tmp/fit/j1/fit.json"
 for n in 2 3; do
-  (cd "$tmp/fit" && "$mpiexec" -n $n "$damper" fit m.yaml --data data.csv -j 1 -o n$n >n$n.out 2>&1)
+  (cd "$tmp/fit" && mpi -n $n "$damper" fit m.yaml --data data.csv -j 1 -o n$n >n$n.out 2>&1)
   expect "mpirun -n $n damper fit exits 0" [ $? -eq 0 ] || cat "$tmp/fit/n$n.out"
   expect "mpirun -n $n and -j 1: the same fit, byte for byte" \
     diff -r "$tmp/fit/j1" "$tmp/fit/n$n"
@@ -103,7 +111,7 @@ for n in 2 3; do
 done
 
 # the fit's process 2 alone cannot read the data
-(cd "$tmp/fit" && "$mpiexec" -n 3 sh -c \
+(cd "$tmp/fit" && mpi -n 3 sh -c \
   'if [ "$OMPI_COMM_WORLD_RANK" = 2 ]; then cd /; fi
    exec "$0" fit m.yaml --data data.csv -q -o alone' "$damper" >a.out 2>a.err)
 expect "a fit's process failing alone: exits non-zero" [ $? -ne 0 ]
