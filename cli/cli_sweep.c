@@ -2,8 +2,9 @@
  * input with a sine of the given amplitude at the frequency that gives
  * the peak velocity asked for, keeps the last cycle, and reports it by the
  * dyno conventions (analysis/dm_dyno.h): peak forces, force at peak
- * velocity, raw and gas-force corrected, the lowest chamber pressure;
- * runs go in parallel. */
+ * velocity, raw and gas-force corrected, the lowest chamber pressure. The
+ * runs are analysis/dm_sweep.h's, on threads and under mpirun across
+ * processes; this file parses the arguments and writes the results. */
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -12,11 +13,9 @@
 #include "cli_resdir.h"
 #include "cli_svg.h"
 #include "dm_accuracy.h"
-#include "dm_builtin.h"
 #include "dm_csv.h"
 #include "dm_dyno.h"
 #include "dm_measured.h"
-#include "dm_sim.h"
 #include "dm_sweep.h"
 #include "dm_units.h"
 
