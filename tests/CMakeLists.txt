@@ -13,6 +13,9 @@ dm_test(test_profile unit/test_profile.c)
 dm_test(test_engine unit/test_engine.c)
 dm_test(test_pool unit/test_pool.c)
 target_link_libraries(test_pool PRIVATE Threads::Threads)
+# the pool across processes (dm_dist) on an in-memory transport
+dm_test(test_dist unit/test_dist.c)
+target_link_libraries(test_dist PRIVATE Threads::Threads)
 dm_test(test_sim unit/test_sim.c)
 target_link_libraries(test_sim PRIVATE Threads::Threads)
 dm_test(test_closed_form unit/test_closed_form.c)
@@ -435,3 +438,21 @@ add_test(NAME bench_fit
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_fit.sh
                  $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR} ${DM_INDEP_PYTHON})
 set_tests_properties(bench_fit PROPERTIES LABELS bench TIMEOUT 3600)
+
+# A sweep's runs and a fit's simulations across processes (issue 12,
+# item 7; docs/scaling.md): `mpirun -n 2` and `-n 3` against `-j 1` and
+# `-j 2`, every file byte for byte; a mistake said once; one process
+# failing alone; a command that does not share its work refused. In a
+# build without MPI, a launch by mpirun (its environment) is refused with
+# the message saying so.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR}
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi PROPERTIES TIMEOUT 120)
+else()
+  add_test(NAME mpi_absent
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_absent.sh
+                   $<TARGET_FILE:damper> ${CMAKE_SOURCE_DIR})
+endif()
