@@ -229,8 +229,8 @@ endforeach()
 # effect; left out of the sanitizer run (label diagnose_indep). The dyno
 # cases take 2-7 minutes each: `none` and `compressibility` run in make
 # test (the two that pass), the others with `ctest -L diagnose_dyno`
-# (seal_friction names a false second cause, cavitation the wrong one:
-# docs/diagnose.md).
+# (seal_friction names a false second cause, gas_release the wrong one,
+# thermal over three cycles none: docs/diagnose.md).
 foreach(case bench:none:1 bench:disc_friction:1 bench:compressibility:1
              dyno:none:1 dyno:seal_friction:1 dyno:compressibility:1
              dyno:gas_release:1 dyno:thermal:1)

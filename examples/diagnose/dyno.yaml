@@ -29,9 +29,12 @@
 # dyno data from 20.6 to about 11 N RMS (noise 7.4 N). Set the bore, rod and
 # volumes from the damper's drawing (`--set rebound.A=...`, see
 # docs/diagnose.md), and the gas charge as filled (the four p0: the charge
-# starts there and stays within 1 bar of it, a gauge's error and what a
-# damper loses; left free over 1.5-25 bar, a high charge stands in for gas
-# coming out of the oil, and a few bar trade off with the sensor offset).
+# starts there). The charge is free over 1.5-25 bar: it also stands for
+# the gas spring's stiffness (p0 n) and trades a few bar with the sensor
+# offset (on the independent `none` data it ends 2 bar below the filled
+# 11 bar). Where the charge is known, bound it (`within: 1 bar` under its
+# fit entry): free, a high charge stands in for gas coming out of the oil
+# (docs/diagnose.md).
 extends: ../../models/monotube.yaml
 name: monotube_baseline
 components:
@@ -55,7 +58,7 @@ fit:
   bleed.D_b: {initial: 1.2 mm, min: 0.3 mm, max: 4 mm}
   passage.d: {initial: 1.2 mm, min: 0.2 mm, max: 3 mm}
   charge: {targets: [rebound.p0, comp_p.p0, comp_f.p0, gas.p0], initial: model,
-           within: 1 bar, min: 1.5 bar, max: 25 bar}
+           min: 1.5 bar, max: 25 bar}
   rebound_stack.h_pre: {initial: 0.2 mm, min: 0 mm, max: 6 mm}
   rebound_stack.E: {initial: 100 GPa, min: 5 GPa, max: 2000 GPa}
   compression_stack.h_pre: {initial: 0.2 mm, min: 0 mm, max: 6 mm}
