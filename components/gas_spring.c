@@ -28,31 +28,46 @@ static const dm_port_def gas_spring_ports[] = {
      "its position"},
 };
 
-static const dm_param_def gas_spring_params[] = {
-    DM_REAL_POS("A", "m^2", 1e-3,
-                "area of the moving wall [m^2] (1e-3: a 36 mm bore)"),
-    DM_REAL_POS("V0", "m^3", 1e-4,
-                "gas volume at x = x0 [m^3] (keep it above 5 V_dead)"),
-    DM_REAL("x0", "m", 0.0, -HUGE_VAL, HUGE_VAL,
-            "wall position at which the gas volume is V0 [m]"),
-    {"s", "1", 1.0, -1.0, 1.0,
-     "direction [1]: +1 the gas is compressed as x grows, -1 as x falls "
-     "(V = V0 - s A (x - x0))",
-     DM_PARAM_REAL, DM_PARAM_INTEGER},
-    DM_REAL_POS("p0", "Pa", 14e5,
-                "gas pressure at V0 (absolute) [Pa]; the thesis' monotube is "
-                "filled to 14 bar"),
-    {"n", "1", 1.4, 1.0, 1.67,
-     "polytropic exponent [1]: 1 isothermal (slow strokes, thesis Eq. 3.6), "
-     "1.4 adiabatic for nitrogen or air (fast strokes, Eq. 3.5)",
-     DM_PARAM_REAL, 0u},
-    DM_REAL("p_ext", "Pa", 0.0, -HUGE_VAL, HUGE_VAL,
-            "pressure on the other side of the wall, the force reference "
-            "[Pa]; 0 = absolute"),
-    DM_REAL_POS("V_dead", "m^3", 1e-7,
-                "smallest gas volume [m^3]: a smooth floor keeps V above it "
-                "(not an end stop)"),
-};
+/* The table of both types (gas_spring_heated appends T_ref). */
+#define GAS_SPRING_PARAMS                                                      \
+  DM_REAL_POS("A", "m^2", 1e-3,                                                \
+              "area of the moving wall [m^2] (1e-3: a 36 mm bore)"),           \
+      DM_REAL_POS("V0", "m^3", 1e-4,                                           \
+                  "gas volume at x = x0 [m^3] (keep it above 5 V_dead)"),      \
+      DM_REAL("x0", "m", 0.0, -HUGE_VAL, HUGE_VAL,                             \
+              "wall position at which the gas volume is V0 [m]"),              \
+      {"s",                                                                    \
+       "1",                                                                    \
+       1.0,                                                                    \
+       -1.0,                                                                   \
+       1.0,                                                                    \
+       "direction [1]: +1 the gas is compressed as x grows, -1 as x falls "    \
+       "(V = V0 - s A (x - x0))",                                              \
+       DM_PARAM_REAL,                                                          \
+       DM_PARAM_INTEGER},                                                      \
+      DM_REAL_POS(                                                             \
+          "p0", "Pa", 14e5,                                                    \
+          "gas pressure at V0 (absolute) [Pa]; the thesis' monotube is "       \
+          "filled to 14 bar"),                                                 \
+      {"n",                                                                    \
+       "1",                                                                    \
+       1.4,                                                                    \
+       1.0,                                                                    \
+       1.67,                                                                   \
+       "polytropic exponent [1]: 1 isothermal (slow strokes, thesis Eq. "      \
+       "3.6), "                                                                \
+       "1.4 adiabatic for nitrogen or air (fast strokes, Eq. 3.5)",            \
+       DM_PARAM_REAL,                                                          \
+       0u},                                                                    \
+      DM_REAL("p_ext", "Pa", 0.0, -HUGE_VAL, HUGE_VAL,                         \
+              "pressure on the other side of the wall, the force reference "   \
+              "[Pa]; 0 = absolute"),                                           \
+      DM_REAL_POS(                                                             \
+          "V_dead", "m^3", 1e-7,                                               \
+          "smallest gas volume [m^3]: a smooth floor keeps V above it "        \
+          "(not an end stop)")
+
+static const dm_param_def gas_spring_params[] = {GAS_SPRING_PARAMS};
 _Static_assert(sizeof gas_spring_params / sizeof gas_spring_params[0] ==
                    GS_NPARAMS,
                "gas_spring parameter table out of step with its enum");
@@ -167,32 +182,10 @@ static const dm_port_def gas_spring_heated_ports[] = {
 };
 
 static const dm_param_def gas_spring_heated_params[] = {
-    DM_REAL_POS("A", "m^2", 1e-3,
-                "area of the moving wall [m^2] (1e-3: a 36 mm bore)"),
-    DM_REAL_POS("V0", "m^3", 1e-4,
-                "gas volume at x = x0 [m^3] (keep it above 5 V_dead)"),
-    DM_REAL("x0", "m", 0.0, -HUGE_VAL, HUGE_VAL,
-            "wall position at which the gas volume is V0 [m]"),
-    {"s", "1", 1.0, -1.0, 1.0,
-     "direction [1]: +1 the gas is compressed as x grows, -1 as x falls "
-     "(V = V0 - s A (x - x0))",
-     DM_PARAM_REAL, DM_PARAM_INTEGER},
-    DM_REAL_POS("p0", "Pa", 14e5,
-                "gas pressure at V0 and T_ref (absolute) [Pa]: the charge as "
-                "filled at T_ref"),
-    {"n", "1", 1.4, 1.0, 1.67,
-     "polytropic exponent [1] of the volume change at a fixed temperature: "
-     "1 isothermal, 1.4 adiabatic for nitrogen or air",
-     DM_PARAM_REAL, 0u},
-    DM_REAL("p_ext", "Pa", 0.0, -HUGE_VAL, HUGE_VAL,
-            "pressure on the other side of the wall, the force reference "
-            "[Pa]; 0 = absolute"),
-    DM_REAL_POS("V_dead", "m^3", 1e-7,
-                "smallest gas volume [m^3]: a smooth floor keeps V above it "
-                "(not an end stop)"),
+    GAS_SPRING_PARAMS,
     DM_REAL_POS("T_ref", "K", 298.15,
                 "temperature at which the gas holds p0 at V0 [K] (the "
-                "filling temperature)"),
+                "filling temperature: p0 is the charge as filled)"),
 };
 _Static_assert(sizeof gas_spring_heated_params /
                        sizeof gas_spring_heated_params[0] ==
