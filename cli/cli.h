@@ -99,15 +99,9 @@ void cli_fit_json(FILE *f, const struct dm_fit_result *r, const char *ind);
 /* "damper CMD: MESSAGE" on stderr for a bad command-line value (parsed by
  * cli_args.h); returns the error's code. */
 int cli_usage_error(const char *cmd, const dm_error *err);
-/* Runs task(ctx, k) for k = 0..n-1 on `jobs` threads, k handed out in
- * order, a progress bar on stderr when it is a terminal. Ctrl-C (cli_stop)
- * stops handing out tasks, and the running ones stop at their next solver
- * step: returns 1 then, else 0. */
-int cli_parallel(size_t n, long jobs, void (*task)(void *ctx, size_t k),
-                 void *ctx);
-/* The progress line of cli_parallel for runs on another pool (dm_dist):
- * n runs, of all (0: n; more under mpirun: rank 0's share of all);
- * cli_runs_done is its done callback (ctx: the cli_runs). */
+/* The progress line of runs on a library pool (dm_sweep, dm_bench,
+ * dm_dist): n runs, of all (0: n; more under mpirun: rank 0's share of
+ * all); cli_runs_done is its done callback (ctx: the cli_runs). */
 typedef struct cli_runs {
   size_t n, all;
   cli_progress pr;
