@@ -251,16 +251,6 @@ static int effect_cavitation(effects_out *o) {
   return 1;
 }
 
-/* The node of port `port` of component ci (-1: none). */
-static long effects_port_node(const dm_model *m, size_t ci, size_t port) {
-  for (size_t ni = 0; ni < m->n_nodes; ni++)
-    for (size_t i = 0; i < m->nodes[ni].n_ports; i++)
-      if (m->nodes[ni].ports[i].comp == ci &&
-          m->nodes[ni].ports[i].port == port)
-        return (long)ni;
-  return -1;
-}
-
 /* Air out of solution: a gas_release on the node of every oil chamber (its
  * liquid volume and oil as the chamber's), with one release pressure and
  * one absorption time over them all. Below the release pressure the gas
@@ -282,7 +272,7 @@ static int effect_gas_release(effects_out *o) {
   memset(on, 0, sizeof on);
   for (size_t ci = 0; ci < m->n_comps && n < DM_EXP_MAX_TARGETS; ci++) {
     const dm_model_comp *c = &m->comps[ci];
-    long ni = effects_port_node(m, ci, 0);
+    long ni = m->comps[ci].port_node[0];
     if (!effects_is(m, ci, "piston_chamber") || strchr(c->name, '.') ||
         ni < 0 || ni >= DM_EFFECT_MAX_NODES)
       continue;
@@ -322,7 +312,7 @@ static int effect_gas_release(effects_out *o) {
     char extra[2048];
     size_t xl = 0;
     for (size_t ci = 0; ci < m->n_comps; ci++)
-      if (sel[ci] && effects_port_node(m, ci, 0) == (long)ni)
+      if (sel[ci] && m->comps[ci].port_node[0] == (long)ni)
         effects_add(extra, sizeof extra, &xl, "%seffect_gas_%s.a",
                     xl ? ", " : "", m->comps[ci].name);
     effects_node(o, m, (long)ni, extra);
