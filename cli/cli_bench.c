@@ -6,7 +6,6 @@
  * on threads; this file parses the arguments and writes the results. */
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
