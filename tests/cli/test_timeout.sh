@@ -29,10 +29,11 @@ expect "partial CSV: the same header as a complete run" \
 ncol=$(head -n 1 "$tmp/c.csv" | awk -F, '{ print NF }')
 awk -F, -v n="$ncol" 'NR > 1 && !/^#/ { if (NF != n) bad = 1; for (i = 1; i <= NF; i++) if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) bad = 1; d = $1 - (NR - 2) * 1e-3; if (d < -1e-12 || d > 1e-12) bad = 1; rows++ } END { exit bad || rows < 1 }' "$tmp/c.csv"
 expect "partial CSV: complete numeric rows at the output times" [ $? -eq 0 ]
+# (a run that took a second also wrote progress lines before the error)
 reached=$(sed -n 's/.*stopped at t = \([0-9.e-]*\) s.*/\1/p' "$tmp/c.err")
 last=$(grep -v '^#' "$tmp/c.csv" | tail -n 1 | cut -d, -f1)
 expect "partial CSV: marked partial in its last line" \
-  [ "$(tail -n 1 "$tmp/c.csv")" = "# partial: the run failed; $(($(wc -l <"$tmp/c.csv") - 2)) samples up to t = $reached s of t_end = 1.5 s; $(head -n 1 "$tmp/c.err" | sed 's/^damper: //')" ]
+  [ "$(tail -n 1 "$tmp/c.csv")" = "# partial: the run failed; $(($(wc -l <"$tmp/c.csv") - 2)) samples up to t = $reached s of t_end = 1.5 s; $(grep -v '^damper: progress: ' "$tmp/c.err" | head -n 1 | sed 's/^damper: //')" ]
 expect "partial CSV: only one comment line" [ "$(grep -c '^#' "$tmp/c.csv")" = 1 ]
 expect "partial CSV ends at the last output time before the stop" \
   awk -v l="$last" -v r="$reached" 'BEGIN { exit !(l <= r && r - l < 1e-3) }'
